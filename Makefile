@@ -1,0 +1,82 @@
+# Epipolar rectification - build, test and demo.
+#
+#   make            build every executable into bin/
+#   make demo       run the demo on the embedded default pair
+#   make test       build and run the test suite
+#   make NAME       build one executable, e.g. make sift_match
+#
+# Missing Debian packages are installed first by scripts/install_deps.sh.
+
+CC      ?= cc
+CXX     ?= c++
+PYTHON  ?= python3
+CFLAGS   = -std=c99 -Wall -Wextra -pedantic -O2
+CXXFLAGS = -std=c++17 -Wall -Wextra -O2
+
+# Libraries, found with pkg-config.  Debian ships opencv4.pc only in the big
+# libopencv-dev (Qt, VTK...), and Ceres has no .pc file: both fall back to
+# their standard Debian locations.  Recursive (=) variables: evaluated after
+# the dependencies are installed.
+PNG_CFLAGS = $(shell pkg-config --cflags libpng)
+PNG_LIBS   = $(shell pkg-config --libs libpng) -lm
+CV_CFLAGS  = $(shell pkg-config --cflags opencv4 2>/dev/null || echo -I/usr/include/opencv4)
+CV_LIBS    = -lopencv_features2d -lopencv_core
+CERES_CFLAGS = $(shell pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/include/eigen3)
+CERES_LIBS = -lceres
+
+# Executables: those of C only, and those that link the OpenCV shim.
+C_PROGS  =
+CV_PROGS = sift_match
+PROGS    = $(C_PROGS) $(CV_PROGS)
+
+LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c
+LIB_OBJ = $(LIB_SRC:%.c=build/%.o)
+SHIM_OBJ = build/er_sift.o
+
+TESTS = test_png test_io
+
+HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
+	test -f /usr/include/opencv4/opencv2/features2d.hpp && \
+	test -f /usr/include/ceres/ceres.h && command -v $(CXX) >/dev/null && echo yes)
+
+.PHONY: all deps demo test clean $(PROGS)
+
+all: $(PROGS:%=bin/%)
+
+deps:
+ifneq ($(HAVE_DEPS),yes)
+	sh scripts/install_deps.sh
+endif
+
+$(PROGS): %: bin/%
+
+build/%.o: src/%.c src/*.h | deps build
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -c $< -o $@
+
+build/er_sift.o: src/er_sift.cpp src/er_sift.h src/er_error.h src/er_image.h | deps build
+	$(CXX) $(CXXFLAGS) $(CV_CFLAGS) -Isrc -c $< -o $@
+
+build/liber.a: $(LIB_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+
+$(C_PROGS:%=bin/%): bin/%: build/%.o build/liber.a | bin
+	$(CC) $(CFLAGS) $^ $(PNG_LIBS) -o $@
+
+$(CV_PROGS:%=bin/%): bin/%: build/%.o $(SHIM_OBJ) build/liber.a | bin
+	$(CXX) $^ $(PNG_LIBS) $(CV_LIBS) -o $@
+
+build/test_%: tests/test_%.c tests/check.h build/liber.a | build
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -Itests $< build/liber.a $(PNG_LIBS) -lz -o $@
+
+build bin:
+	mkdir -p $@
+
+test: all $(TESTS:%=build/%)
+	$(PYTHON) tests/run_tests.py
+
+demo: all
+	$(PYTHON) demo/run_demo.py demo/data/books/left.png demo/data/books/right.png --out demo_output
+
+clean:
+	rm -rf build bin

@@ -1,0 +1,43 @@
+#!/bin/sh
+# install_deps.sh - install the Debian 12 packages this project needs, and only the missing ones.
+#
+# Idempotent: a package already installed is not touched.  Prints what it installs.
+# Usage: scripts/install_deps.sh [--test]   (--test adds what the test suite needs)
+#
+# The set is the smallest that works on Debian 12 (bookworm):
+#   build:  gcc g++ make pkg-config
+#   libpng: libpng-dev
+#   OpenCV: libopencv-features2d-dev (SIFT; not libopencv-dev, which pulls in Qt and VTK)
+#   Ceres:  libceres-dev (non-linear least squares)
+#   Python: python3 (demo, wrapper and test runner; standard library only)
+set -eu
+
+PKGS="gcc g++ make pkg-config libpng-dev libopencv-features2d-dev libceres-dev python3"
+
+missing=""
+for p in $PKGS; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing="$missing $p"
+    fi
+done
+
+if [ -z "$missing" ]; then
+    echo "install_deps: all packages present ($PKGS)"
+    exit 0
+fi
+
+echo "install_deps: installing:$missing"
+if [ "$(id -u)" = 0 ]; then
+    SUDO=""
+elif command -v sudo >/dev/null 2>&1; then
+    SUDO="sudo"
+else
+    echo "install_deps: missing packages:$missing; run as root or install sudo, then:" >&2
+    echo "    apt-get install --no-install-recommends$missing" >&2
+    exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+# shellcheck disable=SC2086
+$SUDO apt-get install -y -qq --no-install-recommends $missing
+echo "install_deps: done"

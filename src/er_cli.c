@@ -1,0 +1,188 @@
+/* er_cli.c - see er_cli.h */
+#include "er_cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int parse_int(int *out, const char *s, const er_opt *o, er_error *err)
+{
+    char *end;
+    long v;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (end == s || *end || errno)
+        return er_fail(err, ER_ERR, "--%s: '%s' is not an integer", o->name, s);
+    if ((double)v < o->min || (double)v > o->max)
+        return er_fail(err, ER_ERR, "--%s: %ld is out of range [%g, %g]", o->name,
+                       v, o->min, o->max);
+    *out = (int)v;
+    return ER_OK;
+}
+
+static int set_value(const er_opt *o, const char *s, const char *s2,
+                     er_error *err)
+{
+    switch (o->type) {
+    case ER_OPT_FLAG:
+        *(int *)o->value = s ? atoi(s) != 0 : 1;
+        return ER_OK;
+    case ER_OPT_INT:
+        return parse_int((int *)o->value, s, o, err);
+    case ER_OPT_INT2:
+        if (parse_int((int *)o->value, s, o, err) != ER_OK)
+            return ER_ERR;
+        return parse_int((int *)o->value + 1, s2, o, err);
+    case ER_OPT_DOUBLE: {
+        char *end;
+        double v = strtod(s, &end);
+        if (end == s || *end || !isfinite(v))
+            return er_fail(err, ER_ERR, "--%s: '%s' is not a number", o->name, s);
+        if (v < o->min || v > o->max)
+            return er_fail(err, ER_ERR, "--%s: %g is out of range [%g, %g]",
+                           o->name, v, o->min, o->max);
+        *(double *)o->value = v;
+        return ER_OK;
+    }
+    case ER_OPT_STRING:
+        *(const char **)o->value = s;
+        return ER_OK;
+    case ER_OPT_CHOICE: {
+        const char *c = o->choices;
+        size_t n = strlen(s);
+        while (c && *c) {
+            const char *bar = strchr(c, '|');
+            size_t len = bar ? (size_t)(bar - c) : strlen(c);
+            if (len == n && strncmp(c, s, n) == 0) {
+                *(const char **)o->value = s;
+                return ER_OK;
+            }
+            c = bar ? bar + 1 : NULL;
+        }
+        return er_fail(err, ER_ERR, "--%s: '%s' is not one of %s", o->name, s,
+                       o->choices);
+    }
+    }
+    return ER_ERR;
+}
+
+int er_cli_parse(const er_cli *cli, int argc, char **argv, char **pos, int *npos,
+                 er_error *err)
+{
+    int i, k, only_pos = 0;
+    *npos = 0;
+    for (k = 0; k < cli->nopts; k++) {
+        const er_opt *o = &cli->opts[k];
+        if (o->type == ER_OPT_FLAG)
+            *(int *)o->value = 0;
+        else if (o->type == ER_OPT_STRING && !o->def)
+            *(const char **)o->value = NULL;
+        else if (o->def) {
+            if (o->type == ER_OPT_INT2) {
+                int a = 0, b = 0;
+                sscanf(o->def, "%d %d", &a, &b);
+                ((int *)o->value)[0] = a;
+                ((int *)o->value)[1] = b;
+            } else if (o->type == ER_OPT_CHOICE || o->type == ER_OPT_STRING) {
+                *(const char **)o->value = o->def;
+            } else if (set_value(o, o->def, NULL, err) != ER_OK) {
+                return ER_ERR;
+            }
+        }
+    }
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *eq;
+        size_t len;
+        const er_opt *o = NULL;
+        if (only_pos || a[0] != '-' || a[1] != '-') {
+            if (!only_pos && a[0] == '-' && a[1] != '\0')
+                return er_fail(err, ER_ERR, "unknown option '%s'", a);
+            pos[(*npos)++] = argv[i];
+            continue;
+        }
+        if (a[2] == '\0') {
+            only_pos = 1;
+            continue;
+        }
+        if (strcmp(a, "--help") == 0)
+            return 1;
+        eq = strchr(a + 2, '=');
+        len = eq ? (size_t)(eq - a - 2) : strlen(a + 2);
+        for (k = 0; k < cli->nopts; k++)
+            if (strlen(cli->opts[k].name) == len &&
+                strncmp(cli->opts[k].name, a + 2, len) == 0)
+                o = &cli->opts[k];
+        if (!o)
+            return er_fail(err, ER_ERR, "unknown option '%s'", a);
+        if (o->type == ER_OPT_FLAG) {
+            if (eq)
+                return er_fail(err, ER_ERR, "--%s takes no value", o->name);
+            set_value(o, NULL, NULL, err);
+        } else if (o->type == ER_OPT_INT2) {
+            if (eq || i + 2 >= argc)
+                return er_fail(err, ER_ERR, "--%s needs two values %s", o->name,
+                               o->metavar);
+            if (set_value(o, argv[i + 1], argv[i + 2], err) != ER_OK)
+                return ER_ERR;
+            i += 2;
+        } else {
+            const char *v = eq ? eq + 1 : (i + 1 < argc ? argv[++i] : NULL);
+            if (!v)
+                return er_fail(err, ER_ERR, "--%s needs a value", o->name);
+            if (set_value(o, v, NULL, err) != ER_OK)
+                return ER_ERR;
+        }
+    }
+    if (*npos < cli->npos_min || *npos > cli->npos_max)
+        return er_fail(err, ER_ERR, "expected %s%d file argument%s, got %d",
+                       cli->npos_min == cli->npos_max ? "" : "at least ",
+                       cli->npos_min, cli->npos_min == 1 ? "" : "s", *npos);
+    return ER_OK;
+}
+
+void er_cli_usage(const er_cli *cli, FILE *f)
+{
+    int k;
+    fprintf(f, "usage: %s [options] %s\n  %s\n", cli->prog, cli->synopsis,
+            cli->purpose);
+    if (cli->files)
+        fprintf(f, "files:\n%s", cli->files);
+    fprintf(f, "options:\n");
+    for (k = 0; k < cli->nopts; k++) {
+        const er_opt *o = &cli->opts[k];
+        char head[64];
+        if (o->type == ER_OPT_FLAG)
+            snprintf(head, sizeof head, "--%s", o->name);
+        else
+            snprintf(head, sizeof head, "--%s %s", o->name,
+                     o->type == ER_OPT_CHOICE ? o->choices : o->metavar);
+        fprintf(f, "  %-26s %s", head, o->help);
+        if (o->def && o->type != ER_OPT_FLAG)
+            fprintf(f, " (default %s)", o->def);
+        fprintf(f, "\n");
+    }
+    fprintf(f, "  %-26s %s\n", "--help", "print this text and exit");
+}
+
+int er_cli_main(const er_cli *cli, int argc, char **argv, char **pos, int *npos,
+                int *exit_code)
+{
+    er_error err;
+    int r;
+    er_error_clear(&err);
+    r = er_cli_parse(cli, argc, argv, pos, npos, &err);
+    if (r == 1) {
+        er_cli_usage(cli, stdout);
+        *exit_code = 0;
+        return 1;
+    }
+    if (r != ER_OK) {
+        fprintf(stderr, "%s: %s\n", cli->prog, err.msg);
+        er_cli_usage(cli, stderr);
+        *exit_code = 2;
+        return 1;
+    }
+    return 0;
+}

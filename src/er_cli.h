@@ -1,0 +1,61 @@
+/* er_cli.h - command-line options declared once.
+ *
+ * A program declares its options in a table (name, type, default, range,
+ * one line of help); the parser, the range checks and the usage text all come
+ * from that table, so that they cannot disagree.  Options are "--name value"
+ * or "--name=value" and may appear anywhere; "--" ends them.
+ */
+#ifndef ER_CLI_H
+#define ER_CLI_H
+
+#include <stdio.h>
+
+#include "er_error.h"
+
+typedef enum {
+    ER_OPT_FLAG,   /* int*, set to 1 when present */
+    ER_OPT_INT,    /* int* */
+    ER_OPT_DOUBLE, /* double* */
+    ER_OPT_STRING, /* const char** (points into argv) */
+    ER_OPT_CHOICE, /* const char** among 'choices' ("a|b|c") */
+    ER_OPT_INT2    /* int[2], two values: --size W H */
+} er_opt_type;
+
+typedef struct {
+    const char *name;    /* without the leading "--" */
+    er_opt_type type;
+    void *value;         /* where the value goes (see er_opt_type) */
+    const char *def;     /* default, as text; NULL: none (STRING stays NULL) */
+    double min, max;     /* inclusive range of INT, DOUBLE, INT2 */
+    const char *choices; /* for CHOICE */
+    const char *metavar; /* name of the value in the usage */
+    const char *help;    /* one line */
+} er_opt;
+
+typedef struct {
+    const char *prog;      /* program name */
+    const char *synopsis;  /* positional arguments, e.g. "im0.png im1.png out.txt" */
+    const char *purpose;   /* one line */
+    const char *files;     /* one line per positional file: name and format */
+    const er_opt *opts;
+    int nopts;
+    int npos_min, npos_max;
+} er_cli;
+
+/* Parse argv.  Positional arguments are moved to the front of pos (size
+ * argc), their number in *npos.  Returns ER_OK, 1 when --help was given, or
+ * ER_ERR with a message (unknown option, bad value, out of range, wrong
+ * number of positional arguments). */
+int er_cli_parse(const er_cli *cli, int argc, char **argv, char **pos, int *npos,
+                 er_error *err);
+
+/* Print the usage text generated from the declaration. */
+void er_cli_usage(const er_cli *cli, FILE *f);
+
+/* The standard handling in a main: parse, print usage on --help (exit 0 is
+ * returned as 0 in *exit_code) or on error (message + usage on stderr, exit
+ * 2).  Returns 1 when the program must stop with *exit_code. */
+int er_cli_main(const er_cli *cli, int argc, char **argv, char **pos, int *npos,
+                int *exit_code);
+
+#endif

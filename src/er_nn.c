@@ -1,0 +1,90 @@
+/* er_nn.c - see er_nn.h */
+#include "er_nn.h"
+
+#include <limits.h>
+#include <stdlib.h>
+
+/* Squared L2 distance of two descriptors, in integers (exact; the loop is
+ * vectorised by the compiler because integer sums are associative). */
+static int dist2(const unsigned char *a, const unsigned char *b)
+{
+    int k, s = 0;
+    for (k = 0; k < ER_SIFT_DIM; k++) {
+        int d = (int)a[k] - (int)b[k];
+        s += d * d;
+    }
+    return s;
+}
+
+int er_nn_match(er_match **out, int *n, const er_features *f0,
+                const er_features *f1, double ratio, int mutual, er_error *err)
+{
+    int i, j, cnt = 0;
+    int *best1 = NULL, *col_best = NULL, *col_arg = NULL;
+    double *rat = NULL;
+    er_match *m = NULL;
+
+    *out = NULL;
+    *n = 0;
+    if (!(ratio > 0.0 && ratio <= 1.0))
+        return er_fail(err, ER_ERR, "er_nn_match: 'ratio' must be in (0, 1]");
+    if (f0->n == 0 || f1->n < 2)
+        return ER_OK;
+    best1 = malloc((size_t)f0->n * sizeof *best1);
+    rat = malloc((size_t)f0->n * sizeof *rat);
+    col_best = malloc((size_t)f1->n * sizeof *col_best);
+    col_arg = malloc((size_t)f1->n * sizeof *col_arg);
+    m = malloc((size_t)f0->n * sizeof *m);
+    if (!best1 || !rat || !col_best || !col_arg || !m) {
+        free(best1); free(rat); free(col_best); free(col_arg); free(m);
+        return er_fail(err, ER_ERR_ALLOC, "out of memory matching descriptors");
+    }
+    for (j = 0; j < f1->n; j++) {
+        col_best[j] = INT_MAX;
+        col_arg[j] = -1;
+    }
+    for (i = 0; i < f0->n; i++) {
+        const unsigned char *a = f0->desc + (size_t)i * ER_SIFT_DIM;
+        int d1 = INT_MAX, d2 = INT_MAX, arg = -1;
+        for (j = 0; j < f1->n; j++) {
+            int d = dist2(a, f1->desc + (size_t)j * ER_SIFT_DIM);
+            if (d < d1) {
+                d2 = d1;
+                d1 = d;
+                arg = j;
+            } else if (d < d2) {
+                d2 = d;
+            }
+            if (d < col_best[j]) {
+                col_best[j] = d;
+                col_arg[j] = i;
+            }
+        }
+        best1[i] = arg;
+        /* d1 < ratio d2  <=>  d1^2 < ratio^2 d2^2 */
+        rat[i] = d2 > 0 ? (double)d1 / (double)d2 : 1.0;
+    }
+    for (i = 0; i < f0->n; i++) {
+        int k, dup = 0;
+        er_match c;
+        j = best1[i];
+        if (!(rat[i] < ratio * ratio))
+            continue;
+        if (mutual && col_arg[j] != i)
+            continue;
+        c.x0 = f0->kp[i].x;
+        c.y0 = f0->kp[i].y;
+        c.x1 = f1->kp[j].x;
+        c.y1 = f1->kp[j].y;
+        /* keypoints are sorted by (y, x): repeats are adjacent in image 0 */
+        for (k = cnt - 1; k >= 0 && m[k].y0 == c.y0 && m[k].x0 == c.x0; k--)
+            if (m[k].x1 == c.x1 && m[k].y1 == c.y1)
+                dup = 1;
+        if (!dup)
+            m[cnt++] = c;
+    }
+    free(best1); free(rat); free(col_best); free(col_arg);
+    *out = m;
+    *n = cnt;
+    return ER_OK;
+}

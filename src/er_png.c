@@ -1,0 +1,241 @@
+/* er_png.c - see er_png.h */
+#define _POSIX_C_SOURCE 200809L
+#include "er_png.h"
+
+#include <errno.h>
+#include <png.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "er_io.h"
+
+/* libpng reports errors through a longjmp; the message is kept here. */
+typedef struct {
+    char msg[256];
+} png_ctx;
+
+static void on_error(png_structp png, png_const_charp msg)
+{
+    png_ctx *ctx = png_get_error_ptr(png);
+    strncpy(ctx->msg, msg, sizeof ctx->msg - 1);
+    ctx->msg[sizeof ctx->msg - 1] = '\0';
+    png_longjmp(png, 1);
+}
+
+static void on_warning(png_structp png, png_const_charp msg)
+{
+    (void)png;
+    (void)msg;
+}
+
+static FILE *open_png(const char *path, er_error *err)
+{
+    unsigned char sig[8];
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        er_fail(err, ER_ERR_IO, "cannot open %s: %s", path, strerror(errno));
+        return NULL;
+    }
+    if (fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
+        fclose(f);
+        er_fail(err, ER_ERR, "%s: not a PNG file", path);
+        return NULL;
+    }
+    return f;
+}
+
+/* Read up to the header.  Returns the libpng structures or NULL. */
+static int begin_read(FILE *f, png_structp *png, png_infop *info, png_ctx *ctx,
+                      const char *path, er_error *err)
+{
+    ctx->msg[0] = '\0';
+    *png = png_create_read_struct(PNG_LIBPNG_VER_STRING, ctx, on_error, on_warning);
+    *info = *png ? png_create_info_struct(*png) : NULL;
+    if (!*png || !*info) {
+        png_destroy_read_struct(png, info, NULL);
+        return er_fail(err, ER_ERR_ALLOC, "%s: out of memory", path);
+    }
+    /* Our own limit is checked below; lift libpng's (1e6 columns). */
+    png_set_user_limits(*png, 0x7fffffff, 0x7fffffff);
+    png_init_io(*png, f);
+    png_set_sig_bytes(*png, 8);
+    return ER_OK;
+}
+
+int er_png_read_size(int *w, int *h, const char *path, er_error *err)
+{
+    png_structp png;
+    png_infop info;
+    png_ctx ctx;
+    FILE *f = open_png(path, err);
+    if (!f)
+        return err ? err->code : ER_ERR;
+    if (begin_read(f, &png, &info, &ctx, path, err) != ER_OK) {
+        fclose(f);
+        return ER_ERR_ALLOC;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, NULL);
+        fclose(f);
+        return er_fail(err, ER_ERR, "%s: invalid PNG (%s)", path, ctx.msg);
+    }
+    png_read_info(png, info);
+    *w = (int)png_get_image_width(png, info);
+    *h = (int)png_get_image_height(png, info);
+    png_destroy_read_struct(&png, &info, NULL);
+    fclose(f);
+    if (er_image_check_size(*w, *h, err) != ER_OK) {
+        er_fail(err, ER_ERR, "%s: image too large or empty (%ux%u; limit %ld pixels)",
+                path, (unsigned)*w, (unsigned)*h, ER_IMAGE_MAX_PIXELS);
+        return ER_ERR;
+    }
+    return ER_OK;
+}
+
+int er_png_read(er_image **out, const char *path, er_error *err)
+{
+    png_structp png;
+    png_infop info;
+    png_ctx ctx;
+    /* volatile: modified between setjmp and a possible longjmp */
+    png_bytep *volatile rows = NULL;
+    png_bytep volatile pix = NULL;
+    er_image *volatile im = NULL;
+    FILE *f;
+    png_uint_32 w, h, x, y;
+    int depth, ctype, nc, c;
+    size_t rowbytes;
+
+    *out = NULL;
+    f = open_png(path, err);
+    if (!f)
+        return err ? err->code : ER_ERR;
+    if (begin_read(f, &png, &info, &ctx, path, err) != ER_OK) {
+        fclose(f);
+        return ER_ERR_ALLOC;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, NULL);
+        fclose(f);
+        free(rows);
+        free(pix);
+        er_image_delete(im);
+        return er_fail(err, ER_ERR, "%s: invalid or truncated PNG (%s)", path,
+                       ctx.msg);
+    }
+    png_read_info(png, info);
+    w = png_get_image_width(png, info);
+    h = png_get_image_height(png, info);
+    if (er_image_check_size((long)w, (long)h, NULL) != ER_OK) {
+        png_destroy_read_struct(&png, &info, NULL);
+        fclose(f);
+        return er_fail(err, ER_ERR,
+                       "%s: image too large or empty (%lux%lu; limit %ld pixels)",
+                       path, (unsigned long)w, (unsigned long)h,
+                       ER_IMAGE_MAX_PIXELS);
+    }
+    /* Normalise to 8 or 16 bits, grey or RGB, without alpha. */
+    png_set_expand(png); /* palette -> RGB, grey < 8 bits -> 8, tRNS -> alpha */
+    png_set_strip_alpha(png);
+    png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    depth = png_get_bit_depth(png, info);
+    ctype = png_get_color_type(png, info);
+    nc = png_get_channels(png, info);
+    c = (ctype & PNG_COLOR_MASK_COLOR) ? 3 : 1;
+    if (nc != c || (depth != 8 && depth != 16)) {
+        png_destroy_read_struct(&png, &info, NULL);
+        fclose(f);
+        return er_fail(err, ER_ERR, "%s: unsupported PNG layout", path);
+    }
+    im = er_image_new((int)w, (int)h, c, err);
+    rowbytes = png_get_rowbytes(png, info);
+    if (im) {
+        pix = malloc(rowbytes * h);
+        rows = malloc(h * sizeof *rows);
+    }
+    if (!im || !pix || !rows) {
+        png_destroy_read_struct(&png, &info, NULL);
+        fclose(f);
+        free(rows);
+        free(pix);
+        er_image_delete(im);
+        return er_fail(err, ER_ERR_ALLOC, "%s: out of memory", path);
+    }
+    for (y = 0; y < h; y++)
+        rows[y] = pix + y * rowbytes;
+    png_read_image(png, rows);
+    png_read_end(png, NULL);
+    for (y = 0; y < h; y++) {
+        const png_byte *r = rows[y];
+        float *d = im->data + (size_t)y * w * c;
+        if (depth == 8) {
+            for (x = 0; x < w * (png_uint_32)c; x++)
+                d[x] = (float)r[x];
+        } else {
+            for (x = 0; x < w * (png_uint_32)c; x++)
+                d[x] = (float)((r[2 * x] << 8) | r[2 * x + 1]) / 257.0f;
+        }
+    }
+    png_destroy_read_struct(&png, &info, NULL);
+    fclose(f);
+    free(rows);
+    free(pix);
+    *out = im;
+    return ER_OK;
+}
+
+int er_png_write(const char *path, const er_image *im, int level, er_error *err)
+{
+    er_atomic a;
+    png_structp png;
+    png_infop info;
+    png_ctx ctx;
+    png_bytep volatile row = NULL;
+    FILE *f;
+    int y, x;
+    size_t rw;
+
+    if (!im || (im->c != 1 && im->c != 3))
+        return er_fail(err, ER_ERR, "er_png_write: image must have 1 or 3 channels");
+    rw = (size_t)im->w * (size_t)im->c;
+    f = er_atomic_open(&a, path, err);
+    if (!f)
+        return ER_ERR_IO;
+    ctx.msg[0] = '\0';
+    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &ctx, on_error, on_warning);
+    info = png ? png_create_info_struct(png) : NULL;
+    row = malloc(rw);
+    if (!png || !info || !row) {
+        png_destroy_write_struct(&png, &info);
+        free(row);
+        er_atomic_abort(&a);
+        return er_fail(err, ER_ERR_ALLOC, "%s: out of memory", path);
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        free(row);
+        er_atomic_abort(&a);
+        return er_fail(err, ER_ERR_IO, "cannot write %s (%s)", path, ctx.msg);
+    }
+    png_init_io(png, f);
+    if (level >= 0 && level <= 9)
+        png_set_compression_level(png, level);
+    png_set_IHDR(png, info, (png_uint_32)im->w, (png_uint_32)im->h, 8,
+                 im->c == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    for (y = 0; y < im->h; y++) {
+        const float *s = im->data + (size_t)y * rw;
+        for (x = 0; x < (int)rw; x++) {
+            float v = s[x] + 0.5f;
+            row[x] = (png_byte)(!(v > 0.0f) ? 0 : v >= 255.0f ? 255 : (int)v);
+        }
+        png_write_row(png, row);
+    }
+    png_write_end(png, NULL);
+    png_destroy_write_struct(&png, &info);
+    free(row);
+    return er_atomic_commit(&a, err);
+}

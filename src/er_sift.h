@@ -1,0 +1,47 @@
+/* er_sift.h - SIFT keypoints and descriptors (Lowe 2004), computed by OpenCV.
+ *
+ * OpenCV 4 has no C API: this header is the C face of one C++ translation
+ * unit (er_sift.cpp), the only place of the project that sees OpenCV.
+ * Keypoint coordinates follow the project's convention (pixel centre at
+ * (x = column, y = row)), which is OpenCV's.  Keypoints are returned in a
+ * deterministic order (by y, x, scale, angle), so that the same image always
+ * gives the same list whatever OpenCV's threading.
+ */
+#ifndef ER_SIFT_H
+#define ER_SIFT_H
+
+#include "er_error.h"
+#include "er_image.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define ER_SIFT_DIM 128
+
+typedef struct {
+    float x, y;     /* position, pixels */
+    float scale;    /* OpenCV's keypoint size (diameter), pixels */
+    float angle;    /* orientation, degrees */
+} er_keypoint;
+
+typedef struct {
+    int n;
+    er_keypoint *kp;    /* n keypoints */
+    unsigned char *desc; /* n x 128 descriptors, row-major; OpenCV's SIFT
+                            descriptors are integers in [0, 255] */
+} er_features;
+
+/* Detect SIFT keypoints of a grey image (1 channel, values in [0, 255]) and
+ * compute their descriptors.  max_features: 0 for all, else the strongest
+ * max_features.  *out is owned by the caller (er_features_delete). */
+int er_sift_detect(er_features **out, const er_image *grey, int max_features,
+                   er_error *err);
+
+void er_features_delete(er_features *f);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
