@@ -33,7 +33,7 @@ LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c
 LIB_OBJ = $(LIB_SRC:%.c=build/%.o)
 SHIM_OBJ = build/er_sift.o
 
-TESTS = test_png test_io
+TESTS = test_png test_io tool_warp
 
 HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 	test -f /usr/include/opencv4/opencv2/features2d.hpp && \
@@ -68,6 +68,9 @@ $(CV_PROGS:%=bin/%): bin/%: build/%.o $(SHIM_OBJ) build/liber.a | bin
 
 build/test_%: tests/test_%.c tests/check.h build/liber.a | build
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -Itests $< build/liber.a $(PNG_LIBS) -lz -o $@
+
+build/tool_%: tests/tool_%.c build/liber.a | build
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc $< build/liber.a $(PNG_LIBS) -o $@
 
 build bin:
 	mkdir -p $@

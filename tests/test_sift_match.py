@@ -1,0 +1,127 @@
+"""sift_match: accuracy on a synthetic pair with a known homography, the
+default pair, determinism, and every bad input."""
+import filecmp
+import math
+import os
+
+from testlib import (DEMO_DATA, apply_h, assert_error, kv, read_matches, run,
+                     tmpdir, write_png)
+
+LEFT = os.path.join(DEMO_DATA, "books", "left.png")
+RIGHT = os.path.join(DEMO_DATA, "books", "right.png")
+
+
+def similarity(angle_deg, scale, cx, cy, tx, ty):
+    """Rotation by angle and scale about (cx, cy), then translation."""
+    a = math.radians(angle_deg)
+    c, s = scale * math.cos(a), scale * math.sin(a)
+    return [[c, -s, cx + tx - c * cx + s * cy],
+            [s, c, cy + ty - s * cx - c * cy],
+            [0.0, 0.0, 1.0]]
+
+
+def test_synthetic_homography():
+    d = tmpdir()
+    H = similarity(10, 0.9, 306, 229.5, 3.3, -2.7)
+    warped = os.path.join(d, "warped.png")
+    run("tool_warp", LEFT, warped, 612, 459, *[v for r in H for v in r], check=0)
+    out = os.path.join(d, "m.txt")
+    p = run("sift_match", LEFT, warped, out, check=0)
+    m = read_matches(out)
+    assert int(kv(p.stdout)["matches"]) == len(m)
+    assert len(m) >= 50, "only %d matches" % len(m)
+    good = 0
+    for x0, y0, x1, y1 in m:
+        u, v = apply_h(H, x0, y0)
+        if math.hypot(u - x1, v - y1) <= 1.0:
+            good += 1
+    assert good >= 0.95 * len(m), "%d of %d within 1 px" % (good, len(m))
+
+
+def test_default_pair():
+    d = tmpdir()
+    out = os.path.join(d, "m.txt")
+    p = run("sift_match", LEFT, RIGHT, out, check=0)
+    k = kv(p.stdout)
+    assert int(k["keypoints0"]) > 300 and int(k["keypoints1"]) > 300, k
+    assert len(read_matches(out)) >= 50, k
+    assert int(k["matches"]) == len(read_matches(out))
+
+
+def test_ratio_mutual_options():
+    d = tmpdir()
+    a, b, c = (os.path.join(d, n) for n in ("a.txt", "b.txt", "c.txt"))
+    run("sift_match", "--ratio", "0.8", LEFT, RIGHT, a, check=0)
+    run("sift_match", "--ratio=0.8", "--mutual", LEFT, RIGHT, b, check=0)
+    run("sift_match", "--ratio", "0.8", "--max-features", "200", LEFT, RIGHT, c,
+        check=0)
+    na, nb, nc = (len(read_matches(x)) for x in (a, b, c))
+    assert na > 60 and nb <= na and set(read_matches(b)) <= set(read_matches(a))
+    assert nc < na
+
+
+def test_deterministic():
+    d = tmpdir()
+    a, b = os.path.join(d, "a.txt"), os.path.join(d, "b.txt")
+    run("sift_match", LEFT, RIGHT, a, check=0)
+    run("sift_match", LEFT, RIGHT, b, check=0)
+    assert filecmp.cmp(a, b, shallow=False)
+
+
+def test_different_sizes():
+    d = tmpdir()
+    small = os.path.join(d, "small.png")
+    run("tool_warp", RIGHT, small, 400, 300, 1, 0, -50, 0, 1, -40, 0, 0, 1, check=0)
+    out = os.path.join(d, "m.txt")
+    run("sift_match", LEFT, small, out, check=0)
+    assert len(read_matches(out)) >= 20
+
+
+def test_bad_inputs():
+    d = tmpdir()
+    out = os.path.join(d, "m.txt")
+    notpng = os.path.join(d, "x.png")
+    with open(notpng, "w") as f:
+        f.write("not an image\n")
+    trunc = os.path.join(d, "t.png")
+    with open(LEFT, "rb") as f:
+        data = f.read()
+    with open(trunc, "wb") as f:
+        f.write(data[:len(data) // 3])
+    huge = os.path.join(d, "huge.png")
+    write_png(huge, 4, 4, [0] * 16, declared=(50000, 50000))
+    zero = os.path.join(d, "zero.png")
+    write_png(zero, 4, 4, [0] * 16, declared=(0, 4))
+    empty = os.path.join(d, "empty.png")
+    open(empty, "w").close()
+    cases = [
+        (os.path.join(d, "missing.png"), "cannot open"),
+        (notpng, "not a PNG"),
+        (empty, "not a PNG"),
+        (trunc, "truncated"),
+        (huge, "too large"),
+        (zero, "invalid"),
+    ]
+    for bad, part in cases:
+        p = run("sift_match", bad, RIGHT, out)
+        assert_error(p, "sift_match", 1, part)
+        assert not os.path.exists(out)
+    p = run("sift_match", LEFT, RIGHT, "/nonexistent_dir/m.txt")
+    assert_error(p, "sift_match", 1, "cannot write")
+    ro = os.path.join(d, "ro")
+    os.mkdir(ro)
+    os.chmod(ro, 0o500)
+    if os.geteuid() != 0:  # root writes anywhere
+        p = run("sift_match", LEFT, RIGHT, os.path.join(ro, "m.txt"))
+        assert_error(p, "sift_match", 1, "cannot write")
+    assert os.listdir(d).count("m.txt") == 0
+    # usage errors: exit 2 with the usage
+    for args in ([LEFT, RIGHT], ["--ratio", "2", LEFT, RIGHT, out],
+                 ["--ratio", "abc", LEFT, RIGHT, out], ["--bogus", LEFT, RIGHT, out],
+                 ["--max-features", "-3", LEFT, RIGHT, out]):
+        p = run("sift_match", *args)
+        assert p.returncode == 2, (args, p.returncode)
+        assert p.stderr.startswith("sift_match: ") and "usage:" in p.stderr
+        assert not os.path.exists(out)
+    p = run("sift_match", "--help")
+    assert p.returncode == 0 and "--ratio" in p.stdout and "(default 0.6)" in p.stdout
