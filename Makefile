@@ -22,18 +22,21 @@ PNG_LIBS   = $(shell pkg-config --libs libpng) -lm
 CV_CFLAGS  = $(shell pkg-config --cflags opencv4 2>/dev/null || echo -I/usr/include/opencv4)
 CV_LIBS    = -lopencv_features2d -lopencv_core
 CERES_CFLAGS = $(shell pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/include/eigen3)
-CERES_LIBS = -lceres
+CERES_LIBS = -lceres -lglog
 
 # Executables: those of C only, and those that link the OpenCV shim.
 C_PROGS  =
 CV_PROGS = sift_match
-PROGS    = $(C_PROGS) $(CV_PROGS)
+CERES_PROGS = orsa_fundamental
+PROGS    = $(C_PROGS) $(CV_PROGS) $(CERES_PROGS)
 
-LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c
+LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c er_linalg.c \
+          er_rng.c er_fundamental.c er_homography.c er_orsa.c er_fund_estimate.c
 LIB_OBJ = $(LIB_SRC:%.c=build/%.o)
 SHIM_OBJ = build/er_sift.o
+CERES_OBJ = build/er_ceres.o
 
-TESTS = test_png test_io tool_warp
+TESTS = test_png test_io test_fundamental tool_warp
 
 HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 	test -f /usr/include/opencv4/opencv2/features2d.hpp && \
@@ -63,10 +66,16 @@ build/liber.a: $(LIB_OBJ)
 $(C_PROGS:%=bin/%): bin/%: build/%.o build/liber.a | bin
 	$(CC) $(CFLAGS) $^ $(PNG_LIBS) -o $@
 
+build/er_ceres.o: src/er_ceres.cpp src/*.h | deps build
+	$(CXX) $(CXXFLAGS) $(CERES_CFLAGS) -Isrc -c $< -o $@
+
+$(CERES_PROGS:%=bin/%): bin/%: build/%.o $(CERES_OBJ) build/liber.a | bin
+	$(CXX) $^ $(PNG_LIBS) $(CERES_LIBS) -o $@
+
 $(CV_PROGS:%=bin/%): bin/%: build/%.o $(SHIM_OBJ) build/liber.a | bin
 	$(CXX) $^ $(PNG_LIBS) $(CV_LIBS) -o $@
 
-build/test_%: tests/test_%.c tests/check.h build/liber.a | build
+build/test_%: tests/test_%.c tests/*.h build/liber.a | build
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -Itests $< build/liber.a $(PNG_LIBS) -lz -o $@
 
 build/tool_%: tests/tool_%.c build/liber.a | build

@@ -1,0 +1,120 @@
+/* er_homography.c - see er_homography.h */
+#include "er_homography.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "er_fundamental.h"
+#include "er_linalg.h"
+
+int er_homog_dlt(double *H, const er_match *m, int n)
+{
+    double T0[9], T1[9], T1i[9], Hn[9], s[9], V[81], *A;
+    int i, rows = 2 * n;
+    if (n < 4 || !er_fund_normalization(T0, &m[0].x0, 4, n) ||
+        !er_fund_normalization(T1, &m[0].x1, 4, n))
+        return 0;
+    A = malloc((size_t)rows * 9 * sizeof *A);
+    if (!A)
+        return 0;
+    for (i = 0; i < n; i++) {
+        double x = T0[0] * m[i].x0 + T0[2], y = T0[4] * m[i].y0 + T0[5];
+        double u = T1[0] * m[i].x1 + T1[2], v = T1[4] * m[i].y1 + T1[5];
+        double *a = A + 18 * i, *b = a + 9;
+        /* x1 x (H x0) = 0: two independent rows */
+        a[0] = 0; a[1] = 0; a[2] = 0; a[3] = -x; a[4] = -y; a[5] = -1;
+        a[6] = v * x; a[7] = v * y; a[8] = v;
+        b[0] = x; b[1] = y; b[2] = 1; b[3] = 0; b[4] = 0; b[5] = 0;
+        b[6] = -u * x; b[7] = -u * y; b[8] = -u;
+    }
+    if (er_svd(A, rows, 9, s, V, NULL) != 0) {
+        free(A);
+        return 0;
+    }
+    free(A);
+    if (s[7] <= 1e-10 * s[0])
+        return 0;
+    for (i = 0; i < 9; i++)
+        Hn[i] = V[9 * i + 8];
+    /* H = T1^-1 Hn T0 */
+    if (!er_mat3_inverse(T1i, T1))
+        return 0;
+    er_mat3_mul(H, T1i, Hn);
+    er_mat3_mul(H, H, T0);
+    er_mat3_normalize(H);
+    return fabs(er_mat3_det(H)) > 1e-300;
+}
+
+double er_homog_error(const double *H, const double *Hinv, const er_match *m)
+{
+    double u, v, e1, e0;
+    if (!er_homog_apply(&u, &v, H, m->x0, m->y0))
+        return HUGE_VAL;
+    e1 = hypot(u - m->x1, v - m->y1);
+    if (!er_homog_apply(&u, &v, Hinv, m->x1, m->y1))
+        return HUGE_VAL;
+    e0 = hypot(u - m->x0, v - m->y0);
+    return e0 > e1 ? e0 : e1;
+}
+
+static int consensus(const double *H, const er_match *m, int n, double t,
+                     er_match *keep)
+{
+    double Hi[9];
+    int i, c = 0;
+    if (!er_mat3_inverse(Hi, H))
+        return 0;
+    for (i = 0; i < n; i++)
+        if (er_homog_error(H, Hi, &m[i]) <= t) {
+            if (keep)
+                keep[c] = m[i];
+            c++;
+        }
+    return c;
+}
+
+int er_homog_ransac(double *H, const er_match *m, int n, double threshold,
+                    int iters, er_rng *rng)
+{
+    er_match s[4], *keep;
+    double Hk[9];
+    int it, best = 0, k;
+    if (n < 4)
+        return 0;
+    keep = malloc((size_t)n * sizeof *keep);
+    if (!keep)
+        return 0;
+    for (it = 0; it < iters; it++) {
+        int idx[4], j, c;
+        for (k = 0; k < 4; k++) {
+            do {
+                idx[k] = (int)er_rng_below(rng, (uint32_t)n);
+                for (j = 0; j < k && idx[j] != idx[k]; j++)
+                    ;
+            } while (j < k);
+            s[k] = m[idx[k]];
+        }
+        if (!er_homog_dlt(Hk, s, 4))
+            continue;
+        c = consensus(Hk, m, n, threshold, NULL);
+        if (c > best) {
+            best = c;
+            for (k = 0; k < 9; k++)
+                H[k] = Hk[k];
+        }
+    }
+    /* refit on the consensus, keep it if it does not lose support */
+    if (best >= 4) {
+        int c = consensus(H, m, n, threshold, keep);
+        if (er_homog_dlt(Hk, keep, c)) {
+            int c2 = consensus(Hk, m, n, threshold, NULL);
+            if (c2 >= best) {
+                best = c2;
+                for (k = 0; k < 9; k++)
+                    H[k] = Hk[k];
+            }
+        }
+    }
+    free(keep);
+    return best;
+}

@@ -1,0 +1,64 @@
+/* er_orsa.h - ORSA, the a contrario RANSAC, and plain RANSAC, for any model.
+ *
+ * L. Moisan, B. Stival, "A probabilistic criterion to detect rigid point
+ * matches between two images and estimate the fundamental matrix", IJCV
+ * 57(3), 2004, doi:10.1023/B:VISI.0000013094.38752.54; L. Moisan, P. Moulon,
+ * P. Monasse, "Fundamental matrix of a stereo pair, with a contrario
+ * elimination of outliers", IPOL 6 (2016), doi:10.5201/ipol.2016.147.
+ *
+ * A model fitted to a minimal sample of s data has k inliers among n when the
+ * k-th smallest error is e_k.  Its number of false alarms is
+ *     NFA(k) = N_models (n - s) C(n, k) C(k, s) (alpha0 e_k)^(k - s),
+ * where alpha0 e is the probability that a random datum has an error below e
+ * (alpha0 = 2 D / A for the distance of a uniform point of an image of
+ * diagonal D and area A to a line).  A model is meaningful when NFA < 1; the
+ * smallest NFA wins.  All is computed in log10.
+ *
+ * The estimator is described by an er_orsa_problem, whose contract is:
+ *   fit(ctx, sample, models): up to max_models models (model_size doubles
+ *       each) from the sample_size data of indices sample[]; returns their
+ *       number (0 for a degenerate sample);
+ *   errors(ctx, model, err, side): for every datum i < n, its error err[i]
+ *       (pixels, >= 0) and the image side[i] (0 or 1) where it is measured,
+ *       whose log10(alpha0) is logalpha0[side].
+ */
+#ifndef ER_ORSA_H
+#define ER_ORSA_H
+
+#include "er_error.h"
+#include "er_rng.h"
+
+typedef struct {
+    int n;            /* number of data */
+    int sample_size;  /* s, size of a minimal sample (7 for F) */
+    int max_models;   /* models per sample (3 for the 7-point solver) */
+    int model_size;   /* doubles per model (9) */
+    double logalpha0[2];
+    int (*fit)(void *ctx, const int *sample, double *models);
+    void (*errors)(void *ctx, const double *model, float *err, unsigned char *side);
+    void *ctx;
+} er_orsa_problem;
+
+typedef struct {
+    int iterations;          /* samples drawn, 10000 suggested */
+    double precision;        /* cap on the inlier threshold e_k, pixels; 0: none */
+    double ransac_threshold; /* > 0: plain RANSAC with this fixed threshold */
+    er_rng *rng;
+} er_orsa_params;
+
+typedef struct {
+    double *model;          /* best model (model_size doubles, given by caller) */
+    unsigned char *inlier;  /* n flags (given by the caller) */
+    int ninliers;
+    double log10_nfa;       /* of the best model (also for RANSAC) */
+    double precision;       /* inlier threshold: e_k of the best model */
+    int iterations;         /* samples actually drawn */
+} er_orsa_result;
+
+/* Run ORSA (or RANSAC when ransac_threshold > 0).  ER_OK when a model was
+ * found (for ORSA it may still be not meaningful: check log10_nfa < 0);
+ * ER_ERR when no sample gave a model. */
+int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
+            const er_orsa_params *par, er_error *err);
+
+#endif

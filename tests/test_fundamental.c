@@ -1,0 +1,118 @@
+/* test_fundamental - 7- and 8-point solvers on exact synthetic data (seed 000
+ * §4.2), linear algebra helpers, epipoles. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "er_fundamental.h"
+#include "er_linalg.h"
+#include "synth.h"
+
+static void test_svd(er_rng *rng)
+{
+    double A[12 * 5], B[12 * 5], s[5], V[25], U[60];
+    int i, j, k;
+    for (i = 0; i < 60; i++)
+        A[i] = B[i] = er_rng_normal(rng);
+    check(er_svd(A, 12, 5, s, V, U) == 0, "svd");
+    for (i = 0; i < 4; i++)
+        check(s[i] >= s[i + 1], "sorted");
+    /* B = U S V^T */
+    for (i = 0; i < 12; i++)
+        for (j = 0; j < 5; j++) {
+            double v = 0;
+            for (k = 0; k < 5; k++)
+                v += U[5 * i + k] * s[k] * V[5 * j + k];
+            check(fabs(v - B[5 * i + j]) < 1e-12, "reconstruction %g", v - B[5 * i + j]);
+        }
+}
+
+static void test_cubic(void)
+{
+    double r[3];
+    int n = er_cubic_roots(r, 2, -12, 22, -12); /* 2 (x-1)(x-2)(x-3) */
+    check(n == 3 && fabs(r[0] - 1) < 1e-12 && fabs(r[1] - 2) < 1e-12 &&
+          fabs(r[2] - 3) < 1e-12, "three roots %d", n);
+    n = er_cubic_roots(r, 1, 0, 1, -2); /* (x-1)(x^2+x+2) */
+    check(n == 1 && fabs(r[0] - 1) < 1e-12, "one root");
+    n = er_cubic_roots(r, 0, 1, -3, 2);
+    check(n == 2 && fabs(r[0] - 1) < 1e-12 && fabs(r[1] - 2) < 1e-12, "quadratic");
+}
+
+int main(void)
+{
+    er_rng rng;
+    int trial;
+    er_rng_seed(&rng, 7);
+    test_svd(&rng);
+    test_cubic();
+    for (trial = 0; trial < 20; trial++) {
+        synth_rig g;
+        double ang[3], t[3], F[9], F7[27], e0[3], e1[3], v[3];
+        er_match m[60];
+        int k, i, nsol, found = 0;
+        for (k = 0; k < 3; k++) {
+            ang[k] = 0.3 * (er_rng_uniform(&rng) - 0.5);
+            t[k] = er_rng_uniform(&rng) - 0.5;
+        }
+        t[0] += 1.0;
+        synth_make_rig(&g, 700 + 200 * er_rng_uniform(&rng), 800, 640, 480, ang, t);
+        synth_matches(m, 60, &g, 640, 480, &rng);
+        /* exact matches satisfy the true F */
+        for (i = 0; i < 60; i++) {
+            double d0, d1;
+            er_fund_distances(&d0, &d1, g.F, &m[i]);
+            check(d0 < 1e-8 && d1 < 1e-8, "synthetic data consistent %g", d1);
+        }
+        check(er_fund_8point(F, m, 60, 1, NULL) == ER_OK, "8-point");
+        check(synth_mat_diff(F, g.F) < 1e-9, "8-point recovers F: %g", synth_mat_diff(F, g.F));
+        check(er_fund_8point(F, m, 8, 1, NULL) == ER_OK &&
+              synth_mat_diff(F, g.F) < 1e-9, "8-point on 8 matches: %g",
+              synth_mat_diff(F, g.F));
+        check(fabs(er_mat3_det(F)) < 1e-12, "rank 2");
+        nsol = er_fund_7point(F7, m + trial);
+        check(nsol == 1 || nsol == 3, "7-point: %d solutions", nsol);
+        for (k = 0; k < nsol; k++) {
+            const double *Fk = F7 + 9 * k;
+            check(fabs(er_mat3_det(Fk)) < 1e-12, "det F = 0: %g", er_mat3_det(Fk));
+            for (i = 0; i < 7; i++) {
+                const er_match *a = &m[trial + i];
+                double x0[3] = {a->x0, a->y0, 1}, l[3];
+                er_mat3_apply(l, Fk, x0);
+                /* algebraic residual relative to the scale of the terms */
+                check(fabs(a->x1 * l[0] + a->y1 * l[1] + l[2]) <
+                          1e-9 * (fabs(a->x1 * l[0]) + fabs(a->y1 * l[1]) + fabs(l[2])),
+                      "constraint %d of solution %d: %g", i, k, fabs(a->x1 * l[0] + a->y1 * l[1] + l[2]) / (fabs(a->x1 * l[0]) + fabs(a->y1 * l[1]) + fabs(l[2])));
+            }
+            if (synth_mat_diff(Fk, g.F) < 1e-7)
+                found = 1;
+        }
+        check(found, "the true F is among the 7-point solutions");
+        /* epipoles: F e0 = 0, F^T e1 = 0, and e0 is the image of C1 */
+        check(er_fund_epipoles(e0, e1, g.F), "epipoles");
+        er_mat3_apply(v, g.F, e0);
+        check(fabs(v[0]) + fabs(v[1]) + fabs(v[2]) < 1e-12, "F e0 = 0");
+        {
+            double Ft[9];
+            er_mat3_transpose(Ft, g.F);
+            er_mat3_apply(v, Ft, e1);
+            check(fabs(v[0]) + fabs(v[1]) + fabs(v[2]) < 1e-12, "F^T e1 = 0");
+        }
+    }
+    /* without normalization, on exact data, still recovers F (worse with noise:
+     * see the figure of seed 000 §4.2.2) */
+    {
+        synth_rig g;
+        double ang[3] = {0.05, -0.1, 0.02}, t[3] = {1, 0.1, 0.05}, F[9];
+        er_match m[40];
+        synth_make_rig(&g, 800, 800, 640, 480, ang, t);
+        synth_matches(m, 40, &g, 640, 480, &rng);
+        check(er_fund_8point(F, m, 40, 0, NULL) == ER_OK &&
+              synth_mat_diff(F, g.F) < 1e-6, "unnormalized: %g", synth_mat_diff(F, g.F));
+        check(er_fund_8point(F, m, 7, 1, NULL) != ER_OK, "8-point needs 8");
+        for (int i = 0; i < 40; i++) { m[i].x1 = m[i].x0; m[i].y1 = 2 * m[i].x0; m[i].y0 = 3 * m[i].x0; }
+        check(er_fund_8point(F, m, 40, 1, NULL) != ER_OK, "collinear points rejected");
+    }
+    return check_report("test_fundamental");
+}
