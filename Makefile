@@ -36,7 +36,7 @@ LIB_OBJ = $(LIB_SRC:%.c=build/%.o)
 SHIM_OBJ = build/er_sift.o
 CERES_OBJ = build/er_ceres.o
 
-TESTS = test_png test_io test_fundamental tool_warp
+TESTS = test_png test_io test_fundamental test_orsa tool_warp
 
 HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 	test -f /usr/include/opencv4/opencv2/features2d.hpp && \
@@ -75,8 +75,9 @@ $(CERES_PROGS:%=bin/%): bin/%: build/%.o $(CERES_OBJ) build/liber.a | bin
 $(CV_PROGS:%=bin/%): bin/%: build/%.o $(SHIM_OBJ) build/liber.a | bin
 	$(CXX) $^ $(PNG_LIBS) $(CV_LIBS) -o $@
 
-build/test_%: tests/test_%.c tests/*.h build/liber.a | build
-	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -Itests $< build/liber.a $(PNG_LIBS) -lz -o $@
+build/test_%: tests/test_%.c tests/*.h $(CERES_OBJ) build/liber.a | build
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -Itests -c $< -o $@.o
+	$(CXX) $@.o $(CERES_OBJ) build/liber.a $(PNG_LIBS) $(CERES_LIBS) -lz -o $@
 
 build/tool_%: tests/tool_%.c build/liber.a | build
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc $< build/liber.a $(PNG_LIBS) -o $@

@@ -53,20 +53,39 @@ static int f_fit(void *ctx, const int *sample, double *models)
     return er_fund_7point(models, s); /* normalizes the sample itself */
 }
 
+static int f_refit(void *ctx, const int *idx, int k, double *model)
+{
+    fprob *p = ctx;
+    er_match *s = malloc((size_t)k * sizeof *s);
+    int i, ok;
+    if (!s)
+        return 0;
+    for (i = 0; i < k; i++)
+        s[i] = p->m[idx[i]];
+    ok = er_fund_8point(model, s, k, 1, NULL) == ER_OK;
+    free(s);
+    return ok;
+}
+
+/* The larger of the two point-to-epipolar-line distances (er_fund_distances,
+ * written out here: it is the inner loop of ORSA): |x1^T F x0| over the
+ * smaller of the norms of the first two coordinates of F x0 and F^T x1. */
 static void f_errors(void *ctx, const double *F, float *err, unsigned char *side)
 {
     fprob *p = ctx;
     int i;
     for (i = 0; i < p->n; i++) {
-        double d0, d1;
-        er_fund_distances(&d0, &d1, F, &p->m[i]);
-        if (d0 > d1) {
-            err[i] = (float)d0;
-            side[i] = 0;
-        } else {
-            err[i] = (float)d1;
-            side[i] = 1;
-        }
+        const er_match *m = &p->m[i];
+        double l1a = F[0] * m->x0 + F[1] * m->y0 + F[2];
+        double l1b = F[3] * m->x0 + F[4] * m->y0 + F[5];
+        double l1c = F[6] * m->x0 + F[7] * m->y0 + F[8];
+        double l0a = F[0] * m->x1 + F[3] * m->y1 + F[6];
+        double l0b = F[1] * m->x1 + F[4] * m->y1 + F[7];
+        double r = fabs(m->x1 * l1a + m->y1 * l1b + l1c);
+        double n1 = l1a * l1a + l1b * l1b, n0 = l0a * l0a + l0b * l0b;
+        double nmin = n0 < n1 ? n0 : n1;
+        side[i] = n0 < n1 ? 0 : 1; /* the distance is larger in image 0 */
+        err[i] = nmin > 0 ? (float)(r / sqrt(nmin)) : HUGE_VALF;
     }
 }
 
@@ -196,6 +215,7 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
     pb.logalpha0[1] = log10(2.0 * hypot(w1, h1) / ((double)w1 * h1));
     pb.fit = f_fit;
     pb.errors = f_errors;
+    pb.refit = f_refit;
     pb.ctx = &fp;
     er_rng_seed(&rng, p->seed);
     op.iterations = p->iterations;

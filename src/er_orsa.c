@@ -70,44 +70,135 @@ static void log_combi(double *logc_n, double *logc_s, int n, int s)
                                    : logc_s[k - 1] + log10((double)k / (k - s));
 }
 
+/* Errors are bucketed by u = alpha0 e on a log scale, NBIN bins of ratio 2
+ * below u = 1 (read off the binary exponent, no logarithm), bin 0 holding u
+ * below the smallest edge.
+ * Within bin b, every u_k is at least its lower edge L_b, so that
+ *     NFA(k) >= loge0 + logC(n,k) + logC(k,s) + (k - s) log10(L_b):
+ * a bin whose bound cannot beat the best NFA so far is neither sorted nor
+ * evaluated.  The result is exact (the same as sorting all errors), at the
+ * cost of one pass over the data for most models. */
+#define NBIN 24
+
 typedef struct {
     const er_orsa_problem *pb;
     double *logc_n, *logc_s, loge0;
     float *err;
     unsigned char *side;
     err_idx *buf;
+    int *bin_of;   /* n: bin of each datum, -1 when not a candidate */
 } orsa_ws;
 
-/* Best NFA of a model whose errors are in ws->err: returns log10 NFA, sets
- * *k (inlier count) and *eps (threshold). */
-static double best_nfa(orsa_ws *ws, double cap, int *kbest, double *eps)
+static int bin_index(double u)
+{
+    /* u in (0, 1): u = f 2^x, f in [0.5, 1), x <= 0; bin b covers
+     * [2^(b - NBIN), 2^(b + 1 - NBIN)), bin 0 everything below */
+    int x, b;
+    frexp(u, &x);
+    b = x - 1 + NBIN;
+    return b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b;
+}
+
+/* Best NFA of a model whose errors are in ws->err, if it can be below 'beat'
+ * (else some value >= beat): returns log10 NFA, sets *kbest and *eps. */
+static double best_nfa(orsa_ws *ws, double cap, double beat, int *kbest, double *eps)
 {
     const er_orsa_problem *pb = ws->pb;
-    int i, m = 0, k, s = pb->sample_size;
+    int i, k, b, s = pb->sample_size, count[NBIN + 1], start[NBIN + 1];
     double best = HUGE_VAL;
-    const double lim[2] = {fmin(cap, pow(10, -pb->logalpha0[0])),
-                           fmin(cap, pow(10, -pb->logalpha0[1]))};
+    const double alpha0[2] = {pow(10, pb->logalpha0[0]), pow(10, pb->logalpha0[1])};
+    const double lim[2] = {fmin(cap, 1 / alpha0[0]), fmin(cap, 1 / alpha0[1])};
+    *kbest = 0;
+    *eps = 0;
+    memset(count, 0, sizeof count);
     for (i = 0; i < pb->n; i++) {
         double e = ws->err[i] < ORSA_EPS ? ORSA_EPS : ws->err[i];
         /* only errors with alpha0 e < 1 can lower the NFA */
         if (e < lim[ws->side[i]]) {
-            ws->buf[m].e = (float)e;
-            ws->buf[m].i = i;
-            m++;
+            b = bin_index(alpha0[ws->side[i]] * e);
+            ws->bin_of[i] = b;
+            count[b]++;
+        } else {
+            ws->bin_of[i] = -1;
         }
     }
-    sort_errors(ws->buf, m);
-    *kbest = 0;
-    *eps = 0;
-    for (k = s + 1; k <= m; k++) {
-        const err_idx *b = &ws->buf[k - 1];
-        double la = pb->logalpha0[ws->side[b->i]] + log10((double)b->e);
-        double v = ws->loge0 + ws->logc_n[k] + ws->logc_s[k] + (k - s) * la;
-        if (v < best) {
-            best = v;
-            *kbest = k;
-            *eps = b->e;
+    start[0] = 0;
+    for (b = 0; b < NBIN; b++)
+        start[b + 1] = start[b] + count[b];
+    {
+        int fill[NBIN];
+        memcpy(fill, start, sizeof fill);
+        for (i = 0; i < pb->n; i++)
+            if (ws->bin_of[i] >= 0) {
+                err_idx *d = &ws->buf[fill[ws->bin_of[i]]++];
+                d->e = ws->err[i] < ORSA_EPS ? (float)ORSA_EPS : ws->err[i];
+                d->i = i;
+            }
+    }
+    for (b = 0; b < NBIN; b++) {
+        int k0 = start[b] + 1, k1 = start[b + 1];
+        double logL = b == 0 ? -HUGE_VAL : (b - NBIN) * 0.30102999566398120; /* log10 2 */
+        int sorted = 0;
+        if (k1 < s + 1 || k1 < k0)
+            continue;
+        if (k0 < s + 1)
+            k0 = s + 1;
+        if (b > 0) {
+            /* lower bound over the bin: k -> loge0 + logC(n,k) + logC(k,s) +
+             * (k - s) logL is concave in k (log-gamma is convex), so that its
+             * minimum over [k0, k1] is at an end */
+            double c = ws->loge0 - s * logL;
+            double v0 = c + ws->logc_n[k0] + ws->logc_s[k0] + k0 * logL;
+            double v1 = c + ws->logc_n[k1] + ws->logc_s[k1] + k1 * logL;
+            double lb = v0 < v1 ? v0 : v1;
+            if (lb >= beat && lb >= best)
+                continue;
         }
+        sort_errors(ws->buf + start[b], k1 - start[b]);
+        sorted = 1;
+        for (k = k0; k <= k1 && sorted; k++) {
+            const err_idx *e = &ws->buf[k - 1];
+            /* float log: the NFA needs no more than 7 digits */
+            double la = pb->logalpha0[ws->side[e->i]] + log10f(e->e);
+            double v = ws->loge0 + ws->logc_n[k] + ws->logc_s[k] + (k - s) * la;
+            if (v < best) {
+                best = v;
+                *kbest = k;
+                *eps = e->e;
+            }
+        }
+    }
+    return best;
+}
+
+/* Local optimisation: refit the best model on its inliers while the NFA
+ * decreases (at most 4 rounds).  Returns the new best log10 NFA. */
+static double local_opt(er_orsa_result *res, const er_orsa_problem *pb,
+                        orsa_ws *ws, double cap, double best, int *idx,
+                        double *model)
+{
+    int round, i;
+    for (round = 0; round < 4; round++) {
+        int k = 0, kb;
+        double v, eps;
+        for (i = 0; i < pb->n; i++)
+            if (res->inlier[i])
+                idx[k++] = i;
+        if (!pb->refit(pb->ctx, idx, k, model))
+            break;
+        pb->errors(pb->ctx, model, ws->err, ws->side);
+        v = best_nfa(ws, cap, best, &kb, &eps);
+        if (!(v < best) || kb == 0)
+            break;
+        best = v;
+        memcpy(res->model, model, (size_t)pb->model_size * sizeof(double));
+        res->ninliers = 0;
+        for (i = 0; i < pb->n; i++) {
+            double e = ws->err[i] < ORSA_EPS ? ORSA_EPS : ws->err[i];
+            res->inlier[i] = e <= eps;
+            res->ninliers += res->inlier[i];
+        }
+        res->precision = eps;
     }
     return best;
 }
@@ -129,8 +220,8 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
             const er_orsa_params *par, er_error *err)
 {
     const int n = pb->n, s = pb->sample_size;
-    int *pool = NULL, *inl_pool = NULL, sample[32];
-    double *models = NULL;
+    int *pool = NULL, *inl_pool = NULL, sample[32], *lo_idx = NULL;
+    double *models = NULL, *lo_model = NULL;
     orsa_ws ws;
     int it, niter, reserve, refine = 0, ninl_pool = 0, found = 0, total = 0;
     const double cap = par->precision > 0 ? par->precision : HUGE_VAL;
@@ -149,11 +240,14 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
     ws.err = malloc((size_t)n * sizeof(float));
     ws.side = malloc((size_t)n);
     ws.buf = malloc((size_t)n * sizeof(err_idx));
+    ws.bin_of = malloc((size_t)n * sizeof(int));
     pool = malloc((size_t)n * sizeof(int));
     inl_pool = malloc((size_t)n * sizeof(int));
     models = malloc((size_t)pb->max_models * pb->model_size * sizeof(double));
-    if (!ws.logc_n || !ws.logc_s || !ws.err || !ws.side || !ws.buf || !pool ||
-        !inl_pool || !models) {
+    lo_idx = malloc((size_t)n * sizeof(int));
+    lo_model = malloc((size_t)pb->model_size * sizeof(double));
+    if (!ws.logc_n || !ws.logc_s || !ws.err || !ws.side || !ws.buf || !ws.bin_of || !pool ||
+        !inl_pool || !models || !lo_idx || !lo_model) {
         er_fail(err, ER_ERR_ALLOC, "ORSA: out of memory");
         goto done;
     }
@@ -185,7 +279,7 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
                 v = -(double)k; /* more inliers is better */
                 eps = par->ransac_threshold;
             } else {
-                v = best_nfa(&ws, cap, &k, &eps);
+                v = best_nfa(&ws, cap, best < 0 ? best : 0, &k, &eps);
             }
             if (k > 0 && v < best) {
                 best = v;
@@ -198,6 +292,8 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
                     res->ninliers += res->inlier[i];
                 }
                 res->precision = eps;
+                if (!ransac && best < 0 && pb->refit)
+                    best = local_opt(res, pb, &ws, cap, best, lo_idx, lo_model);
                 if (ransac) {
                     /* adaptive stop, confidence 0.99 (Fischler & Bolles) */
                     double w = (double)k / n, den = log(1 - pow(w, s));
@@ -233,7 +329,7 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
         int k;
         double eps;
         pb->errors(pb->ctx, res->model, ws.err, ws.side);
-        res->log10_nfa = best_nfa(&ws, par->ransac_threshold, &k, &eps);
+        res->log10_nfa = best_nfa(&ws, par->ransac_threshold, HUGE_VAL, &k, &eps);
     } else {
         res->log10_nfa = best;
     }
@@ -244,8 +340,11 @@ done:
     free(ws.err);
     free(ws.side);
     free(ws.buf);
+    free(ws.bin_of);
     free(pool);
     free(inl_pool);
     free(models);
+    free(lo_idx);
+    free(lo_model);
     return r;
 }

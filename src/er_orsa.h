@@ -20,7 +20,12 @@
  *       number (0 for a degenerate sample);
  *   errors(ctx, model, err, side): for every datum i < n, its error err[i]
  *       (pixels, >= 0) and the image side[i] (0 or 1) where it is measured,
- *       whose log10(alpha0) is logalpha0[side].
+ *       whose log10(alpha0) is logalpha0[side];
+ *   refit (optional): the least-squares model of a set of inliers.  Each
+ *       time a new best meaningful model is found, it is refitted on its
+ *       inliers while that lowers the NFA (local optimisation, Chum, Matas,
+ *       Kittler, "Locally optimized RANSAC", DAGM 2003), which recovers the
+ *       inliers that the noise of a minimal sample misses.
  */
 #ifndef ER_ORSA_H
 #define ER_ORSA_H
@@ -36,6 +41,9 @@ typedef struct {
     double logalpha0[2];
     int (*fit)(void *ctx, const int *sample, double *models);
     void (*errors)(void *ctx, const double *model, float *err, unsigned char *side);
+    /* optional (may be NULL): least-squares model from the k data of
+     * indices idx[]; returns 0 on failure.  Used for local optimisation. */
+    int (*refit)(void *ctx, const int *idx, int k, double *model);
     void *ctx;
 } er_orsa_problem;
 
