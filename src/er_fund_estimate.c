@@ -224,8 +224,12 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
     op.rng = &rng;
     orr.model = res->F;
     orr.inlier = din;
-    if (er_orsa(&orr, &pb, &op, err) != ER_OK)
+    if (er_orsa(&orr, &pb, &op, err) != ER_OK) {
+        if (err && err->code == ER_ERR)
+            er_fail(err, ER_ERR, "degenerate configuration: no 7 matches determine "
+                    "a fundamental matrix (identical images or no camera motion?)");
         goto done;
+    }
     res->iterations = orr.iterations;
     res->log10_nfa = orr.log10_nfa;
     res->precision = orr.precision;

@@ -1,0 +1,178 @@
+"""orsa_fundamental: the IPOL reference data, outputs, and every failure."""
+import math
+import os
+import random
+
+from testlib import (DEMO_DATA, apply_h, assert_error, kv, read_matches,
+                     read_matrix, run, shared, tmpdir, write_png)
+
+PROG = "orsa_fundamental"
+
+
+def blank(d, name, w, h):
+    """A PNG of the given size (orsa_fundamental reads only the header)."""
+    p = os.path.join(d, name)
+    write_png(p, w, h, [0] * (w * h))
+    return p
+
+
+def write_matches(path, m):
+    with open(path, "w") as f:
+        for x in m:
+            f.write("%.6f %.6f %.6f %.6f\n" % tuple(x))
+
+
+def test_carcassonne_reference():
+    allm = shared("ipol-orsa", "carcassonne_all.txt")
+    ref = shared("ipol-orsa", "carcassonne_inliers.txt")
+    d = tmpdir()
+    im0, im1 = blank(d, "a.png", 657, 427), blank(d, "b.png", 657, 427)
+    F, inl = os.path.join(d, "F.txt"), os.path.join(d, "inl.txt")
+    p = run(PROG, im0, im1, allm, F, inl, check=0)
+    k = kv(p.stdout)
+    mine = [l for l in open(inl).read().splitlines() if l.strip()]
+    pub = set(l for l in open(ref).read().splitlines() if l.strip())
+    assert 300 <= len(mine) <= 325, len(mine)
+    assert int(k["inliers"]) == len(mine) and int(k["matches"]) == 330
+    inter = sum(1 for l in mine if l in pub)
+    assert inter >= 0.97 * len(mine), (inter, len(mine))
+    assert 0.5 < float(k["precision_px"]) < 1.5, k
+    assert float(k["log10_nfa"]) < -100
+    # inliers.txt keeps the input order and the lines verbatim
+    lines = [l for l in open(allm).read().splitlines() if l.strip()]
+    pos = [lines.index(l) for l in mine]
+    assert pos == sorted(pos)
+    # F: unit Frobenius norm, rank 2, the inliers near their epipolar lines
+    Fm = read_matrix(F)
+    assert abs(sum(v * v for r in Fm for v in r) - 1) < 1e-9
+    det = (Fm[0][0] * (Fm[1][1] * Fm[2][2] - Fm[1][2] * Fm[2][1])
+           - Fm[0][1] * (Fm[1][0] * Fm[2][2] - Fm[1][2] * Fm[2][0])
+           + Fm[0][2] * (Fm[1][0] * Fm[2][1] - Fm[1][1] * Fm[2][0]))
+    assert abs(det) < 1e-12
+    worst = 0
+    for x0, y0, x1, y1 in read_matches(inl):
+        l = [Fm[i][0] * x0 + Fm[i][1] * y0 + Fm[i][2] for i in range(3)]
+        worst = max(worst, abs(l[0] * x1 + l[1] * y1 + l[2]) / math.hypot(l[0], l[1]))
+    assert worst < 2.0, worst
+    assert abs(float(k["max_error_px"]) - worst) < 0.3 or worst <= float(k["max_error_px"])
+    # epipoles printed as points (carcassonne: far to the right)
+    assert len(k["epipole0"].split()) == 2
+
+
+def test_reproducible_and_ransac():
+    allm = shared("ipol-orsa", "carcassonne_all.txt")
+    d = tmpdir()
+    im0, im1 = blank(d, "a.png", 657, 427), blank(d, "b.png", 657, 427)
+    outs = []
+    for i in range(2):
+        F, inl = os.path.join(d, "F%d.txt" % i), os.path.join(d, "i%d.txt" % i)
+        run(PROG, im0, im1, allm, F, inl, check=0)
+        outs.append(open(F).read() + open(inl).read())
+    assert outs[0] == outs[1]
+    F, inl = os.path.join(d, "Fr.txt"), os.path.join(d, "ir.txt")
+    p = run(PROG, "--ransac", "1.5", "--no-refine", im0, im1, allm, F, inl, check=0)
+    assert 250 < int(kv(p.stdout)["inliers"]) <= 330
+
+
+def test_duplicates_removed():
+    allm = shared("ipol-orsa", "carcassonne_all.txt")
+    d = tmpdir()
+    im0, im1 = blank(d, "a.png", 657, 427), blank(d, "b.png", 657, 427)
+    lines = open(allm).read().splitlines()
+    dup = os.path.join(d, "dup.txt")
+    with open(dup, "w") as f:
+        f.write("\n".join(lines + lines[:50] * 4) + "\n")
+    F, inl = os.path.join(d, "F.txt"), os.path.join(d, "i.txt")
+    p = run(PROG, im0, im1, dup, F, inl, check=0)
+    k = kv(p.stdout)
+    assert int(k["matches"]) == 530 and int(k["distinct_matches"]) == 330
+    assert int(k["inliers"]) <= 325
+
+
+def synthetic_pair(n=80, seed=1, planar=False, rotation=False):
+    """Matches of a random 3-D scene seen by two cameras (or a plane, or a
+    pure rotation), 640x480, exact."""
+    rnd = random.Random(seed)
+    f, cx, cy = 700.0, 320.0, 240.0
+    a = 0.2
+    R = [[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]]
+    t = [0, 0, 0] if rotation else [-1.0, 0.1, 0.05]
+    out = []
+    while len(out) < n:
+        x, y = rnd.uniform(0, 639), rnd.uniform(0, 479)
+        z = 6.0 if planar else rnd.uniform(4, 10)
+        X = [(x - cx) * z / f, (y - cy) * z / f, z]
+        Y = [sum(R[i][j] * X[j] for j in range(3)) + t[i] for i in range(3)]
+        u, v = f * Y[0] / Y[2] + cx, f * Y[1] / Y[2] + cy
+        if 0 <= u <= 639 and 0 <= v <= 479:
+            out.append((x, y, u, v))
+    return out
+
+
+def test_failures():
+    d = tmpdir()
+    im = blank(d, "a.png", 640, 480)
+    F, inl = os.path.join(d, "F.txt"), os.path.join(d, "i.txt")
+
+    def fails(matches_text, part, args=()):
+        mp = os.path.join(d, "m.txt")
+        with open(mp, "w") as f:
+            f.write(matches_text)
+        p = run(PROG, *args, im, im, mp, F, inl)
+        assert_error(p, PROG, 1, part)
+        assert not os.path.exists(F) and not os.path.exists(inl), part
+
+    good = synthetic_pair()
+    txt = lambda m: "".join("%.6f %.6f %.6f %.6f\n" % tuple(x) for x in m)
+    fails(txt(good[:7]), "at least 8")
+    fails(txt(good[:6] + good[:6]), "distinct")
+    fails(txt(good[:20]) + "1 2 nan 4\n", "m.txt:21")
+    fails(txt(good[:20]) + "1 2 3\n", "m.txt:21")
+    fails(txt(good[:20]) + "700 2 3 4\n", "outside the images")
+    fails(txt(good[:20]) + "-3 2 3 4\n", "m.txt:21: match outside")
+    rnd = random.Random(5)
+    noise = [(rnd.uniform(0, 639), rnd.uniform(0, 479), rnd.uniform(0, 639),
+              rnd.uniform(0, 479)) for _ in range(100)]
+    fails(txt(noise), "no meaningful fundamental matrix (best log10 NFA =")
+    same = [(x, y, x, y) for x, y, _, _ in good]
+    fails(txt(same), "degenerate configuration")
+    line = [(10 + 5 * i, 20 + 3 * i, 30 + 4 * i, 40 + 2 * i) for i in range(40)]
+    fails(txt(line), "on a line")
+    fails(txt(synthetic_pair(planar=True)), "planar scene or pure rotation")
+    fails(txt(synthetic_pair(rotation=True)), "planar scene or pure rotation")
+    # the same non-degenerate data passes
+    mp = os.path.join(d, "ok.txt")
+    with open(mp, "w") as f:
+        f.write(txt(good))
+    p = run(PROG, im, im, mp, F, inl, check=0)
+    assert int(kv(p.stdout)["inliers"]) >= 76
+    os.remove(F)
+    os.remove(inl)
+    # bad images, unwritable outputs
+    p = run(PROG, os.path.join(d, "missing.png"), im, mp, F, inl)
+    assert_error(p, PROG, 1, "cannot open")
+    p = run(PROG, im, im, mp, "/nonexistent/F.txt", inl)
+    assert_error(p, PROG, 1, "cannot write")
+    assert not os.path.exists(inl)
+    p = run(PROG, im, im, mp, F, "/nonexistent/i.txt")
+    assert_error(p, PROG, 1, "cannot write")
+    assert not os.path.exists(F)
+    p = run(PROG, "--iterations", "0", im, im, mp, F, inl)
+    assert p.returncode == 2 and "usage:" in p.stderr
+
+
+def test_books_default_pair():
+    """The embedded pair: two planes (books), F weakly determined."""
+    d = tmpdir()
+    l, r = (os.path.join(DEMO_DATA, "books", n) for n in ("left.png", "right.png"))
+    m = os.path.join(d, "m.txt")
+    run("sift_match", "--ratio", "0.8", l, r, m, check=0)
+    F, inl = os.path.join(d, "F.txt"), os.path.join(d, "i.txt")
+    p = run(PROG, l, r, m, F, inl, check=0)
+    k = kv(p.stdout)
+    assert int(k["inliers"]) >= 80, k
+    assert float(k["homography_fraction"]) < 0.9
+    # epipoles outside the images (right of image 0, left of image 1)
+    e0 = [float(v) for v in k["epipole0"].split()]
+    e1 = [float(v) for v in k["epipole1"].split()]
+    assert e0[0] > 612 and e1[0] < 0, k
