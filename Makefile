@@ -57,7 +57,7 @@ build/%.o: src/%.c src/*.h | deps build
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -c $< -o $@
 
 build/er_sift.o: src/er_sift.cpp src/er_sift.h src/er_error.h src/er_image.h | deps build
-	$(CXX) $(CXXFLAGS) $(CV_CFLAGS) -Isrc -c $< -o $@
+	$(CXX) $(CXXFLAGS) -pthread $(CV_CFLAGS) -Isrc -c $< -o $@
 
 build/liber.a: $(LIB_OBJ)
 	rm -f $@
@@ -73,7 +73,7 @@ $(CERES_PROGS:%=bin/%): bin/%: build/%.o $(CERES_OBJ) build/liber.a | bin
 	$(CXX) $^ $(PNG_LIBS) $(CERES_LIBS) -o $@
 
 $(CV_PROGS:%=bin/%): bin/%: build/%.o $(SHIM_OBJ) build/liber.a | bin
-	$(CXX) $^ $(PNG_LIBS) $(CV_LIBS) -o $@
+	$(CXX) $^ $(PNG_LIBS) $(CV_LIBS) -pthread -o $@
 
 build/test_%: tests/test_%.c tests/*.h $(CERES_OBJ) build/liber.a | build
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -Itests -c $< -o $@.o

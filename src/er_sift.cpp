@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <numeric>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -87,4 +88,32 @@ extern "C" int er_sift_detect(er_features **out, const er_image *grey,
     } catch (...) {
         return er_fail(err, ER_ERR, "OpenCV SIFT failed");
     }
+}
+
+extern "C" int er_sift_detect_pair(er_features **out0, er_features **out1,
+                                   const er_image *grey0, const er_image *grey1,
+                                   int max_features, er_error *err)
+{
+    er_error e0, e1;
+    int r0 = ER_ERR, r1 = ER_ERR;
+    *out0 = *out1 = nullptr;
+    er_error_clear(&e0);
+    er_error_clear(&e1);
+    try {
+        std::thread t([&] { r1 = er_sift_detect(out1, grey1, max_features, &e1); });
+        r0 = er_sift_detect(out0, grey0, max_features, &e0);
+        t.join();
+    } catch (...) {
+        // no thread available: sequentially
+        if (!*out0) r0 = er_sift_detect(out0, grey0, max_features, &e0);
+        if (!*out1) r1 = er_sift_detect(out1, grey1, max_features, &e1);
+    }
+    if (r0 != ER_OK || r1 != ER_OK) {
+        er_features_delete(*out0);
+        er_features_delete(*out1);
+        *out0 = *out1 = nullptr;
+        return er_fail(err, ER_ERR, "SIFT of image %d: %s", r0 != ER_OK ? 0 : 1,
+                       r0 != ER_OK ? e0.msg : e1.msg);
+    }
+    return ER_OK;
 }

@@ -38,6 +38,13 @@ typedef struct {
 int er_sift_detect(er_features **out, const er_image *grey, int max_features,
                    er_error *err);
 
+/* The same for two images at once, computed concurrently (one thread per
+ * image; both cores of a small machine are used).  On failure both outputs
+ * are NULL and err names the image (0 or 1) that failed. */
+int er_sift_detect_pair(er_features **out0, er_features **out1,
+                        const er_image *grey0, const er_image *grey1,
+                        int max_features, er_error *err);
+
 void er_features_delete(er_features *f);
 
 #ifdef __cplusplus

@@ -21,22 +21,20 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
 {
     const char *in[2] = {in0, in1};
     er_features *f[2] = {NULL, NULL};
+    er_image *g[2] = {NULL, NULL};
     er_match *m = NULL;
     int k, n = 0, r = ER_ERR;
     for (k = 0; k < 2; k++) {
-        er_image *im = NULL, *g;
+        er_image *im = NULL;
         if (er_png_read(&im, in[k], err) != ER_OK)
             goto done;
-        g = er_image_grey(im, err);
+        g[k] = er_image_grey(im, err);
         er_image_delete(im);
-        if (!g)
+        if (!g[k])
             goto done;
-        r = er_sift_detect(&f[k], g, max_features, err);
-        er_image_delete(g);
-        if (r != ER_OK)
-            goto done;
-        r = ER_ERR;
     }
+    if (er_sift_detect_pair(&f[0], &f[1], g[0], g[1], max_features, err) != ER_OK)
+        goto done;
     if (er_nn_match(&m, &n, f[0], f[1], ratio, mutual, err) != ER_OK)
         goto done;
     if (er_matches_write(out, m, n, err) != ER_OK)
@@ -44,6 +42,8 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
     printf("keypoints0=%d\nkeypoints1=%d\nmatches=%d\n", f[0]->n, f[1]->n, n);
     r = ER_OK;
 done:
+    er_image_delete(g[0]);
+    er_image_delete(g[1]);
     er_features_delete(f[0]);
     er_features_delete(f[1]);
     free(m);
