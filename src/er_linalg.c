@@ -46,8 +46,13 @@ double er_mat3_det(const double *A)
 
 int er_mat3_inverse(double *B, const double *A)
 {
-    double C[9], det, n = er_mat3_norm(A);
+    double C[9], det, rows = 1;
     int i;
+    /* Hadamard: |det A| <= product of the row norms; a ratio below 1e-14 is
+     * numerically singular (scale-invariant row by row) */
+    for (i = 0; i < 3; i++)
+        rows *= sqrt(A[3 * i] * A[3 * i] + A[3 * i + 1] * A[3 * i + 1] +
+                     A[3 * i + 2] * A[3 * i + 2]);
     C[0] = A[4] * A[8] - A[5] * A[7];
     C[1] = A[2] * A[7] - A[1] * A[8];
     C[2] = A[1] * A[5] - A[2] * A[4];
@@ -58,7 +63,7 @@ int er_mat3_inverse(double *B, const double *A)
     C[7] = A[1] * A[6] - A[0] * A[7];
     C[8] = A[0] * A[4] - A[1] * A[3];
     det = A[0] * C[0] + A[1] * C[3] + A[2] * C[6];
-    if (!(fabs(det) > 1e-14 * n * n * n) || !isfinite(det))
+    if (!(fabs(det) > 1e-14 * rows) || !isfinite(det))
         return 0;
     for (i = 0; i < 9; i++)
         B[i] = C[i] / det;

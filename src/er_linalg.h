@@ -18,7 +18,8 @@ void er_mat3_transpose(double *B, const double *A);
 /* y = A x (3x3 times 3-vector). */
 void er_mat3_apply(double *y, const double *A, const double *x);
 double er_mat3_det(const double *A);
-/* B = A^-1; returns 0 when A is singular (|det| <= 1e-300 * ||A||^3). */
+/* B = A^-1; returns 0 when A is singular (|det A| <= 1e-14 times the product
+ * of its row norms) or not finite. */
 int er_mat3_inverse(double *B, const double *A);
 /* [a]_x, the cross-product matrix: [a]_x b = a x b (seed 000, eq. 81). */
 void er_mat3_cross(double *C, const double *a);

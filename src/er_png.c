@@ -185,27 +185,29 @@ int er_png_read(er_image **out, const char *path, er_error *err)
     return ER_OK;
 }
 
-int er_png_write(const char *path, const er_image *im, int level, er_error *err)
+/* Write w x h x c (1 or 3) 8-bit samples given row by row by get_row. */
+typedef void (*row_fn)(const void *ctx, int y, unsigned char *row);
+
+static int write_rows(const char *path, int w, int h, int c, int level,
+                      row_fn get_row, const void *ctx, er_error *err)
 {
     er_atomic a;
     png_structp png;
     png_infop info;
-    png_ctx ctx;
+    png_ctx pctx;
     png_bytep volatile row = NULL;
     FILE *f;
-    int y, x;
-    size_t rw;
+    int y;
 
-    if (!im || (im->c != 1 && im->c != 3))
+    if (c != 1 && c != 3)
         return er_fail(err, ER_ERR, "er_png_write: image must have 1 or 3 channels");
-    rw = (size_t)im->w * (size_t)im->c;
     f = er_atomic_open(&a, path, err);
     if (!f)
         return ER_ERR_IO;
-    ctx.msg[0] = '\0';
-    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &ctx, on_error, on_warning);
+    pctx.msg[0] = '\0';
+    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &pctx, on_error, on_warning);
     info = png ? png_create_info_struct(png) : NULL;
-    row = malloc(rw);
+    row = malloc((size_t)w * c);
     if (!png || !info || !row) {
         png_destroy_write_struct(&png, &info);
         free(row);
@@ -216,26 +218,60 @@ int er_png_write(const char *path, const er_image *im, int level, er_error *err)
         png_destroy_write_struct(&png, &info);
         free(row);
         er_atomic_abort(&a);
-        return er_fail(err, ER_ERR_IO, "cannot write %s (%s)", path, ctx.msg);
+        return er_fail(err, ER_ERR_IO, "cannot write %s (%s)", path, pctx.msg);
     }
     png_init_io(png, f);
     if (level >= 0 && level <= 9)
         png_set_compression_level(png, level);
-    png_set_IHDR(png, info, (png_uint_32)im->w, (png_uint_32)im->h, 8,
-                 im->c == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY,
+    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8,
+                 c == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
-    for (y = 0; y < im->h; y++) {
-        const float *s = im->data + (size_t)y * rw;
-        for (x = 0; x < (int)rw; x++) {
-            float v = s[x] + 0.5f;
-            row[x] = (png_byte)(!(v > 0.0f) ? 0 : v >= 255.0f ? 255 : (int)v);
-        }
+    for (y = 0; y < h; y++) {
+        get_row(ctx, y, row);
         png_write_row(png, row);
     }
     png_write_end(png, NULL);
     png_destroy_write_struct(&png, &info);
     free(row);
     return er_atomic_commit(&a, err);
+}
+
+static void float_row(const void *ctx, int y, unsigned char *row)
+{
+    const er_image *im = ctx;
+    const float *s = im->data + (size_t)y * im->w * im->c;
+    size_t x, n = (size_t)im->w * im->c;
+    for (x = 0; x < n; x++) {
+        float v = s[x] + 0.5f;
+        row[x] = (unsigned char)(!(v > 0.0f) ? 0 : v >= 255.0f ? 255 : (int)v);
+    }
+}
+
+typedef struct {
+    const unsigned char *data;
+    size_t rowbytes;
+} bytes_ctx;
+
+static void byte_row(const void *ctx, int y, unsigned char *row)
+{
+    const bytes_ctx *b = ctx;
+    memcpy(row, b->data + (size_t)y * b->rowbytes, b->rowbytes);
+}
+
+int er_png_write(const char *path, const er_image *im, int level, er_error *err)
+{
+    if (!im)
+        return er_fail(err, ER_ERR, "er_png_write: no image");
+    return write_rows(path, im->w, im->h, im->c, level, float_row, im, err);
+}
+
+int er_png_write8(const char *path, const unsigned char *data, int w, int h,
+                  int c, int level, er_error *err)
+{
+    bytes_ctx b;
+    b.data = data;
+    b.rowbytes = (size_t)w * c;
+    return write_rows(path, w, h, c, level, byte_row, &b, err);
 }

@@ -26,4 +26,8 @@ int er_png_read_size(int *w, int *h, const char *path, er_error *err);
 /* Write im (c = 1 or 3) to path.  level: zlib compression 0-9, -1 default. */
 int er_png_write(const char *path, const er_image *im, int level, er_error *err);
 
+/* Write w x h pixels of c (1 or 3) 8-bit samples, interleaved, row-major. */
+int er_png_write8(const char *path, const unsigned char *data, int w, int h,
+                  int c, int level, er_error *err);
+
 #endif

@@ -105,3 +105,69 @@ def apply_h(H, x, y):
     z = H[2][0] * x + H[2][1] * y + H[2][2]
     return ((H[0][0] * x + H[0][1] * y + H[0][2]) / z,
             (H[1][0] * x + H[1][1] * y + H[1][2]) / z)
+
+
+def write_png16(path, w, h, values):
+    """Write a 16-bit grey PNG from a flat list of values in [0, 65535]."""
+    raw = b"".join(b"\x00" + b"".join(struct.pack(">H", int(v))
+                                      for v in values[y * w:(y + 1) * w])
+                   for y in range(h))
+
+    def chunk(t, data):
+        return (struct.pack(">I", len(data)) + t + data +
+                struct.pack(">I", zlib.crc32(t + data) & 0xffffffff))
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" +
+                chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16, 0, 0, 0, 0)) +
+                chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def read_png(path):
+    """Decode an 8-bit grey or RGB non-interlaced PNG (what the project writes):
+    returns (w, h, c, bytearray of samples)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    pos, idat = 8, b""
+    while pos < len(data):
+        n = struct.unpack(">I", data[pos:pos + 4])[0]
+        t = data[pos + 4:pos + 8]
+        body = data[pos + 8:pos + 8 + n]
+        if t == b"IHDR":
+            w, h, depth, ctype, _, _, il = struct.unpack(">IIBBBBB", body)
+            assert depth == 8 and ctype in (0, 2) and il == 0
+        elif t == b"IDAT":
+            idat += body
+        pos += 12 + n
+    c = 1 if ctype == 0 else 3
+    raw = zlib.decompress(idat)
+    stride = w * c
+    out = bytearray(h * stride)
+    prev = bytearray(stride)
+    for y in range(h):
+        ft = raw[y * (stride + 1)]
+        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - c] if i >= c else 0
+            b = prev[i]
+            cc = prev[i - c] if i >= c else 0
+            if ft == 1:
+                line[i] = (line[i] + a) & 255
+            elif ft == 2:
+                line[i] = (line[i] + b) & 255
+            elif ft == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif ft == 4:
+                p = a + b - cc
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - cc)
+                pr = a if pa <= pb and pa <= pc else (b if pb <= pc else cc)
+                line[i] = (line[i] + pr) & 255
+        out[y * stride:(y + 1) * stride] = line
+        prev = line
+    return w, h, c, out
+
+
+def write_matrix(path, M):
+    with open(path, "w") as f:
+        for r in M:
+            f.write(" ".join("%.17g" % v for v in r) + "\n")

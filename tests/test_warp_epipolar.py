@@ -1,0 +1,147 @@
+"""warp_epipolar: sub-pixel accuracy, round trip, overlays, bad input."""
+import math
+import os
+
+from testlib import (DEMO_DATA, assert_error, kv, read_png, run, tmpdir,
+                     write_matrix, write_png, write_png16)
+
+PROG = "warp_epipolar"
+W, H = 96, 72
+
+
+def smooth(x, y):
+    """A smooth test image on the 8-bit scale."""
+    return (128 + 50 * math.sin(2 * math.pi * x / 31 + 0.3) *
+            math.cos(2 * math.pi * y / 23) + 20 * math.cos(2 * math.pi * (x + y) / 41))
+
+
+def make_smooth(d):
+    p = os.path.join(d, "smooth.png")
+    write_png16(p, W, H, [round(smooth(x, y) * 257) for y in range(H) for x in range(W)])
+    return p
+
+
+def test_subpixel_translation():
+    d = tmpdir()
+    src = make_smooth(d)
+    Hm = os.path.join(d, "T.txt")
+    write_matrix(Hm, [[1, 0, 0.5], [0, 1, 0.25], [0, 0, 1]])
+    for interp in ("bicubic", "spline"):
+        out = os.path.join(d, interp + ".png")
+        run(PROG, "--interp", interp, src, Hm, out, check=0)
+        w, h, c, px = read_png(out)
+        assert (w, h, c) == (W, H, 1)
+        worst = 0
+        for y in range(6, H - 6):
+            for x in range(6, W - 6):
+                # output pixel (x, y) shows the input at (x - 0.5, y - 0.25)
+                worst = max(worst, abs(px[y * W + x] - smooth(x - 0.5, y - 0.25)))
+        assert worst <= 1.0, (interp, worst)
+    # bilinear is the paper's method: close, not within 1 grey level here
+    out = os.path.join(d, "bl.png")
+    run(PROG, "--interp", "bilinear", src, Hm, out, check=0)
+    _, _, _, px = read_png(out)
+    worst = max(abs(px[y * W + x] - smooth(x - 0.5, y - 0.25))
+                for y in range(6, H - 6) for x in range(6, W - 6))
+    assert worst < 6, worst
+
+
+def test_round_trip():
+    """Warp by H then by H^-1: the interior comes back within 2 grey levels."""
+    d = tmpdir()
+    src = make_smooth(d)
+    Hf = [[1.02, 0.05, 3.2], [-0.04, 0.99, 2.1], [1e-4, -5e-5, 1]]
+    # inverse by the adjugate
+    a = Hf
+    inv = [[a[1][1] * a[2][2] - a[1][2] * a[2][1], a[0][2] * a[2][1] - a[0][1] * a[2][2],
+            a[0][1] * a[1][2] - a[0][2] * a[1][1]],
+           [a[1][2] * a[2][0] - a[1][0] * a[2][2], a[0][0] * a[2][2] - a[0][2] * a[2][0],
+            a[0][2] * a[1][0] - a[0][0] * a[1][2]],
+           [a[1][0] * a[2][1] - a[1][1] * a[2][0], a[0][1] * a[2][0] - a[0][0] * a[2][1],
+            a[0][0] * a[1][1] - a[0][1] * a[1][0]]]
+    p1, p2 = os.path.join(d, "H.txt"), os.path.join(d, "Hi.txt")
+    write_matrix(p1, Hf)
+    write_matrix(p2, inv)
+    mid, back = os.path.join(d, "mid.png"), os.path.join(d, "back.png")
+    run(PROG, "--interp", "spline", src, p1, mid, check=0)
+    run(PROG, "--interp", "spline", mid, p2, back, check=0)
+    _, _, _, px = read_png(back)
+    worst = max(abs(px[y * W + x] - smooth(x, y))
+                for y in range(12, H - 12) for x in range(12, W - 12))
+    assert worst <= 2.0, worst
+
+
+def test_overlays_and_mask():
+    d = tmpdir()
+    left = os.path.join(DEMO_DATA, "books", "left.png")
+    Hm = os.path.join(d, "H.txt")
+    write_matrix(Hm, [[0.9, 0.1, 20], [-0.05, 0.95, 10], [2e-4, 1e-4, 1]])
+    m = os.path.join(d, "m.txt")
+    with open(m, "w") as f:
+        f.write("100 100 0 0\n200 150 0 0\n")
+    inl = os.path.join(d, "i.txt")
+    with open(inl, "w") as f:
+        f.write("100 100 0 0\n")
+    out, mask, orig = (os.path.join(d, n) for n in ("o.png", "mask.png", "orig.png"))
+    p = run(PROG, "--lines", "8", "--matches", m, "--inliers", inl, "--mask", mask,
+            "--original", orig, "--size", "700", "500", left, Hm, out, check=0)
+    k = kv(p.stdout)
+    assert k["output_size"] == "700 500"
+    assert 0.5 < float(k["valid_fraction"]) < 1.0
+    w, h, c, px = read_png(out)
+    assert (w, h, c) == (700, 500, 3)
+    # line 0 at y = 0.5 * 500 / 8 = 31.25, cyan, drawn over rows 31 and 32
+    y = 31
+    cyanish = sum(1 for x in range(w) if px[3 * (y * w + x)] < 100 and
+                  px[3 * (y * w + x) + 2] > 150)
+    assert cyanish > 0.8 * w, cyanish
+    # the inlier cross (green) at H (100, 100)
+    z = 2e-4 * 100 + 1e-4 * 100 + 1
+    u, v = (0.9 * 100 + 0.1 * 100 + 20) / z, (-0.05 * 100 + 0.95 * 100 + 10) / z
+    g = px[3 * (round(v) * w + round(u)):3 * (round(v) * w + round(u)) + 3]
+    assert g[1] > 200 and g[0] < 80, g
+    z = 2e-4 * 200 + 1e-4 * 150 + 1
+    u, v = (0.9 * 200 + 0.1 * 150 + 20) / z, (-0.05 * 200 + 0.95 * 150 + 10) / z
+    r = px[3 * (round(v) * w + round(u)):3 * (round(v) * w + round(u)) + 3]
+    assert r[0] > 200 and r[1] < 80, r
+    mw, mh, mc, mp = read_png(mask)
+    assert (mw, mh, mc) == (700, 500, 1) and set(mp) <= {0, 255}
+    assert mp[0] == 0 and mp[250 * 700 + 300] == 255
+    assert mp[499 * 700 + 699] == 0
+    ow, oh, oc, op = read_png(orig)
+    assert (ow, oh, oc) == (612, 459, 3)
+    g = op[3 * (100 * 612 + 100):3 * (100 * 612 + 100) + 3]
+    assert g[1] > 200 and g[0] < 80, g
+
+
+def test_bad_input():
+    d = tmpdir()
+    left = os.path.join(DEMO_DATA, "books", "left.png")
+    out = os.path.join(d, "o.png")
+    cases = [
+        ([[1, 2, 3], [2, 4, 6], [0, 0, 1]], "singular"),
+        ([[1, 0, 1e6], [0, 1, 0], [0, 0, 1]], "outside"),
+    ]
+    for M, part in cases:
+        Hm = os.path.join(d, "H.txt")
+        write_matrix(Hm, M)
+        p = run(PROG, left, Hm, out)
+        assert_error(p, PROG, 1, part)
+        assert not os.path.exists(out)
+    Hm = os.path.join(d, "bad.txt")
+    with open(Hm, "w") as f:
+        f.write("1 0 0\n0 nan 0\n0 0 1\n")
+    assert_error(run(PROG, left, Hm, out), PROG, 1, "bad.txt:2")
+    write_matrix(Hm, [[1, 0, 0], [0, 1, 0], [0, 0, 1]])
+    assert_error(run(PROG, "--size", "20000", "20000", left, Hm, out), PROG, 1, "too large")
+    badm = os.path.join(d, "m.txt")
+    with open(badm, "w") as f:
+        f.write("1 2 3 4\n5 6 7\n")
+    assert_error(run(PROG, "--matches", badm, left, Hm, out), PROG, 1, "m.txt:2")
+    assert_error(run(PROG, left, Hm, "/nonexistent/o.png"), PROG, 1, "cannot write")
+    p = run(PROG, left, Hm, out, "--mask", "/nonexistent/m.png")
+    assert_error(p, PROG, 1, "cannot write")
+    assert not os.path.exists(out)
+    assert not os.path.exists(out)
+    p = run(PROG, "--interp", "nearest", left, Hm, out)
+    assert p.returncode == 2 and "usage:" in p.stderr
