@@ -25,7 +25,7 @@ CERES_CFLAGS = $(shell pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/inc
 CERES_LIBS = -lceres -lglog
 
 # Executables: those of C only, and those that link the OpenCV shim.
-C_PROGS  = warp_epipolar
+C_PROGS  = warp_epipolar compose_pair
 CV_PROGS = sift_match
 CERES_PROGS = orsa_fundamental
 PROGS    = $(C_PROGS) $(CV_PROGS) $(CERES_PROGS)
@@ -65,7 +65,7 @@ build/liber.a: $(LIB_OBJ)
 	ar rcs $@ $^
 
 $(C_PROGS:%=bin/%): bin/%: build/%.o build/liber.a | bin
-	$(CC) $(CFLAGS) $^ $(PNG_LIBS) -o $@
+	$(CC) $(CFLAGS) $^ $(PNG_LIBS) -pthread -o $@
 
 build/er_ceres.o: src/er_ceres.cpp src/*.h | deps build
 	$(CXX) $(CXXFLAGS) $(CERES_CFLAGS) -Isrc -c $< -o $@
@@ -78,10 +78,10 @@ $(CV_PROGS:%=bin/%): bin/%: build/%.o $(SHIM_OBJ) build/liber.a | bin
 
 build/test_%: tests/test_%.c tests/*.h $(CERES_OBJ) build/liber.a | build
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -Itests -c $< -o $@.o
-	$(CXX) $@.o $(CERES_OBJ) build/liber.a $(PNG_LIBS) $(CERES_LIBS) -lz -o $@
+	$(CXX) $@.o $(CERES_OBJ) build/liber.a $(PNG_LIBS) $(CERES_LIBS) -lz -pthread -o $@
 
 build/tool_%: tests/tool_%.c build/liber.a | build
-	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc $< build/liber.a $(PNG_LIBS) -o $@
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc $< build/liber.a $(PNG_LIBS) -pthread -o $@
 
 build bin:
 	mkdir -p $@

@@ -223,6 +223,10 @@ static int write_rows(const char *path, int w, int h, int c, int level,
     png_init_io(png, f);
     if (level >= 0 && level <= 9)
         png_set_compression_level(png, level);
+    /* at fast levels, one cheap filter (Sub) instead of libpng's adaptive
+     * choice among five per row: 2-3 times faster, files a few % larger */
+    if (level >= 0 && level <= 3)
+        png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
     png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8,
                  c == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,

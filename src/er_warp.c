@@ -1,5 +1,8 @@
 /* er_warp.c - see er_warp.h */
+#define _POSIX_C_SOURCE 200809L
 #include "er_warp.h"
+
+#include <pthread.h>
 
 #include <math.h>
 #include <stdlib.h>
@@ -108,7 +111,7 @@ int er_warp_prepare(er_image *in, const double *H, er_interp interp,
     }
     if (antialias) {
         double s = er_warp_min_scale(H, in->w, in->h);
-        if (s < 1 && s > 0) {
+        if (s < 0.9 && s > 0) {
             double sg = 0.8 * sqrt(1 / (s * s) - 1);
             int r = (int)ceil(3 * sg), j;
             float *kern = malloc((size_t)(r + 1) * sizeof *kern);
@@ -250,6 +253,90 @@ int er_warp_row(float *row, unsigned char *mask, int W, int y,
             for (k = 0; k < c; k++)
                 o[k] = acc[k];
         }
+    }
+    return valid;
+}
+
+typedef struct {
+    unsigned char *out, *mask;
+    int c_out, W, H, y0, step;
+    const er_image *in;
+    const double *Hi;
+    er_interp interp;
+    float fill;
+    long valid;
+    int fail;
+} warp_job;
+
+static void *warp_rows(void *arg)
+{
+    warp_job *j = arg;
+    const int c = j->in->c;
+    float *row = malloc((size_t)j->W * c * sizeof *row);
+    int y, x, k;
+    if (!row) {
+        j->fail = 1;
+        return NULL;
+    }
+    for (y = j->y0; y < j->H; y += j->step) {
+        unsigned char *o = j->out + (size_t)j->W * j->c_out * y;
+        j->valid += er_warp_row(row, j->mask ? j->mask + (size_t)j->W * y : NULL,
+                                j->W, y, j->in, j->Hi, j->interp, j->fill);
+        for (x = 0; x < j->W; x++)
+            for (k = 0; k < j->c_out; k++) {
+                float v = row[(size_t)c * x + (c == 1 ? 0 : k)] + 0.5f;
+                o[(size_t)j->c_out * x + k] =
+                    (unsigned char)(!(v > 0.0f) ? 0 : v >= 255.0f ? 255 : (int)v);
+            }
+    }
+    free(row);
+    return NULL;
+}
+
+long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
+                      int H, const er_image *in, const double *Hi,
+                      er_interp interp, float fill, int nthreads)
+{
+    warp_job jobs[16];
+    pthread_t th[16];
+    int t, started = 0;
+    long valid = 0;
+    if (nthreads < 1)
+        nthreads = 1;
+    if (nthreads > 16)
+        nthreads = 16;
+    for (t = 0; t < nthreads; t++) {
+        warp_job *j = &jobs[t];
+        j->out = out;
+        j->mask = mask;
+        j->c_out = c_out;
+        j->W = W;
+        j->H = H;
+        j->y0 = t;
+        j->step = nthreads;
+        j->in = in;
+        j->Hi = Hi;
+        j->interp = interp;
+        j->fill = fill;
+        j->valid = 0;
+        j->fail = 0;
+    }
+    /* job 0 runs in this thread, the others in their own */
+    for (t = 1; t < nthreads; t++) {
+        if (pthread_create(&th[t], NULL, warp_rows, &jobs[t]) != 0)
+            break;
+        started = t;
+    }
+    /* rows of jobs that could not start are done here */
+    for (t = started + 1; t < nthreads; t++)
+        warp_rows(&jobs[t]);
+    warp_rows(&jobs[0]);
+    for (t = 1; t <= started; t++)
+        pthread_join(th[t], NULL);
+    for (t = 0; t < nthreads; t++) {
+        if (jobs[t].fail)
+            return -1;
+        valid += jobs[t].valid;
     }
     return valid;
 }

@@ -13,10 +13,11 @@
  * Outside the input domain [-0.5, w - 0.5] x [-0.5, h - 0.5] the output gets
  * 'fill'; inside, taps beyond the border read the mirrored image (half-sample
  * symmetric).  Where H shrinks the image (smallest singular value s of its
- * Jacobian over the input below 1), the input is first blurred by a Gaussian
- * of standard deviation 0.8 sqrt(1/s^2 - 1) (anti-aliasing, the choice of
- * IPOL's homography tool); it is one blur for the whole image, sized for
- * the strongest shrinking.
+ * Jacobian over the input below 0.9), the input is first blurred by a
+ * Gaussian of standard deviation 0.8 sqrt(1/s^2 - 1) (anti-aliasing as in
+ * IPOL's homography tool); it is one blur for the whole image, sized for the
+ * strongest shrinking.  Above s = 0.9 the blur (below 0.4 px) is skipped:
+ * the aliasing it would remove is below what the interpolation itself does.
  */
 #ifndef ER_WARP_H
 #define ER_WARP_H
@@ -42,5 +43,13 @@ int er_warp_prepare(er_image *in, const double *H, er_interp interp,
 int er_warp_row(float *row, unsigned char *mask, int W, int y,
                 const er_image *prepared, const double *Hinv, er_interp interp,
                 float fill);
+
+/* Warp the whole output: W x H pixels of c_out 8-bit samples (c_out = 3
+ * with a grey input replicates it), rounded and clamped; mask as in
+ * er_warp_row (may be NULL).  Rows are shared among nthreads POSIX threads.
+ * Returns the number of valid pixels, or -1 when a thread cannot start. */
+long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
+                      int H, const er_image *prepared, const double *Hinv,
+                      er_interp interp, float fill, int nthreads);
 
 #endif

@@ -21,7 +21,7 @@
 #define PROG "warp_epipolar"
 
 typedef struct {
-    int size[2], lines, side, noaa, level;
+    int size[2], lines, side, noaa, level, threads;
     double fill;
     const char *interp, *mask, *matches, *inliers, *original;
 } opts_t;
@@ -48,10 +48,10 @@ static int run(char **pos, const opts_t *o, er_error *err)
     er_image *in = NULL;
     er_canvas *cv = NULL, *orig = NULL;
     unsigned char *grey = NULL, *mask = NULL;
-    float *row = NULL;
     er_match *m = NULL, *inl = NULL, *pts;
     double H[9], Hi[9], sigma;
-    int W, Hh, y, nm = 0, ni = 0, npts, k, valid = 0, r = ER_ERR, overlay;
+    int W, Hh, y, nm = 0, ni = 0, npts, k, r = ER_ERR, overlay;
+    long valid;
     er_interp interp = strcmp(o->interp, "bilinear") == 0 ? ER_INTERP_BILINEAR
                      : strcmp(o->interp, "bicubic") == 0 ? ER_INTERP_BICUBIC
                                                           : ER_INTERP_SPLINE;
@@ -82,30 +82,21 @@ static int run(char **pos, const opts_t *o, er_error *err)
     }
     if (er_warp_prepare(in, H, interp, !o->noaa, &sigma, err) != ER_OK)
         goto done;
-    row = malloc((size_t)W * in->c * sizeof *row);
     if (o->mask)
         mask = malloc((size_t)W * Hh);
     if (overlay || in->c == 3)
         cv = er_canvas_new(W, Hh, err);
     else
         grey = malloc((size_t)W * Hh);
-    if (!row || (o->mask && !mask) || (!cv && !grey)) {
+    if ((o->mask && !mask) || (!cv && !grey)) {
         er_fail(err, ER_ERR_ALLOC, "out of memory for a %dx%d output", W, Hh);
         goto done;
     }
-    for (y = 0; y < Hh; y++) {
-        valid += er_warp_row(row, mask ? mask + (size_t)W * y : NULL, W, y, in, Hi,
-                             interp, (float)o->fill);
-        if (cv) {
-            er_canvas_set_row(cv, y, row, in->c);
-        } else {
-            int x;
-            for (x = 0; x < W; x++) {
-                float v = row[x] + 0.5f;
-                grey[(size_t)W * y + x] =
-                    (unsigned char)(!(v > 0.0f) ? 0 : v >= 255.0f ? 255 : (int)v);
-            }
-        }
+    valid = er_warp_to_bytes(cv ? cv->rgb : grey, cv ? 3 : 1, mask, W, Hh, in, Hi,
+                             interp, (float)o->fill, o->threads);
+    if (valid < 0) {
+        er_fail(err, ER_ERR_ALLOC, "out of memory");
+        goto done;
     }
     if (valid == 0) {
         er_fail(err, ER_ERR, "%s: the homography sends the whole image outside the "
@@ -148,7 +139,6 @@ done:
     er_canvas_delete(orig);
     free(grey);
     free(mask);
-    free(row);
     free(m);
     free(inl);
     return r;
@@ -183,6 +173,8 @@ int main(int argc, char **argv)
          "also write the original image with the lines mapped back and the crosses"},
         {"compression", ER_OPT_INT, &o.level, "1", 0, 9, NULL, "L",
          "PNG (zlib) compression level"},
+        {"threads", ER_OPT_INT, &o.threads, "2", 1, 16, NULL, "T",
+         "number of threads of the resampling"},
     };
     const er_cli cli = {
         PROG, "im.png H.txt out.png",
