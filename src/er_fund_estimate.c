@@ -23,20 +23,6 @@ void er_fund_params_default(er_fund_params *p)
     p->degenerate_fraction = 0.9;
 }
 
-int er_matches_check(const er_match *m, int n, int w0, int h0, int w1, int h1)
-{
-    int i;
-    for (i = 0; i < n; i++) {
-        const er_match *a = &m[i];
-        if (!isfinite(a->x0) || !isfinite(a->y0) || !isfinite(a->x1) ||
-            !isfinite(a->y1) || a->x0 < -0.5 || a->x0 > w0 - 0.5 ||
-            a->y0 < -0.5 || a->y0 > h0 - 0.5 || a->x1 < -0.5 ||
-            a->x1 > w1 - 0.5 || a->y1 < -0.5 || a->y1 > h1 - 0.5)
-            return i;
-    }
-    return -1;
-}
-
 /* ---- the F problem for ORSA: 7-point samples, max of the two distances */
 typedef struct {
     const er_match *m;  /* distinct matches, pixels */

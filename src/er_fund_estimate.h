@@ -38,10 +38,6 @@ typedef struct {
     double e0[3], e1[3];    /* epipoles (homogeneous, unit) */
 } er_fund_result;
 
-/* First match outside its image (x in [-0.5, w - 0.5], y likewise, the pixel
- * centre convention) or with a non-finite coordinate; -1 if none. */
-int er_matches_check(const er_match *m, int n, int w0, int h0, int w1, int h1);
-
 /* Estimate F from n matches between images of sizes (w0, h0) and (w1, h1).
  * inlier (n flags, given by the caller) marks the inliers among the input
  * matches (a duplicated match counts once: its first occurrence).

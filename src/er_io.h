@@ -46,6 +46,10 @@ int er_matches_read(er_match **m, int **lines, int *n, const char *path,
 /* Write n matches, atomically. */
 int er_matches_write(const char *path, const er_match *m, int n, er_error *err);
 
+/* First match outside its image (x in [-0.5, w - 0.5], y likewise, the pixel
+ * centre convention) or with a non-finite coordinate; -1 if none. */
+int er_matches_check(const er_match *m, int n, int w0, int h0, int w1, int h1);
+
 /* Read a rows x cols matrix (row-major into M) from a file. */
 int er_matrix_read(double *M, int rows, int cols, const char *path,
                    er_error *err);

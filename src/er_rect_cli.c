@@ -1,0 +1,143 @@
+/* er_rect_cli.c - see er_rect_cli.h */
+#include "er_rect_cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "er_cli.h"
+#include "er_fundamental.h"
+#include "er_io.h"
+#include "er_linalg.h"
+#include "er_png.h"
+
+static void print_epipole(const char *name, const double *e)
+{
+    double n = hypot(e[0], e[1]);
+    if (fabs(e[2]) <= 1e-12 * n)
+        printf("%s=at_infinity %.9g %.9g\n", name, e[0] / n, e[1] / n);
+    else
+        printf("%s=%.9g %.9g\n", name, e[0] / e[2], e[1] / e[2]);
+}
+
+static int run(char **pos, const char *frame, double margin, er_rectifier method,
+               er_error *err)
+{
+    er_rect_input in;
+    er_match *m = NULL;
+    double H0[9], H1[9], e0[3], e1[3], cond;
+    int W, Hh, r = ER_ERR, bad;
+    er_rect_errors e;
+    er_frame mode = strcmp(frame, "valid") == 0 ? ER_FRAME_VALID
+                  : strcmp(frame, "input") == 0 ? ER_FRAME_INPUT : ER_FRAME_FULL;
+    memset(&in, 0, sizeof in);
+    if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
+        er_png_read_size(&in.w1, &in.h1, pos[1], err) != ER_OK ||
+        er_matrix_read(in.F, 3, 3, pos[2], err) != ER_OK ||
+        er_matches_read(&m, NULL, &in.n, pos[3], err) != ER_OK)
+        goto done;
+    in.m = m;
+    if (!(er_mat3_norm(in.F) > 0) || !er_fund_epipoles(e0, e1, in.F)) {
+        er_fail(err, ER_ERR, "%s: not a fundamental matrix", pos[2]);
+        goto done;
+    }
+    {
+        double U[9], s[3], V[9];
+        er_svd3(U, s, V, in.F);
+        if (fabs(s[2]) > 1e-6 * s[0] || !(s[1] > 1e-9 * s[0])) {
+            er_fail(err, ER_ERR, "%s: not a fundamental matrix (rank %d, singular values "
+                    "%.3g %.3g %.3g)", pos[2], fabs(s[2]) > 1e-6 * s[0] ? 3 : 1,
+                    s[0], s[1], fabs(s[2]));
+            goto done;
+        }
+    }
+    if (in.n < 8) {
+        er_fail(err, ER_ERR, "%s: %d inliers, at least 8 are needed", pos[3], in.n);
+        goto done;
+    }
+    bad = er_matches_check(m, in.n, in.w0, in.h0, in.w1, in.h1);
+    if (bad >= 0) {
+        er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[3], bad + 1);
+        goto done;
+    }
+    if (er_rect_check_epipoles(in.F, in.w0, in.h0, in.w1, in.h1, margin, err) != ER_OK ||
+        method(H0, H1, &in, err) != ER_OK)
+        goto done;
+    cond = er_rect_condition(in.F, H0, H1);
+    if (!(cond < 1e-6)) {
+        er_fail(err, ER_ERR, "internal error: the homographies do not rectify F "
+                "(residual %.3g)", cond);
+        goto done;
+    }
+    if (er_rect_orient(H0, H1, &in, err) != ER_OK ||
+        er_rect_frame(H0, H1, &W, &Hh, &in, mode, 4.0, err) != ER_OK)
+        goto done;
+    er_mat3_normalize(H0);
+    er_mat3_normalize(H1);
+    if (er_matrix_write(pos[4], H0, 3, 3, err) != ER_OK)
+        goto done;
+    if (er_matrix_write(pos[5], H1, 3, 3, err) != ER_OK) {
+        remove(pos[4]);
+        goto done;
+    }
+    er_rect_errors_compute(&e, H0, H1, m, in.n);
+    printf("output_size=%d %d\n", W, Hh);
+    printf("rect_error_mean_px=%.6g\nrect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n",
+           e.err_mean, e.err_rms, e.err_max);
+    printf("disparity_min=%.6g\ndisparity_max=%.6g\n", e.disp_min, e.disp_max);
+    printf("condition_residual=%.3g\n", cond);
+    print_epipole("epipole0", e0);
+    print_epipole("epipole1", e1);
+    r = ER_OK;
+done:
+    free(m);
+    return r;
+}
+
+int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
+                     er_rectifier method)
+{
+    const char *frame;
+    double margin;
+    int npos, code;
+    char **pos = malloc((size_t)argc * sizeof *pos);
+    const er_opt opts[] = {
+        {"frame", ER_OPT_CHOICE, &frame, "full", 0, 0, "full|valid|input", NULL,
+         "output framing: both images whole, largest common valid region, input size"},
+        {"margin", ER_OPT_DOUBLE, &margin, "0.02", 0, 10, NULL, "M",
+         "refuse epipoles within M image diagonals of an image"},
+    };
+    er_cli cli;
+    er_error err;
+    cli.prog = prog;
+    cli.synopsis = "im0.png im1.png F.txt inliers.txt H0.txt H1.txt";
+    cli.purpose = purpose;
+    cli.files =
+        "  im0.png, im1.png  the images (only their sizes are read)\n"
+        "  F.txt             fundamental matrix, x1^T F x0 = 0 (3 lines of 3 numbers)\n"
+        "  inliers.txt       matches x0 y0 x1 y1 consistent with F\n"
+        "  H0.txt, H1.txt    output homographies: original -> rectified pixel coordinates\n"
+        "stdout: output_size=W H (both rectified images), rect_error_mean_px=,\n"
+        "  rect_error_rms_px=, rect_error_max_px= (|y0' - y1'| on the inliers),\n"
+        "  disparity_min=, disparity_max= (x1' - x0'), epipole0=, epipole1=\n";
+    cli.opts = opts;
+    cli.nopts = (int)(sizeof opts / sizeof *opts);
+    cli.npos_min = cli.npos_max = 6;
+    if (!pos) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        return 1;
+    }
+    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
+        free(pos);
+        return code;
+    }
+    er_error_clear(&err);
+    code = run(pos, frame, margin, method, &err);
+    free(pos);
+    if (code != ER_OK) {
+        fprintf(stderr, "%s: %s\n", prog, err.msg);
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,15 @@
+/* er_rect_cli.h - the command line shared by the uncalibrated rectifiers:
+ *   rectify_X [options] im0.png im1.png F.txt inliers.txt H0.txt H1.txt
+ * so that the demo and users can swap them.  Each executable's main is one
+ * call to er_rect_cli_main with its method. */
+#ifndef ER_RECT_CLI_H
+#define ER_RECT_CLI_H
+
+#include "er_rectify.h"
+
+/* Parse, read, rectify (check epipoles, method, orientation, framing), write
+ * H0 and H1, print the figures.  Returns the exit status. */
+int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
+                     er_rectifier method);
+
+#endif

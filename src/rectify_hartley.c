@@ -1,0 +1,12 @@
+/* rectify_hartley - uncalibrated rectification of a pair from F and its inliers.
+ * Hartley (1999): H1 sends e1 to infinity, H0 matched by least squares (seed 000 7.1).
+ * The method is in er_rectifiers.h; the command line in er_rect_cli.h. */
+#include "er_rect_cli.h"
+#include "er_rectifiers.h"
+
+int main(int argc, char **argv)
+{
+    return er_rect_cli_main(argc, argv, "rectify_hartley",
+                            "Hartley (1999): H1 sends e1 to infinity, H0 matched by least squares (seed 000 7.1).",
+                            er_rectify_hartley);
+}

@@ -1,0 +1,12 @@
+/* rectify_loop_zhang - uncalibrated rectification of a pair from F and its inliers.
+ * Loop-Zhang (1999): projective, similarity and shear parts of least distortion (seed 000 7.3).
+ * The method is in er_rectifiers.h; the command line in er_rect_cli.h. */
+#include "er_rect_cli.h"
+#include "er_rectifiers.h"
+
+int main(int argc, char **argv)
+{
+    return er_rect_cli_main(argc, argv, "rectify_loop_zhang",
+                            "Loop-Zhang (1999): projective, similarity and shear parts of least distortion (seed 000 7.3).",
+                            er_rectify_loop_zhang);
+}
