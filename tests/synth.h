@@ -25,20 +25,12 @@ static void synth_rotation(double *R, double a, double b, double c)
     er_mat3_mul(R, R, Rx);
 }
 
-static void synth_make_rig(synth_rig *g, double f0, double f1, double w, double h,
-                           const double *angles, const double *t)
+/* The rig of intrinsics K0, K1, rotation R = Rz Ry Rx (angles) and
+ * translation t of camera 1: F, P0, P1. */
+static void synth_rig_finish(synth_rig *g)
 {
     double K0i[9], K1i[9], K1it[9], Tx[9];
     int i, j;
-    double K0[9] = {f0, 0, w / 2, 0, f0, h / 2, 0, 0, 1};
-    double K1[9] = {f1, 0.0, w / 2 + 3, 0, f1 * 1.01, h / 2 - 2, 0, 0, 1};
-    for (i = 0; i < 9; i++) {
-        g->K0[i] = K0[i];
-        g->K1[i] = K1[i];
-    }
-    synth_rotation(g->R, angles[0], angles[1], angles[2]);
-    for (i = 0; i < 3; i++)
-        g->t[i] = t[i];
     er_mat3_inverse(K0i, g->K0);
     er_mat3_inverse(K1i, g->K1);
     er_mat3_transpose(K1it, K1i);
@@ -55,6 +47,24 @@ static void synth_make_rig(synth_rig *g, double f0, double f1, double w, double 
                                      : g->K1[3 * i] * g->t[0] + g->K1[3 * i + 1] * g->t[1] +
                                            g->K1[3 * i + 2] * g->t[2];
         }
+}
+
+/* Camera 0 of focal f0, camera 1 of focal f1 (aspect 1.01, principal point
+ * moved by (3, -2)), both centred on a w x h image. */
+static void synth_make_rig(synth_rig *g, double f0, double f1, double w, double h,
+                           const double *angles, const double *t)
+{
+    int i;
+    double K0[9] = {f0, 0, w / 2, 0, f0, h / 2, 0, 0, 1};
+    double K1[9] = {f1, 0.0, w / 2 + 3, 0, f1 * 1.01, h / 2 - 2, 0, 0, 1};
+    for (i = 0; i < 9; i++) {
+        g->K0[i] = K0[i];
+        g->K1[i] = K1[i];
+    }
+    synth_rotation(g->R, angles[0], angles[1], angles[2]);
+    for (i = 0; i < 3; i++)
+        g->t[i] = t[i];
+    synth_rig_finish(g);
 }
 
 static void synth_project(double *u, double *v, const double *P, const double *X)

@@ -1,0 +1,41 @@
+/* er_metrics.c - see er_metrics.h */
+#include "er_metrics.h"
+
+#include <math.h>
+
+#include "er_linalg.h"
+#include "er_rectifiers.h"
+
+int er_metrics_compute(er_metrics *m, const double *H, int w, int h)
+{
+    double W = w - 1, Hh = h - 1, P[8][2], in[8][2] = {
+        {0.5 * W, 0}, {W, 0.5 * Hh}, {0.5 * W, Hh}, {0, 0.5 * Hh},
+        {0, 0}, {W, 0}, {W, Hh}, {0, Hh}};
+    double xu, xv, yu, yv, c, d1, d2, area = 0;
+    int i;
+    for (i = 0; i < 8; i++)
+        if (!er_homog_apply(&P[i][0], &P[i][1], H, in[i][0], in[i][1]))
+            return 0;
+    xu = P[1][0] - P[3][0];
+    xv = P[1][1] - P[3][1];
+    yu = P[2][0] - P[0][0];
+    yv = P[2][1] - P[0][1];
+    c = (xu * yu + xv * yv) / (hypot(xu, xv) * hypot(yu, yv));
+    m->orthogonality_deg = acos(fmax(-1, fmin(1, c))) * 180 / 3.14159265358979323846;
+    d1 = hypot(P[6][0] - P[4][0], P[6][1] - P[4][1]);
+    d2 = hypot(P[7][0] - P[5][0], P[7][1] - P[5][1]);
+    m->aspect_ratio = d1 / d2;
+    for (i = 4; i < 8; i++) {
+        int j = i == 7 ? 4 : i + 1;
+        area += P[i][0] * P[j][1] - P[j][0] * P[i][1];
+    }
+    m->area_ratio = 0.5 * fabs(area) / (W * Hh);
+    {
+        /* sum over the grid of (w_i - w_c)^2 = (wx^2 (w^2 - 1) + wy^2 (h^2 - 1)) w h / 12 */
+        double wc = H[6] * 0.5 * W + H[7] * 0.5 * Hh + H[8];
+        m->projective = (H[6] * H[6] * ((double)w * w - 1) + H[7] * H[7] * ((double)h * h - 1)) /
+                        12.0 / (wc * wc);
+    }
+    m->area_term = er_rect_area_term(H, w, h);
+    return 1;
+}

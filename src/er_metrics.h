@@ -1,0 +1,30 @@
+/* er_metrics.h - distortion figures of a rectifying homography.
+ *
+ * For H over a w x h image (pixel centres 0..w-1, 0..h-1):
+ *   orthogonality  angle in degrees between the images of the two midlines
+ *                  (b - d and c - a, a, b, c, d the midpoints of the top,
+ *                  right, bottom, left edges); ideal 90.  Mallon & Whelan,
+ *                  "Projective rectification from the fundamental matrix",
+ *                  Image and Vision Computing 23(7), 2005.
+ *   aspect ratio   ratio of the lengths of the images of the two diagonals
+ *                  (top-left to bottom-right over top-right to bottom-left);
+ *                  ideal 1 (Mallon & Whelan 2005).
+ *   area ratio     area of the image of the image rectangle over its area
+ *                  (1: no global change of scale).
+ *   projective     Loop & Zhang's variation of the weights over the pixel
+ *                  grid, mean of ((w_i - w_c) / w_c)^2 with w_i the third
+ *                  homogeneous coordinate of H p_i (seed 000, eq. 68); 0 for
+ *                  an affine H.
+ *   area term      Gluckman & Nayar's mean of (det J - 1)^2 (eq. 57).
+ */
+#ifndef ER_METRICS_H
+#define ER_METRICS_H
+
+typedef struct {
+    double orthogonality_deg, aspect_ratio, area_ratio, projective, area_term;
+} er_metrics;
+
+/* Returns 0 when H sends a corner of the image to infinity. */
+int er_metrics_compute(er_metrics *m, const double *H, int w, int h);
+
+#endif

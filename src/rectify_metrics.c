@@ -1,0 +1,83 @@
+/* rectify_metrics - figures of any pair of rectifying homographies (ours or
+ * OpenCV's): rectification error on the inliers, orthogonality, aspect ratio,
+ * area ratio, projective distortion, area term, disparity range.
+ * Definitions in er_metrics.h and README.txt. */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "er_cli.h"
+#include "er_io.h"
+#include "er_linalg.h"
+#include "er_metrics.h"
+#include "er_png.h"
+#include "er_rectify.h"
+
+#define PROG "rectify_metrics"
+
+static int run(char **pos, er_error *err)
+{
+    int w[2], h[2], n = 0, k;
+    double H[2][9];
+    er_match *m = NULL;
+    er_rect_errors e;
+    er_metrics mt[2];
+    for (k = 0; k < 2; k++)
+        if (er_png_read_size(&w[k], &h[k], pos[k], err) != ER_OK ||
+            er_matrix_read(H[k], 3, 3, pos[2 + k], err) != ER_OK)
+            return ER_ERR;
+    for (k = 0; k < 2; k++) {
+        double Hi[9];
+        if (!er_mat3_inverse(Hi, H[k]))
+            return er_fail(err, ER_ERR, "%s: the homography is singular", pos[2 + k]);
+        if (!er_metrics_compute(&mt[k], H[k], w[k], h[k]))
+            return er_fail(err, ER_ERR, "%s: a corner of image %d is sent to infinity",
+                           pos[2 + k], k);
+    }
+    if (er_matches_read(&m, NULL, &n, pos[4], err) != ER_OK)
+        return ER_ERR;
+    er_rect_errors_compute(&e, H[0], H[1], m, n);
+    free(m);
+    printf("inliers=%d\n", n);
+    printf("rect_error_mean_px=%.6g\nrect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n",
+           e.err_mean, e.err_rms, e.err_max);
+    printf("disparity_min=%.6g\ndisparity_max=%.6g\n", e.disp_min, e.disp_max);
+    printf("orthogonality_deg=%.6g %.6g\n", mt[0].orthogonality_deg, mt[1].orthogonality_deg);
+    printf("aspect_ratio=%.6g %.6g\n", mt[0].aspect_ratio, mt[1].aspect_ratio);
+    printf("area_ratio=%.6g %.6g\n", mt[0].area_ratio, mt[1].area_ratio);
+    printf("projective_distortion=%.6g %.6g\n", mt[0].projective, mt[1].projective);
+    printf("area_term=%.6g %.6g\n", mt[0].area_term, mt[1].area_term);
+    return ER_OK;
+}
+
+int main(int argc, char **argv)
+{
+    int npos, code;
+    char **pos = malloc((size_t)argc * sizeof *pos);
+    const er_cli cli = {
+        PROG, "im0.png im1.png H0.txt H1.txt inliers.txt",
+        "Figures of a pair of rectifying homographies.",
+        "  im0.png, im1.png  the original images (only their sizes are read)\n"
+        "  H0.txt, H1.txt    homographies, original -> rectified pixel coordinates\n"
+        "  inliers.txt       matches x0 y0 x1 y1\n"
+        "stdout: rect_error_{mean,rms,max}_px=, disparity_min=, disparity_max=, and\n"
+        "  for image 0 then image 1: orthogonality_deg=, aspect_ratio=, area_ratio=,\n"
+        "  projective_distortion=, area_term=\n",
+        NULL, 0, 5, 5};
+    er_error err;
+    if (!pos) {
+        fprintf(stderr, PROG ": out of memory\n");
+        return 1;
+    }
+    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
+        free(pos);
+        return code;
+    }
+    er_error_clear(&err);
+    code = run(pos, &err);
+    free(pos);
+    if (code != ER_OK) {
+        fprintf(stderr, PROG ": %s\n", err.msg);
+        return 1;
+    }
+    return 0;
+}
