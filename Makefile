@@ -20,14 +20,14 @@ CXXFLAGS = -std=c++17 -Wall -Wextra -O2
 PNG_CFLAGS = $(shell pkg-config --cflags libpng)
 PNG_LIBS   = $(shell pkg-config --libs libpng) -lm
 CV_CFLAGS  = $(shell pkg-config --cflags opencv4 2>/dev/null || echo -I/usr/include/opencv4)
-CV_LIBS    = -lopencv_features2d -lopencv_core
+CV_LIBS    = -lopencv_features2d -lopencv_imgcodecs -lopencv_core
 CERES_CFLAGS = $(shell pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/include/eigen3)
 CERES_LIBS = -lceres -lglog
 
 # Executables: those of C only, and those that link the OpenCV shim.
 C_PROGS  = warp_epipolar compose_pair rectify_hartley rectify_loop_zhang \
            rectify_gluckman rectify_metrics
-CV_PROGS = sift_match
+CV_PROGS = sift_match to_png
 CERES_PROGS = orsa_fundamental
 PROGS    = $(C_PROGS) $(CV_PROGS) $(CERES_PROGS)
 
@@ -36,7 +36,7 @@ LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c er_linalg.c \
           er_warp.c er_draw.c er_rectify.c er_hartley.c er_loop_zhang.c \
           er_gluckman.c er_rect_cli.c er_metrics.c
 LIB_OBJ = $(LIB_SRC:%.c=build/%.o)
-SHIM_OBJ = build/er_sift.o
+SHIM_OBJ = build/er_opencv.o
 CERES_OBJ = build/er_ceres.o
 
 TESTS = test_png test_io test_fundamental test_orsa test_rectify tool_warp
@@ -59,7 +59,7 @@ $(PROGS): %: bin/%
 build/%.o: src/%.c src/*.h | deps build
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -c $< -o $@
 
-build/er_sift.o: src/er_sift.cpp src/er_sift.h src/er_error.h src/er_image.h | deps build
+build/er_opencv.o: src/er_opencv.cpp src/er_sift.h src/er_decode.h src/er_error.h src/er_image.h | deps build
 	$(CXX) $(CXXFLAGS) -pthread $(CV_CFLAGS) -Isrc -c $< -o $@
 
 build/liber.a: $(LIB_OBJ)

@@ -18,7 +18,7 @@ void er_fund_params_default(er_fund_params *p)
     p->precision = 0;
     p->ransac_threshold = 0;
     p->seed = 42;
-    p->refine = 1;
+    p->refine = 0; /* measured: no gain on gt-warped (README.txt) */
     p->check_degenerate = 1;
     p->degenerate_fraction = 0.9;
 }

@@ -18,7 +18,8 @@ typedef struct {
     double precision;        /* cap on the ORSA threshold, px; 0 = automatic */
     double ransac_threshold; /* > 0: plain RANSAC with this threshold, px */
     uint64_t seed;           /* random seed */
-    int refine;              /* 1: Sampson refinement (Ceres) after the 8-point refit */
+    int refine;              /* 1: Sampson refinement (Ceres) after the 8-point refit;
+                                0 suggested (no gain measured, README.txt) */
     int check_degenerate;    /* 1: refuse planar / pure-rotation configurations */
     double degenerate_fraction; /* fraction of inliers explained by one
                                    homography above which F is refused (0.9) */

@@ -107,7 +107,7 @@ int main(int argc, char **argv)
 {
     er_fund_params p;
     double precision, ransac;
-    int iterations, seed, norefine, allowdeg, npos, code;
+    int iterations, seed, refine, allowdeg, npos, code;
     char **pos = malloc((size_t)argc * sizeof *pos);
     const er_opt opts[] = {
         {"precision", ER_OPT_DOUBLE, &precision, "0", 0, 1e6, NULL, "P",
@@ -118,8 +118,8 @@ int main(int argc, char **argv)
          "number of random samples"},
         {"seed", ER_OPT_INT, &seed, "42", 0, 2147483647, NULL, "S",
          "random seed (0 = from the clock)"},
-        {"no-refine", ER_OPT_FLAG, &norefine, NULL, 0, 0, NULL, NULL,
-         "skip the Sampson refinement (Ceres) after the 8-point refit"},
+        {"refine", ER_OPT_FLAG, &refine, NULL, 0, 0, NULL, NULL,
+         "refine F by the Sampson error (Ceres) after the 8-point refit"},
         {"allow-degenerate", ER_OPT_FLAG, &allowdeg, NULL, 0, 0, NULL, NULL,
          "output F even when one homography explains the inliers"},
     };
@@ -147,7 +147,7 @@ int main(int argc, char **argv)
     p.ransac_threshold = ransac;
     p.iterations = iterations;
     p.seed = seed ? (unsigned)seed : (unsigned)time(NULL);
-    p.refine = !norefine;
+    p.refine = refine;
     p.check_degenerate = !allowdeg;
     er_error_clear(&err);
     code = run(pos, &p, &err);

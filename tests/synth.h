@@ -99,7 +99,7 @@ static void synth_matches(er_match *m, int n, const synth_rig *g, double w, doub
 }
 
 /* max_ij |A_ij - B_ij| after both are normalized (sign included). */
-static double synth_mat_diff(const double *A, const double *B)
+static inline double synth_mat_diff(const double *A, const double *B)
 {
     double a[9], b[9], d = 0;
     int i;

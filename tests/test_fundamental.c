@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "er_fund_refine.h"
 #include "er_fundamental.h"
 #include "er_linalg.h"
 #include "synth.h"
@@ -113,6 +114,29 @@ int main(void)
         check(er_fund_8point(F, m, 7, 1, NULL) != ER_OK, "8-point needs 8");
         for (int i = 0; i < 40; i++) { m[i].x1 = m[i].x0; m[i].y1 = 2 * m[i].x0; m[i].y0 = 3 * m[i].x0; }
         check(er_fund_8point(F, m, 40, 1, NULL) != ER_OK, "collinear points rejected");
+    }
+    /* Sampson refinement (Ceres): lowers the cost, keeps rank 2 */
+    {
+        synth_rig g;
+        double ang[3] = {0.1, 0.3, -0.05}, t[3] = {1, 0.2, 0.1}, F[9], c8 = 0, cr = 0;
+        er_match m[200];
+        er_error err;
+        int i;
+        synth_make_rig(&g, 700, 720, 640, 480, ang, t);
+        synth_matches(m, 200, &g, 640, 480, &rng);
+        for (i = 0; i < 200; i++) {
+            m[i].x0 += 1.0 * er_rng_normal(&rng);
+            m[i].y1 += 1.0 * er_rng_normal(&rng);
+        }
+        check(er_fund_8point(F, m, 200, 1, NULL) == ER_OK, "8-point on noisy data");
+        for (i = 0; i < 200; i++)
+            c8 += er_fund_sampson2(F, &m[i]);
+        check(er_fund_refine_sampson(F, m, 200, &err) == ER_OK, "refine: %s", err.msg);
+        for (i = 0; i < 200; i++)
+            cr += er_fund_sampson2(F, &m[i]);
+        check(cr < c8, "Sampson cost %g -> %g", c8, cr);
+        check(fabs(er_mat3_det(F)) < 1e-12 && fabs(er_mat3_norm(F) - 1) < 1e-12, "rank 2, unit norm");
+        printf("Sampson refinement: cost %.6g -> %.6g\n", c8, cr);
     }
     return check_report("test_fundamental");
 }

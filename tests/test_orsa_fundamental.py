@@ -70,7 +70,9 @@ def test_reproducible_and_ransac():
         outs.append(open(F).read() + open(inl).read())
     assert outs[0] == outs[1]
     F, inl = os.path.join(d, "Fr.txt"), os.path.join(d, "ir.txt")
-    p = run(PROG, "--ransac", "1.5", "--no-refine", im0, im1, allm, F, inl, check=0)
+    p = run(PROG, "--ransac", "1.5", im0, im1, allm, F, inl, check=0)
+    assert 250 < int(kv(p.stdout)["inliers"]) <= 330
+    p = run(PROG, "--refine", im0, im1, allm, F, inl, check=0)
     assert 250 < int(kv(p.stdout)["inliers"]) <= 330
 
 

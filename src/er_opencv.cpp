@@ -1,5 +1,7 @@
-// er_sift.cpp - the OpenCV shim behind er_sift.h (the only C++ of the project
-// besides the Ceres glue).  Exceptions never cross the extern "C" boundary.
+// er_opencv.cpp - the OpenCV shim behind er_sift.h and er_decode.h, the only
+// translation unit that sees OpenCV (and the only C++ of the project besides
+// the Ceres glue).  Exceptions never cross the extern "C" boundary.
+#include "er_decode.h"
 #include "er_sift.h"
 
 #include <algorithm>
@@ -11,6 +13,7 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 extern "C" void er_features_delete(er_features *f)
 {
@@ -116,4 +119,40 @@ extern "C" int er_sift_detect_pair(er_features **out0, er_features **out1,
                        r0 != ER_OK ? e0.msg : e1.msg);
     }
     return ER_OK;
+}
+
+extern "C" int er_decode_image(er_image **out, const char *path, er_error *err)
+{
+    *out = nullptr;
+    try {
+        cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+        if (m.empty())
+            return er_fail(err, ER_ERR, "%s: cannot read this image (missing, or not "
+                           "a format OpenCV decodes)", path);
+        if (er_image_check_size(m.cols, m.rows, err) != ER_OK)
+            return ER_ERR;
+        const int cin = m.channels();
+        const int c = cin >= 3 ? 3 : 1;
+        const double scale = m.depth() == CV_16U ? 1.0 / 257.0 : m.depth() == CV_8U ? 1.0 : -1;
+        if (scale < 0)
+            return er_fail(err, ER_ERR, "%s: unsupported sample type", path);
+        er_image *im = er_image_new(m.cols, m.rows, c, err);
+        if (!im)
+            return ER_ERR;
+        for (int y = 0; y < m.rows; y++)
+            for (int x = 0; x < m.cols; x++) {
+                float *d = im->data + (size_t)c * ((size_t)y * m.cols + x);
+                for (int k = 0; k < c; k++) {
+                    // OpenCV stores BGR(A): channel 2 - k gives RGB
+                    int ks = c == 3 ? 2 - k : 0;
+                    double v = m.depth() == CV_16U ? m.ptr<unsigned short>(y)[cin * x + ks]
+                                                   : m.ptr<unsigned char>(y)[cin * x + ks];
+                    d[k] = (float)(v * scale);
+                }
+            }
+        *out = im;
+        return ER_OK;
+    } catch (const std::exception &e) {
+        return er_fail(err, ER_ERR, "%s: OpenCV could not decode it: %s", path, e.what());
+    }
 }

@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""Accuracy on ../shared/data/gt-warped (real rectified pairs warped by known
+homographies, with thousands of dense ground-truth matches over the whole
+image): fundamental matrices and rectifiers, against OpenCV on the same
+matches.
+
+    python scripts/bench_gt_warped.py [--ratio 0.8]   (a Python with cv2, numpy)
+
+For F: RMS distance of the dense matches to their epipolar lines (both
+images pooled), for ORSA with and without the Ceres refinement, and OpenCV's
+findFundamentalMat (FM_RANSAC 1 px, USAC_MAGSAC 1 px) on the same SIFT matches.
+For each rectifier (on our F and inliers): the dense vertical error (RMS of
+y0' - y1' over the dense matches, output pixels), orthogonality and aspect
+ratio of both images (rectify_metrics), beside OpenCV's
+stereoRectifyUncalibrated on the same F and inliers.
+"""
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(ROOT, "bin")
+SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-warped")
+METHODS = ["hartley", "loop_zhang", "gluckman", "quasi_euclidean"]
+
+
+def run(*args):
+    p = subprocess.run([str(a) for a in args], capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(p.stderr.strip())
+    return dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l)
+
+
+def epi_rms(F, g):
+    x0 = np.c_[g[:, 0:2], np.ones(len(g))]
+    x1 = np.c_[g[:, 2:4], np.ones(len(g))]
+    l1 = x0 @ F.T
+    l0 = x1 @ F
+    r = np.abs(np.sum(x1 * l1, axis=1))
+    d1 = r / np.hypot(l1[:, 0], l1[:, 1])
+    d0 = r / np.hypot(l0[:, 0], l0[:, 1])
+    return float(np.sqrt(np.mean(np.r_[d0, d1] ** 2)))
+
+
+def dense_vertical(H0, H1, g):
+    def ap(H, p):
+        q = np.c_[p, np.ones(len(p))] @ H.T
+        return q[:, :2] / q[:, 2:3]
+    a, b = ap(H0, g[:, 0:2]), ap(H1, g[:, 2:4])
+    return float(np.sqrt(np.mean((a[:, 1] - b[:, 1]) ** 2)))
+
+
+def main():
+    import cv2
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--ratio", type=float, default=0.8)
+    a = ap.parse_args()
+    if not os.path.isdir(SHARED):
+        print("bench_gt_warped: %s is absent" % SHARED)
+        return 1
+    d = tempfile.mkdtemp()
+    for name in sorted(os.listdir(SHARED)):
+        pdir = os.path.join(SHARED, name)
+        im0, im1 = os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png")
+        g = np.loadtxt(os.path.join(pdir, "gt_matches.txt"))
+        m = os.path.join(d, name + "_m.txt")
+        k = run(os.path.join(BIN, "sift_match"), "--ratio", a.ratio, im0, im1, m)
+        print("== %s: %s matches (ratio %.2f), %d dense ground-truth matches"
+              % (name, k["matches"], a.ratio, len(g)))
+        res = {}
+        for label, opt in (("ORSA + Ceres refinement", ["--refine"]), ("ORSA, 8-point (default)", [])):
+            F, inl = os.path.join(d, name + "_F.txt"), os.path.join(d, name + "_inl.txt")
+            k = run(os.path.join(BIN, "orsa_fundamental"), *opt, im0, im1, m, F, inl)
+            res[label] = epi_rms(np.loadtxt(F), g)
+            print("  F %-26s inliers %4s  dense epipolar RMS %.4f px" % (label, k["inliers"],
+                                                                        res[label]))
+        mm = np.loadtxt(m)
+        for label, flag in (("OpenCV FM_RANSAC 1px", cv2.FM_RANSAC),
+                            ("OpenCV USAC_MAGSAC 1px", cv2.USAC_MAGSAC)):
+            Fc, mask = cv2.findFundamentalMat(mm[:, 0:2], mm[:, 2:4], flag, 1.0, 0.999, 10000)
+            # OpenCV's convention is also x1^T F x0 = 0 (points2^T F points1)
+            print("  F %-26s inliers %4d  dense epipolar RMS %.4f px" % (
+                label, int(mask.sum()), epi_rms(Fc, g)))
+        # rectifiers on our default F
+        F, inl = os.path.join(d, name + "_F.txt"), os.path.join(d, name + "_inl.txt")
+        run(os.path.join(BIN, "orsa_fundamental"), im0, im1, m, F, inl)
+        for meth in METHODS + ["opencv"]:
+            H0, H1 = os.path.join(d, name + "_H0.txt"), os.path.join(d, name + "_H1.txt")
+            try:
+                if meth == "opencv":
+                    ii = np.loadtxt(inl)
+                    w, h = cv2.imread(im0).shape[1], cv2.imread(im0).shape[0]
+                    ok, A, B = cv2.stereoRectifyUncalibrated(ii[:, 0:2].astype(np.float32), ii[:, 2:4].astype(np.float32),
+                                                            np.loadtxt(F), (w, h))
+                    np.savetxt(H0, A)
+                    np.savetxt(H1, B)
+                else:
+                    exe = os.path.join(BIN, "rectify_" + meth)
+                    if not os.path.exists(exe):
+                        continue
+                    run(exe, im0, im1, F, inl, H0, H1)
+                k = run(os.path.join(BIN, "rectify_metrics"), im0, im1, H0, H1, inl)
+                dv = dense_vertical(np.loadtxt(H0), np.loadtxt(H1), g)
+                print("  rectify %-16s dense vertical RMS %.3f px  inliers RMS %.3f px  "
+                      "orthogonality %s deg  aspect %s" % (
+                          meth, dv, float(k["rect_error_rms_px"]), k["orthogonality_deg"],
+                          k["aspect_ratio"]))
+            except RuntimeError as e:
+                print("  rectify %-16s FAILED: %s" % (meth, e))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
