@@ -13,7 +13,10 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <cerrno>
+#include <cstdio>
 
 extern "C" void er_features_delete(er_features *f)
 {
@@ -124,7 +127,13 @@ extern "C" int er_sift_detect_pair(er_features **out0, er_features **out1,
 extern "C" int er_decode_image(er_image **out, const char *path, er_error *err)
 {
     *out = nullptr;
+    std::FILE *f = std::fopen(path, "rb");
+    if (!f)
+        return er_fail(err, ER_ERR_IO, "cannot open %s: %s", path, std::strerror(errno));
+    std::fclose(f);
     try {
+        // OpenCV would print its own warnings on stderr: our message is enough
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
         cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
         if (m.empty())
             return er_fail(err, ER_ERR, "%s: cannot read this image (missing, or not "

@@ -24,8 +24,8 @@ def test_bad_input():
     bad = os.path.join(d, "x.jpg")
     with open(bad, "w") as f:
         f.write("not a jpeg")
-    for src in (bad, os.path.join(d, "missing.jpg")):
-        assert_error(run("to_png", src, out), "to_png", 1, "cannot read")
+    for src, part in ((bad, "cannot read"), (os.path.join(d, "missing.jpg"), "cannot open")):
+        assert_error(run("to_png", src, out), "to_png", 1, part)
         assert not os.path.exists(out)
     assert_error(run("to_png", os.path.join(DEMO_DATA, "books", "left.png"),
                      "/nonexistent/o.png"), "to_png", 1, "cannot write")
