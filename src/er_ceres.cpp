@@ -11,10 +11,8 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
-extern "C" {
 #include "er_fundamental.h"
 #include "er_linalg.h"
-}
 
 namespace {
 
@@ -148,5 +146,87 @@ extern "C" int er_fund_refine_sampson(double *F, const er_match *m, int n,
         return er_fail(err, ER_ERR, "Ceres failed: %s", e.what());
     } catch (...) {
         return er_fail(err, ER_ERR, "Ceres failed");
+    }
+}
+
+// ---- quasi-Euclidean rectification (er_quasi_euclidean.h) ----
+#include "er_quasi_euclidean.h"
+
+namespace {
+
+// One match: the residual of eq. 36 with the analytic Jacobian of eq. 37.
+class QeCost : public ceres::SizedCostFunction<1, 6> {
+public:
+    QeCost(const er_match &m, const er_qe_sizes &s) : m_(m), s_(s) {}
+    bool Evaluate(double const *const *p, double *r, double **J) const override
+    {
+        double g[6];
+        r[0] = er_qe_residual(J && J[0] ? g : nullptr, p[0], &s_, &m_);
+        if (J && J[0])
+            for (int j = 0; j < 6; j++)
+                J[0][j] = g[j];
+        return std::isfinite(r[0]);
+    }
+
+private:
+    er_match m_;
+    er_qe_sizes s_;
+};
+
+double qe_rms(const double *p, const er_match *m, int n, const er_qe_sizes *s)
+{
+    double c = 0;
+    for (int i = 0; i < n; i++) {
+        double e = er_qe_residual(nullptr, p, s, &m[i]);
+        c += e * e;
+    }
+    return std::sqrt(c / n);
+}
+
+} // namespace
+
+extern "C" int er_qe_solve(er_qe_result *res, const er_match *m, int n,
+                           const er_qe_sizes *s, er_error *err)
+{
+    static const double starts[5] = {0, -1, -0.5, 0.5, 1};
+    if (n < 6)
+        return er_fail(err, ER_ERR, "quasi-Euclidean: %d inliers, at least 6 needed", n);
+    try {
+        bool have = false;
+        for (int k = 0; k < 5; k++) {
+            double p[6] = {0, 0, 0, 0, 0, starts[k]};
+            double r0 = qe_rms(p, m, n, s);
+            ceres::Problem problem;
+            for (int i = 0; i < n; i++)
+                problem.AddResidualBlock(new QeCost(m[i], *s), nullptr, p);
+            ceres::Solver::Options opt;
+            opt.minimizer_type = ceres::TRUST_REGION;
+            opt.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+            opt.linear_solver_type = ceres::DENSE_QR;
+            opt.max_num_iterations = 200;
+            opt.minimizer_progress_to_stdout = false;
+            opt.logging_type = ceres::SILENT;
+            opt.num_threads = 1;
+            ceres::Solver::Summary sum;
+            ceres::Solve(opt, &problem, &sum);
+            double r1 = qe_rms(p, m, n, s);
+            if (!std::isfinite(r1))
+                continue;
+            if (!have || r1 < res->final_rms) {
+                have = true;
+                res->initial_rms = r0;
+                res->final_rms = r1;
+                res->iterations = (int)sum.iterations.size() - 1;
+                std::memcpy(res->p, p, sizeof p);
+                res->alpha = (s->w0 + s->h0) * std::pow(3.0, p[5]);
+            }
+            if (k == 0 && r1 <= 1.0) // a good minimum from the default start
+                break;
+        }
+        if (!have)
+            return er_fail(err, ER_ERR, "quasi-Euclidean: no convergence");
+        return ER_OK;
+    } catch (const std::exception &e) {
+        return er_fail(err, ER_ERR, "Ceres failed: %s", e.what());
     }
 }

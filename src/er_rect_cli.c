@@ -22,12 +22,13 @@ static void print_epipole(const char *name, const double *e)
 }
 
 static int run(char **pos, const char *frame, double margin, er_rectifier method,
-               er_error *err)
+               int exact, er_error *err)
 {
     er_rect_input in;
     er_match *m = NULL;
     double H0[9], H1[9], e0[3], e1[3], cond;
     int W, Hh, r = ER_ERR, bad;
+    char report[ER_REPORT_SIZE] = "";
     er_rect_errors e;
     er_frame mode = strcmp(frame, "valid") == 0 ? ER_FRAME_VALID
                   : strcmp(frame, "input") == 0 ? ER_FRAME_INPUT : ER_FRAME_FULL;
@@ -38,6 +39,7 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
         er_matches_read(&m, NULL, &in.n, pos[3], err) != ER_OK)
         goto done;
     in.m = m;
+    in.report = report;
     if (!(er_mat3_norm(in.F) > 0) || !er_fund_epipoles(e0, e1, in.F)) {
         er_fail(err, ER_ERR, "%s: not a fundamental matrix", pos[2]);
         goto done;
@@ -65,7 +67,7 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
         method(H0, H1, &in, err) != ER_OK)
         goto done;
     cond = er_rect_condition(in.F, H0, H1);
-    if (!(cond < 1e-6)) {
+    if (exact && !(cond < 1e-6)) {
         er_fail(err, ER_ERR, "internal error: the homographies do not rectify F "
                 "(residual %.3g)", cond);
         goto done;
@@ -89,6 +91,7 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
     printf("condition_residual=%.3g\n", cond);
     print_epipole("epipole0", e0);
     print_epipole("epipole1", e1);
+    fputs(report, stdout);
     r = ER_OK;
 done:
     free(m);
@@ -96,7 +99,7 @@ done:
 }
 
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
-                     er_rectifier method)
+                     er_rectifier method, int exact)
 {
     const char *frame;
     double margin;
@@ -133,7 +136,7 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
         return code;
     }
     er_error_clear(&err);
-    code = run(pos, frame, margin, method, &err);
+    code = run(pos, frame, margin, method, exact, &err);
     free(pos);
     if (code != ER_OK) {
         fprintf(stderr, "%s: %s\n", prog, err.msg);

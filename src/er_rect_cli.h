@@ -8,8 +8,11 @@
 #include "er_rectify.h"
 
 /* Parse, read, rectify (check epipoles, method, orientation, framing), write
- * H0 and H1, print the figures.  Returns the exit status. */
+ * H0 and H1, print the figures.  exact: the method rectifies F exactly (the
+ * condition F ~ H1^T [i]_x H0 is then checked); 0 for a method that fits
+ * the inliers (quasi-Euclidean), whose condition residual is only printed.
+ * Returns the exit status. */
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
-                     er_rectifier method);
+                     er_rectifier method, int exact);
 
 #endif

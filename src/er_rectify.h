@@ -30,7 +30,11 @@ typedef struct {
     const er_match *m;      /* inliers */
     int n;
     int w0, h0, w1, h1;     /* image sizes */
+    char *report;           /* NULL, or ER_REPORT_SIZE chars where a method
+                               may write extra key=value lines */
 } er_rect_input;
+
+#define ER_REPORT_SIZE 1024
 
 /* A rectifier: (H0, H1) with F ~ H1^T [i]_x H0 exactly, before framing. */
 typedef int (*er_rectifier)(double *H0, double *H1, const er_rect_input *in,
