@@ -26,7 +26,7 @@ CERES_LIBS = -lceres -lglog
 
 # Executables: those of C only, and those that link the OpenCV shim.
 C_PROGS  = warp_epipolar compose_pair rectify_hartley rectify_loop_zhang \
-           rectify_gluckman rectify_metrics
+           rectify_gluckman rectify_metrics rectify_calibrated
 CV_PROGS = sift_match to_png
 CERES_PROGS = orsa_fundamental rectify_quasi_euclidean
 PROGS    = $(C_PROGS) $(CV_PROGS) $(CERES_PROGS)
@@ -35,12 +35,12 @@ LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c er_linalg.c \
           er_rng.c er_fundamental.c er_homography.c er_orsa.c er_fund_estimate.c \
           er_warp.c er_draw.c er_rectify.c er_hartley.c er_loop_zhang.c \
           er_gluckman.c er_rect_cli.c er_metrics.c \
-          er_quasi_euclidean.c
+          er_quasi_euclidean.c er_calibrated.c
 LIB_OBJ = $(LIB_SRC:%.c=build/%.o)
 SHIM_OBJ = build/er_opencv.o
 CERES_OBJ = build/er_ceres.o
 
-TESTS = test_png test_io test_fundamental test_orsa test_rectify tool_warp
+TESTS = test_png test_io test_fundamental test_orsa test_rectify test_quasi_euclidean test_calibrated tool_warp
 
 HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 	test -f /usr/include/opencv4/opencv2/features2d.hpp && \

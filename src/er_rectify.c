@@ -187,6 +187,10 @@ int er_rect_frame(double *H0, double *H1, int *W, int *H, const er_rect_input *i
             ymax[k] = fmax(ymax[k], py[k][i]);
         }
     }
+    if (in->common_offset) { /* one horizontal range for both */
+        xmin[0] = xmin[1] = fmin(xmin[0], xmin[1]);
+        xmax[0] = xmax[1] = fmax(xmax[0], xmax[1]);
+    }
     if (mode == ER_FRAME_FULL || mode == ER_FRAME_INPUT) {
         double y0 = fmin(ymin[0], ymin[1]), y1 = fmax(ymax[0], ymax[1]);
         double wf = fmax(xmax[0] - xmin[0], xmax[1] - xmin[1]);
@@ -230,6 +234,11 @@ int er_rect_frame(double *H0, double *H1, int *W, int *H, const er_rect_input *i
                 for (k = 0; k < 2; k++) {
                     lk[k] = fmax(L[k][a], L[k][b]);
                     wid = fmin(wid, fmin(Rr[k][a], Rr[k][b]) - lk[k]);
+                }
+                if (in->common_offset) { /* the intersection of both spans */
+                    double l = fmax(lk[0], lk[1]);
+                    wid = fmin(fmin(Rr[0][a], Rr[0][b]), fmin(Rr[1][a], Rr[1][b])) - l;
+                    lk[0] = lk[1] = l;
                 }
                 if (wid > 0 && wid * hgt > best) {
                     best = wid * hgt;

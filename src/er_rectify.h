@@ -32,6 +32,9 @@ typedef struct {
     int w0, h0, w1, h1;     /* image sizes */
     char *report;           /* NULL, or ER_REPORT_SIZE chars where a method
                                may write extra key=value lines */
+    int common_offset;      /* framing: 1 = the same horizontal offset for both
+                               images (new cameras differing only in their
+                               centres, calibrated case); 0 = one per image */
 } er_rect_input;
 
 #define ER_REPORT_SIZE 1024

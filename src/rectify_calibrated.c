@@ -1,0 +1,172 @@
+/* rectify_calibrated - rectification of a calibrated pair from its camera
+ * matrices (Fusiello, Trucco, Verri 2000, seed 001): the rectifying
+ * homographies T_k = Q_nk Q_ok^-1 of er_calibrated.h, then the project's
+ * orientation and framing (the same for both images, so that the new
+ * cameras still differ only in their optical centres), and optionally the
+ * new camera matrices Pn_k = H_k Po_k (the framing included). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "er_calibrated.h"
+#include "er_cli.h"
+#include "er_fundamental.h"
+#include "er_io.h"
+#include "er_linalg.h"
+#include "er_png.h"
+#include "er_rectify.h"
+
+#define PROG "rectify_calibrated"
+
+/* F of two cameras, x1^T F x0 = 0: F = [e1]_x Q1 Q0^-1 with e1 = P1 c0 the
+ * image of the centre of camera 0 (Hartley & Zisserman, eq. 9.1 with the
+ * pseudo-inverse of P0 replaced by Q0^-1, valid for finite cameras). */
+static void camera_F(double *F, const double *P0, const double *P1)
+{
+    double c0[3], Q0[9], Q1[9], Q0i[9], e1[3], E[9];
+    int i;
+    er_calib_centre(c0, P0);
+    for (i = 0; i < 3; i++) {
+        Q0[3 * i] = P0[4 * i]; Q0[3 * i + 1] = P0[4 * i + 1]; Q0[3 * i + 2] = P0[4 * i + 2];
+        Q1[3 * i] = P1[4 * i]; Q1[3 * i + 1] = P1[4 * i + 1]; Q1[3 * i + 2] = P1[4 * i + 2];
+        e1[i] = P1[4 * i] * c0[0] + P1[4 * i + 1] * c0[1] + P1[4 * i + 2] * c0[2] + P1[4 * i + 3];
+    }
+    er_mat3_inverse(Q0i, Q0);
+    er_mat3_cross(E, e1);
+    er_mat3_mul(F, E, Q1);
+    er_mat3_mul(F, F, Q0i);
+}
+
+static void mul34(double *Pn, const double *H, const double *P)
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 4; j++)
+            Pn[4 * i + j] = H[3 * i] * P[j] + H[3 * i + 1] * P[4 + j] + H[3 * i + 2] * P[8 + j];
+}
+
+static int run(char **pos, int npos, const char *frame, int raw, int typo, double du0,
+               const char *matches, er_error *err)
+{
+    double Po[2][12], T[2][9], Pn[2][12], e0[3], e1[3];
+    er_rect_input in;
+    er_calib_options opt;
+    er_match *m = NULL;
+    int n = 0, W = 0, Hh = 0, k, r = ER_ERR;
+    er_frame mode = strcmp(frame, "valid") == 0 ? ER_FRAME_VALID
+                  : strcmp(frame, "input") == 0 ? ER_FRAME_INPUT : ER_FRAME_FULL;
+    memset(&in, 0, sizeof in);
+    if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
+        er_png_read_size(&in.w1, &in.h1, pos[1], err) != ER_OK ||
+        er_matrix_read(Po[0], 3, 4, pos[2], err) != ER_OK ||
+        er_matrix_read(Po[1], 3, 4, pos[3], err) != ER_OK)
+        return ER_ERR;
+    if (matches && er_matches_read(&m, NULL, &n, matches, err) != ER_OK)
+        return ER_ERR;
+    opt.paper_typo = typo;
+    opt.du0 = du0;
+    if (er_calib_rectify(T[0], T[1], Pn[0], Pn[1], Po[0], Po[1], &opt, err) != ER_OK)
+        goto done;
+    camera_F(in.F, Po[0], Po[1]);
+    in.m = m;
+    in.n = n;
+    in.common_offset = 1;
+    if (!raw) {
+        if (er_rect_orient(T[0], T[1], &in, err) != ER_OK ||
+            er_rect_frame(T[0], T[1], &W, &Hh, &in, mode, 4.0, err) != ER_OK)
+            goto done;
+        for (k = 0; k < 2; k++)
+            mul34(Pn[k], T[k], Po[k]); /* Pn = H Po: same centre, new image frame */
+    } else {
+        W = in.w0;
+        Hh = in.h0;
+    }
+    if (er_matrix_write(pos[4], T[0], 3, 3, err) != ER_OK)
+        goto done;
+    if (er_matrix_write(pos[5], T[1], 3, 3, err) != ER_OK ||
+        (npos == 8 && (er_matrix_write(pos[6], Pn[0], 3, 4, err) != ER_OK ||
+                       er_matrix_write(pos[7], Pn[1], 3, 4, err) != ER_OK))) {
+        for (k = 4; k < npos; k++)
+            remove(pos[k]);
+        goto done;
+    }
+    printf("output_size=%d %d\n", W, Hh);
+    if (m) {
+        er_rect_errors e;
+        er_rect_errors_compute(&e, T[0], T[1], m, n);
+        printf("rect_error_mean_px=%.6g\nrect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n",
+               e.err_mean, e.err_rms, e.err_max);
+        printf("disparity_min=%.6g\ndisparity_max=%.6g\n", e.disp_min, e.disp_max);
+    }
+    printf("condition_residual=%.3g\n", er_rect_condition(in.F, T[0], T[1]));
+    if (er_fund_epipoles(e0, e1, in.F)) {
+        for (k = 0; k < 2; k++) {
+            const double *e = k ? e1 : e0;
+            double nn = hypot(e[0], e[1]);
+            if (fabs(e[2]) <= 1e-12 * nn)
+                printf("epipole%d=at_infinity %.9g %.9g\n", k, e[0] / nn, e[1] / nn);
+            else
+                printf("epipole%d=%.9g %.9g\n", k, e[0] / e[2], e[1] / e[2]);
+        }
+    }
+    r = ER_OK;
+done:
+    free(m);
+    return r;
+}
+
+int main(int argc, char **argv)
+{
+    const char *frame, *matches;
+    int raw, typo, npos, code;
+    double du0;
+    char **pos = malloc((size_t)argc * sizeof *pos);
+    const er_opt opts[] = {
+        {"frame", ER_OPT_CHOICE, &frame, "full", 0, 0, "full|valid|input", NULL,
+         "output framing (as the uncalibrated rectifiers, one offset for both)"},
+        {"matches", ER_OPT_STRING, &matches, NULL, 0, 0, NULL, "FILE",
+         "report the rectification error of these matches (x0 y0 x1 y1)"},
+        {"raw", ER_OPT_FLAG, &raw, NULL, 0, 0, NULL, NULL,
+         "write T1, T2, Pn1, Pn2 exactly as the paper's rectify (no orientation, framing)"},
+        {"paper-typo", ER_OPT_FLAG, &typo, NULL, 0, 0, NULL, NULL,
+         "as the printed code: [A2,R2,t2] = art(Po1), i.e. A = A1"},
+        {"shift-u0", ER_OPT_DOUBLE, &du0, "0", -1e6, 1e6, NULL, "D",
+         "add D to A(1,3) (the paper adds 160 for the Sport pair)"},
+    };
+    const er_cli cli = {
+        PROG, "im0.png im1.png P0.txt P1.txt H0.txt H1.txt [Pn0.txt Pn1.txt]",
+        "Rectification of a calibrated pair from its 3x4 camera matrices (Fusiello, "
+        "Trucco, Verri 2000).",
+        "  im0.png, im1.png  the images (only their sizes are read)\n"
+        "  P0.txt, P1.txt    3x4 camera matrices (3 lines of 4 numbers), x ~ P X\n"
+        "  H0.txt, H1.txt    output homographies, original -> rectified pixels\n"
+        "  Pn0.txt, Pn1.txt  optional output: the new camera matrices (3x4)\n"
+        "stdout: output_size=W H, with --matches rect_error_{mean,rms,max}_px=,\n"
+        "  disparity_min=, disparity_max=; condition_residual= (against the F of\n"
+        "  the cameras), epipole0=, epipole1=\n",
+        opts, (int)(sizeof opts / sizeof *opts), 6, 8};
+    er_error err;
+    if (!pos) {
+        fprintf(stderr, PROG ": out of memory\n");
+        return 1;
+    }
+    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
+        free(pos);
+        return code;
+    }
+    if (npos == 7) {
+        fprintf(stderr, PROG ": give both Pn0.txt and Pn1.txt, or neither\n");
+        er_cli_usage(&cli, stderr);
+        free(pos);
+        return 2;
+    }
+    er_error_clear(&err);
+    code = run(pos, npos, frame, raw, typo, du0, matches, &err);
+    free(pos);
+    if (code != ER_OK) {
+        fprintf(stderr, PROG ": %s\n", err.msg);
+        return 1;
+    }
+    return 0;
+}
