@@ -9,7 +9,8 @@
 
 CC      ?= cc
 CXX     ?= c++
-PYTHON  ?= python3
+# Debian's own Python (its apt packages: matplotlib for the figures), else any
+PYTHON  ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
 CFLAGS   = -std=c99 -Wall -Wextra -pedantic -O2
 CXXFLAGS = -std=c++17 -Wall -Wextra -O2
 
@@ -93,7 +94,12 @@ test: all $(TESTS:%=build/%)
 	$(PYTHON) tests/run_tests.py
 
 demo: all
-	$(PYTHON) demo/run_demo.py demo/data/books/left.png demo/data/books/right.png --out demo_output
+	$(PYTHON) demo/run_demo.py demo/data/books/left.png demo/data/books/right.png \
+	    --out demo_output/books
+	$(PYTHON) demo/run_demo.py demo/data/chessboard/left01.png demo/data/chessboard/right01.png \
+	    --cameras demo/data/chessboard/P1.txt demo/data/chessboard/P2.txt --out demo_output/chessboard
+	@echo "demo results: $(CURDIR)/demo_output/books/index.html"
+	@echo "              $(CURDIR)/demo_output/chessboard/index.html"
 
 clean:
 	rm -rf build bin

@@ -171,14 +171,55 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
         if (a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1)
             tmp[idx[i]] = 0;
     }
-    for (i = 0; i < n; i++)
-        if (tmp[i]) {
+    /* a point matched to several distinct points of the other image: at most
+     * one of these matches is right, and a model whose epipole falls on the
+     * point fits them all exactly: all are set aside */
+    for (k = 0; k < 2; k++) {
+        int *ord = malloc((size_t)n * sizeof *ord), j, a2;
+        if (!ord) {
+            er_fail(err, ER_ERR_ALLOC, "out of memory");
+            goto done;
+        }
+        for (i = 0, j = 0; i < n; i++)
+            if (tmp[i])
+                ord[j++] = i;
+        /* sort the kept matches by the point of side k (insertion into runs) */
+        for (i = 1; i < j; i++) {
+            int o = ord[i];
+            double xo = k ? m[o].x1 : m[o].x0, yo = k ? m[o].y1 : m[o].y0;
+            for (a2 = i; a2 > 0; a2--) {
+                int q = ord[a2 - 1];
+                double xq = k ? m[q].x1 : m[q].x0, yq = k ? m[q].y1 : m[q].y0;
+                if (xq < xo || (xq == xo && yq <= yo))
+                    break;
+                ord[a2] = q;
+            }
+            ord[a2] = o;
+        }
+        for (i = 0; i + 1 < j; i++) {
+            int a = ord[i], b = ord[i + 1];
+            if ((k ? m[a].x1 == m[b].x1 && m[a].y1 == m[b].y1
+                   : m[a].x0 == m[b].x0 && m[a].y0 == m[b].y0)) {
+                tmp[a] = tmp[b] = 2; /* ambiguous */
+            }
+        }
+        free(ord);
+    }
+    for (i = 0; i < n; i++) {
+        if (tmp[i] == 1) {
             orig[nd] = i;
             d[nd++] = m[i];
+        } else if (tmp[i] == 2) {
+            res->n_ambiguous++;
         }
-    res->n_distinct = nd;
+    }
+    res->n_distinct = nd + res->n_ambiguous;
     if (nd < 8) {
-        er_fail(err, ER_ERR, "only %d distinct matches: at least 8 are needed", nd);
+        if (res->n_ambiguous)
+            er_fail(err, ER_ERR, "only %d distinct unambiguous matches (%d more pair one "
+                    "point with several): at least 8 are needed", nd, res->n_ambiguous);
+        else
+            er_fail(err, ER_ERR, "only %d distinct matches: at least 8 are needed", nd);
         goto done;
     }
     for (k = 0; k < 2; k++) {
@@ -242,6 +283,51 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
         memcpy(res->F, F8, sizeof F8);
         if (p->refine && er_fund_refine_sampson(res->F, inl, k, err) != ER_OK)
             goto done;
+    }
+    /* the ambiguous matches, set aside, are classified by the final F: the
+     * best of each group (smallest error, below the ORSA threshold), whose
+     * points no inlier uses yet, joins the inliers */
+    if (res->n_ambiguous > 0) {
+        int na = 0, a, b;
+        int *amb = malloc((size_t)n * sizeof *amb);
+        double *ae = malloc((size_t)n * sizeof *ae);
+        if (!amb || !ae) {
+            free(amb);
+            free(ae);
+            er_fail(err, ER_ERR_ALLOC, "out of memory");
+            goto done;
+        }
+        for (i = 0; i < n; i++)
+            if (tmp[i] == 2) {
+                double d0, d1;
+                er_fund_distances(&d0, &d1, res->F, &m[i]);
+                amb[na] = i;
+                ae[na++] = d0 > d1 ? d0 : d1;
+            }
+        for (a = 1; a < na; a++) { /* by increasing error */
+            int ia = amb[a];
+            double ea = ae[a];
+            for (b = a; b > 0 && ae[b - 1] > ea; b--) {
+                amb[b] = amb[b - 1];
+                ae[b] = ae[b - 1];
+            }
+            amb[b] = ia;
+            ae[b] = ea;
+        }
+        for (a = 0; a < na && ae[a] <= res->precision; a++) {
+            const er_match *c = &m[amb[a]];
+            int used = 0;
+            for (i = 0; i < n && !used; i++)
+                used = inlier[i] && ((m[i].x0 == c->x0 && m[i].y0 == c->y0) ||
+                                     (m[i].x1 == c->x1 && m[i].y1 == c->y1));
+            if (!used) {
+                inlier[amb[a]] = 1;
+                inl[k++] = *c;
+            }
+        }
+        res->ninliers = k;
+        free(amb);
+        free(ae);
     }
     {
         double s2 = 0, mx = 0;

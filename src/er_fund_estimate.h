@@ -31,6 +31,7 @@ void er_fund_params_default(er_fund_params *p);
 typedef struct {
     double F[9];            /* unit Frobenius norm */
     int n_distinct;         /* matches after removal of duplicates */
+    int n_ambiguous;        /* set aside: a point matched to several points */
     int ninliers;
     double log10_nfa, precision;
     double rms_error, max_error; /* of the inliers, max of the two distances */
@@ -41,7 +42,10 @@ typedef struct {
 
 /* Estimate F from n matches between images of sizes (w0, h0) and (w1, h1).
  * inlier (n flags, given by the caller) marks the inliers among the input
- * matches (a duplicated match counts once: its first occurrence).
+ * matches (a duplicated match counts once: its first occurrence).  Matches
+ * that pair one point with several distinct points of the other image are
+ * ambiguous and set aside (at most one of them is right, and a model whose
+ * epipole falls on the point would fit them all exactly).
  * Errors (ER_ERR, message in err): fewer than 8 distinct matches, matches on
  * a line, no meaningful model, degenerate configuration. */
 int er_fund_estimate(er_fund_result *res, unsigned char *inlier,

@@ -7,9 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Errors below this are taken as this (identical images give 0 residuals:
- * the log of 0 must not break the NFA). */
-#define ORSA_EPS 1e-9
+/* Errors below this (pixels) are taken as this: identical images give 0
+ * residuals (the log of 0 must not break the NFA), and a model whose epipole
+ * falls on a point matched several times gives those matches an error of
+ * exactly 0, which would fake an extremely meaningful fit.  Keypoints are
+ * not localised better than a hundredth of a pixel anyway. */
+#define ORSA_EPS 0.01f
 
 typedef struct {
     float e;
@@ -112,7 +115,7 @@ static double best_nfa(orsa_ws *ws, double cap, double beat, int *kbest, double 
     *eps = 0;
     memset(count, 0, sizeof count);
     for (i = 0; i < pb->n; i++) {
-        double e = ws->err[i] < ORSA_EPS ? ORSA_EPS : ws->err[i];
+        float e = ws->err[i] < ORSA_EPS ? ORSA_EPS : ws->err[i];
         /* only errors with alpha0 e < 1 can lower the NFA */
         if (e < lim[ws->side[i]]) {
             b = bin_index(alpha0[ws->side[i]] * e);
@@ -131,7 +134,7 @@ static double best_nfa(orsa_ws *ws, double cap, double beat, int *kbest, double 
         for (i = 0; i < pb->n; i++)
             if (ws->bin_of[i] >= 0) {
                 err_idx *d = &ws->buf[fill[ws->bin_of[i]]++];
-                d->e = ws->err[i] < ORSA_EPS ? (float)ORSA_EPS : ws->err[i];
+                d->e = ws->err[i] < ORSA_EPS ? ORSA_EPS : ws->err[i];
                 d->i = i;
             }
     }
@@ -194,7 +197,7 @@ static double local_opt(er_orsa_result *res, const er_orsa_problem *pb,
         memcpy(res->model, model, (size_t)pb->model_size * sizeof(double));
         res->ninliers = 0;
         for (i = 0; i < pb->n; i++) {
-            double e = ws->err[i] < ORSA_EPS ? ORSA_EPS : ws->err[i];
+            float e = ws->err[i] < ORSA_EPS ? ORSA_EPS : ws->err[i];
             res->inlier[i] = e <= eps;
             res->ninliers += res->inlier[i];
         }
@@ -279,7 +282,7 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
                 v = -(double)k; /* more inliers is better */
                 eps = par->ransac_threshold;
             } else {
-                v = best_nfa(&ws, cap, best < 0 ? best : 0, &k, &eps);
+                v = best_nfa(&ws, cap, best, &k, &eps);
             }
             if (k > 0 && v < best) {
                 best = v;
@@ -287,8 +290,8 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
                 memcpy(res->model, M, (size_t)pb->model_size * sizeof(double));
                 res->ninliers = 0;
                 for (i = 0; i < n; i++) {
-                    double e = ws.err[i] < ORSA_EPS ? ORSA_EPS : ws.err[i];
-                    res->inlier[i] = e <= eps;
+                    float e = ws.err[i] < ORSA_EPS ? ORSA_EPS : ws.err[i];
+                    res->inlier[i] = e <= (float)eps; /* the float of the sorted errors */
                     res->ninliers += res->inlier[i];
                 }
                 res->precision = eps;

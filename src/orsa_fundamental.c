@@ -87,8 +87,8 @@ static int run(char **pos, const er_fund_params *p, er_error *err)
         remove(pos[3]);
         goto done;
     }
-    printf("matches=%d\ndistinct_matches=%d\ninliers=%d\n", n, res.n_distinct,
-           res.ninliers);
+    printf("matches=%d\ndistinct_matches=%d\nambiguous_matches=%d\ninliers=%d\n", n,
+           res.n_distinct, res.n_ambiguous, res.ninliers);
     printf("log10_nfa=%.4g\nprecision_px=%.6g\nrms_error_px=%.6g\nmax_error_px=%.6g\n",
            res.log10_nfa, res.precision, res.rms_error, res.max_error);
     printf("iterations=%d\nhomography_fraction=%.4g\n", res.iterations,

@@ -1,0 +1,183 @@
+"""The demo: end to end on the default pair, JPEG input, different sizes,
+the epipole inside (polarect), unrelated images, a missing file; the IPOL
+description; the results page in a real headless browser."""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+from testlib import BUILD, DEMO_DATA, ROOT, Skip, run, shared, tmpdir
+
+DEMO = os.path.join(ROOT, "demo", "run_demo.py")
+LEFT = os.path.join(DEMO_DATA, "books", "left.png")
+RIGHT = os.path.join(DEMO_DATA, "books", "right.png")
+_cache = {}
+
+
+def demo(*args):
+    p = subprocess.run([sys.executable, DEMO] + [str(a) for a in args],
+                       capture_output=True, text=True, timeout=600)
+    return p
+
+
+def default_run():
+    """One demo run on the default pair, shared by the tests."""
+    if "out" not in _cache:
+        out = os.path.join(tmpdir(), "demo")
+        p = demo(LEFT, RIGHT, "--out", out)
+        assert p.returncode == 0, p.stdout + p.stderr
+        _cache["out"], _cache["stdout"] = out, p.stdout
+    return _cache["out"]
+
+
+def test_default_pair_end_to_end():
+    out = default_run()
+    s = json.load(open(os.path.join(out, "summary.json")))
+    assert s["image0"] == {"w": 612, "h": 459} and s["image1"] == {"w": 612, "h": 459}
+    assert s["matches"] >= 50 and s["inliers"] >= 50
+    assert len(s["F"]) == 3 and all(len(r) == 3 for r in s["F"])
+    assert set(s["methods"]) == {"hartley", "loop_zhang", "gluckman", "quasi_euclidean"}
+    for name, m in s["methods"].items():
+        assert m["status"] == "ok", (name, m["error"])
+        for key in ("H0", "H1", "output_size", "rect_error_px", "orthogonality_deg",
+                    "aspect_ratio", "area_ratio", "disparity_range", "seconds"):
+            assert key in m, (name, key)
+        assert m["rect_error_px"]["rms"] < 1.0, (name, m["rect_error_px"])
+        for f in ("H0.txt", "H1.txt", "rectified_0.png", "rectified_1.png", "original_0.png",
+                  "original_1.png", "composite.png"):
+            assert os.path.getsize(os.path.join(out, name, f)) > 0, (name, f)
+    info = dict(l.split("=", 1) for l in open(os.path.join(out, "algo_info.txt")).read().split("\n") if l)
+    assert info["loop_zhang_status"] == "ok" and int(info["inliers"]) == s["inliers"]
+    # progress: one line per step with its time
+    assert re.search(r"sift_match\s+ok \(\d+\.\d+ s\)", _cache["stdout"])
+
+
+def test_ipol_description():
+    ddl = json.load(open(os.path.join(ROOT, "ipol_description.json")))
+    for section in ("general", "build", "inputs", "params", "run", "results", "archive"):
+        assert section in ddl, section
+    assert "xlink_article" in ddl["general"]
+    assert len(ddl["inputs"]) == 2
+    for i in ddl["inputs"]:
+        assert i["dtype"] == "3x8i" and i["ext"] == ".png" and int(i["max_pixels"]) > 0
+    for prm in ddl["params"]:
+        assert "$" + prm["id"] in ddl["run"], prm["id"]
+        assert "default_value" in prm, prm["id"]
+    assert "${bin}" in ddl["run"] and "run_demo.py" in ddl["run"]
+    # every file named in results and archive is produced by a run
+    out = default_run()
+    named = []
+    for r in ddl["results"]:
+        c = r["contents"]
+        if r["type"] == "gallery":
+            named += [v["img"] for v in c.values()]
+        elif r["type"] in ("html_text", "text_file"):
+            named.append(c)
+        elif r["type"] == "file_download":
+            named += list(c.values())
+    named += list(ddl["archive"]["files"])
+    for f in named:
+        assert os.path.exists(os.path.join(out, f)), "%s is named in the DDL, not produced" % f
+    # the run command parses with the defaults (as IPOL substitutes them)
+    cmd = ddl["run"]
+    for prm in ddl["params"]:
+        cmd = cmd.replace("$" + prm["id"], str(prm["default_value"]))
+    assert "$" not in cmd.replace("${bin}", ""), cmd
+
+
+def test_jpeg_input():
+    l, r = shared("books", "left.jpg"), shared("books", "right.jpg")
+    out = os.path.join(tmpdir(), "jpg")
+    p = demo(l, r, "--out", out, "--method", "loop_zhang")
+    assert p.returncode == 0, p.stdout + p.stderr
+    with open(os.path.join(out, "input_0.png"), "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+    s = json.load(open(os.path.join(out, "summary.json")))
+    assert s["methods"]["loop_zhang"]["status"] == "ok"
+
+
+def test_different_sizes():
+    d = tmpdir()
+    small = os.path.join(d, "small.png")
+    run("tool_warp", RIGHT, small, 520, 400, 0.95, 0, -10, 0, 0.95, -8, 0, 0, 1, check=0)
+    out = os.path.join(d, "out")
+    p = demo(LEFT, small, "--out", out, "--method", "all")
+    assert p.returncode == 0, p.stdout + p.stderr
+    s = json.load(open(os.path.join(out, "summary.json")))
+    assert s["image1"] == {"w": 520, "h": 400}
+    assert any(m["status"] == "ok" for m in s["methods"].values()), s["methods"]
+
+
+def test_epipole_inside_polarect():
+    c0, c1 = shared("polarect", "corridor0.jpg"), shared("polarect", "corridor1.jpg")
+    out = os.path.join(tmpdir(), "polar")
+    p = demo(c0, c1, "--out", out)
+    assert p.returncode == 0, p.stdout + p.stderr
+    s = json.load(open(os.path.join(out, "summary.json")))
+    for name, m in s["methods"].items():
+        assert m["status"] == "failed", name
+        assert "epipole inside image" in m["error"], (name, m["error"])
+    page = open(os.path.join(out, "index.html")).read()
+    assert "failed" in page and "epipole inside image" in page
+
+
+def test_unrelated_images():
+    out = os.path.join(tmpdir(), "unrelated")
+    p = demo(LEFT, os.path.join(DEMO_DATA, "chessboard", "left01.png"), "--out", out)
+    assert p.returncode != 0
+    msg = open(os.path.join(out, "demo_failure.txt")).read()
+    assert len(msg) > 40 and ("scene" in msg or "matches" in msg), msg
+
+
+def test_missing_file():
+    out = os.path.join(tmpdir(), "missing")
+    p = demo(os.path.join(out, "nope.png"), RIGHT, "--out", out)
+    assert p.returncode != 0
+    assert "nope.png" in open(os.path.join(out, "demo_failure.txt")).read()
+
+
+def test_calibrated_default():
+    cb = os.path.join(DEMO_DATA, "chessboard")
+    out = os.path.join(tmpdir(), "calib")
+    p = demo(os.path.join(cb, "left01.png"), os.path.join(cb, "right01.png"), "--out", out,
+             "--method", "calibrated", "--cameras", os.path.join(cb, "P1.txt"),
+             os.path.join(cb, "P2.txt"))
+    assert p.returncode == 0, p.stdout + p.stderr
+    m = json.load(open(os.path.join(out, "summary.json")))["methods"]["calibrated"]
+    assert m["status"] == "ok" and m["rect_error_px"]["rms"] < 1.0, m
+
+
+def chromium():
+    for c in ("chromium", "chromium-browser", "google-chrome"):
+        p = shutil.which(c)
+        if p:
+            return p
+    return None
+
+
+def test_results_page_in_browser():
+    exe = chromium()
+    if not exe:
+        raise Skip("no chromium (scripts/install_deps.sh --test installs it)")
+    out = default_run()
+    page = "file://" + os.path.join(out, "index.html")
+    prof = tmpdir()
+    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+             "--disable-background-networking", "--disable-component-update", "--disable-sync",
+             "--user-data-dir=" + prof, "--allow-file-access-from-files",
+             "--virtual-time-budget=10000"]
+    p = subprocess.run([exe] + flags + ["--dump-dom", page], capture_output=True, text=True,
+                       timeout=120)
+    m = re.search(r"<title>(.*?)</title>", p.stdout)
+    assert m, "no page title in the DOM: " + p.stderr[-500:]
+    assert m.group(1).startswith("images ok: "), m.group(1)
+    assert int(m.group(1).split(": ")[1]) >= 10
+    shot_dir = os.path.join(BUILD, "test_output")
+    os.makedirs(shot_dir, exist_ok=True)
+    shot = os.path.join(shot_dir, "index.png")
+    subprocess.run([exe] + flags + ["--window-size=1400,2400", "--screenshot=" + shot, page],
+                   capture_output=True, timeout=120)
+    assert os.path.getsize(shot) > 10000, "no screenshot"
+    print("screenshot: %s" % shot)
