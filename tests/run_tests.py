@@ -25,7 +25,7 @@ def main():
     only = sys.argv[1:]
     tests = []
     for exe in sorted(glob.glob(os.path.join(ROOT, "build", "test_*"))):
-        if os.access(exe, os.X_OK) and not exe.endswith((".o", ".c")):
+        if os.path.isfile(exe) and os.access(exe, os.X_OK) and not exe.endswith((".o", ".c")):
             tests.append(("C " + os.path.basename(exe), exe))
     for path in sorted(glob.glob(os.path.join(HERE, "test_*.py"))):
         name = os.path.splitext(os.path.basename(path))[0]

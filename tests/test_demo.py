@@ -174,7 +174,7 @@ def test_results_page_in_browser():
     assert m, "no page title in the DOM: " + p.stderr[-500:]
     assert m.group(1).startswith("images ok: "), m.group(1)
     assert int(m.group(1).split(": ")[1]) >= 10
-    shot_dir = os.path.join(BUILD, "test_output")
+    shot_dir = os.path.join(BUILD, "screenshots")
     os.makedirs(shot_dir, exist_ok=True)
     shot = os.path.join(shot_dir, "index.png")
     subprocess.run([exe] + flags + ["--window-size=1400,2400", "--screenshot=" + shot, page],
