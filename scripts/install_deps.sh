@@ -2,7 +2,10 @@
 # install_deps.sh - install the Debian 12 packages this project needs, and only the missing ones.
 #
 # Idempotent: a package already installed is not touched.  Prints what it installs.
-# Usage: scripts/install_deps.sh [--test]   (--test adds what the test suite needs)
+# Usage: scripts/install_deps.sh [--test]
+#   --test  also what the full test suite and the figures need: chromium (the
+#           results page is checked in a real headless browser) and
+#           python3-matplotlib (plots of make figures)
 #
 # The set is the smallest that works on Debian 12 (bookworm):
 #   build:  gcc g++ make pkg-config
@@ -14,6 +17,12 @@
 set -eu
 
 PKGS="gcc g++ make pkg-config libpng-dev libopencv-features2d-dev libopencv-imgcodecs-dev libceres-dev python3"
+for a in "$@"; do
+    case "$a" in
+        --test) PKGS="$PKGS chromium python3-matplotlib" ;;
+        *) echo "usage: scripts/install_deps.sh [--test]" >&2; exit 2 ;;
+    esac
+done
 
 missing=""
 for p in $PKGS; do
