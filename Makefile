@@ -26,7 +26,7 @@ CERES_CFLAGS = $(shell pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/inc
 CERES_LIBS = -lceres -lglog
 
 # Executables: those of C only, and those that link the OpenCV shim.
-C_PROGS  = warp_epipolar compose_pair rectify_hartley rectify_loop_zhang \
+C_PROGS  = fit_fundamental warp_epipolar compose_pair rectify_hartley rectify_loop_zhang \
            rectify_gluckman rectify_metrics rectify_calibrated
 CV_PROGS = sift_match to_png
 CERES_PROGS = orsa_fundamental rectify_quasi_euclidean

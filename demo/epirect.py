@@ -171,5 +171,9 @@ class Tools:
         self._opt(a, "gap", gap)
         return self.run("compose_pair", *(a + [left, right, out]))
 
+    def fit_fundamental(self, matches, F, normalization=True):
+        a = [] if normalization else ["--no-normalization"]
+        return self.run("fit_fundamental", *(a + [matches, F]))
+
     def to_png(self, src, out):
         return self.run("to_png", src, out)

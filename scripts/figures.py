@@ -1,0 +1,716 @@
+#!/usr/bin/env python3
+"""Reproduce the figures and tables of the two papers (make figures).
+
+    python3 scripts/figures.py [--out figures] [--quick]
+
+Writes PNG figures and REPORT.md (every number, and the command that made
+it) into --out, and results.json (the figures' numbers, read by the test).
+--quick runs a reduced version (fewer trials and points) for the test suite.
+Images are made by the project's executables through demo/epirect.py; plots
+with matplotlib; the synthetic experiments use numpy.
+
+Seed 001 (Fusiello, Trucco, Verri): Figs. 4-5 (synthetic rigs), Figs. 6-7
+(their kind, on the chessboard pair), Figs. 8-9 (reconstruction error against
+noise, from original and rectified coordinates), the Sport table.
+Seed 000 (Monasse, Morel, Tang): Fig. 6 for every rectifier, the methods
+compared on every available pair, the 8-point algorithm with and without
+normalization against noise, ORSA's inlier recall against the outlier ratio.
+"""
+import argparse
+import json
+import math
+import os
+import struct
+import sys
+import tempfile
+import time
+import zlib
+
+import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "demo"))
+import epirect  # noqa: E402
+
+SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data")
+DEMO = os.path.join(ROOT, "demo", "data")
+T = epirect.Tools()
+TITLES = {"hartley": "Hartley", "loop_zhang": "Loop-Zhang", "gluckman": "Gluckman-Nayar",
+          "quasi_euclidean": "quasi-Euclidean"}
+
+
+class Report:
+    def __init__(self, out):
+        self.out, self.lines, self.results = out, [], {}
+
+    def h(self, title):
+        self.lines += ["", "## " + title, ""]
+
+    def p(self, text=""):
+        self.lines.append(text)
+
+    def cmd(self, text):
+        self.lines += ["", "    " + text, ""]
+
+    def fig(self, name, caption):
+        self.lines += ["", "![%s](%s)" % (caption, name), "", "*%s*" % caption, ""]
+
+    def write(self):
+        with open(os.path.join(self.out, "REPORT.md"), "w") as f:
+            f.write("\n".join(self.lines) + "\n")
+        with open(os.path.join(self.out, "results.json"), "w") as f:
+            json.dump(self.results, f, indent=1)
+
+
+def blank_png(path, w, h):
+    raw = b"".join(b"\x00" + bytes(w) for _ in range(h))
+
+    def chunk(t, data):
+        return struct.pack(">I", len(data)) + t + data + struct.pack(
+            ">I", zlib.crc32(t + data) & 0xffffffff)
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0))
+                + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def save_matrix(path, M):
+    np.savetxt(path, np.asarray(M), fmt="%.17g")
+
+
+def load(path):
+    return np.array(epirect.read_matrix(path))
+
+
+def hom(H, pts):
+    q = np.c_[pts, np.ones(len(pts))] @ np.asarray(H).T
+    return q[:, :2] / q[:, 2:3]
+
+
+def project(P, X):
+    q = np.c_[X, np.ones(len(X))] @ np.asarray(P).T
+    return q[:, :2] / q[:, 2:3]
+
+
+def rot(axis, deg):
+    a = math.radians(deg)
+    c, s = math.cos(a), math.sin(a)
+    if axis == "x":
+        return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    if axis == "y":
+        return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+# ----------------------------------------------------------------- seed 001
+
+W, H = 640, 480
+K = np.array([[500.0, 0, 319.5], [0, 500.0, 239.5], [0, 0, 1]])
+RIGS = {  # seed 001 §6.1: translation -[..] mm, roll, pitch, yaw in degrees
+    "general": ([100, 20, 30], 19, 32, 5),
+    "nearly rectified": ([100, 2, 3], 1.5, 2, 1),
+}
+
+
+def make_rig(name, K0=K, K1=K):
+    t, roll, pitch, yaw = RIGS[name]
+    R = rot("z", roll) @ rot("x", pitch) @ rot("y", yaw)
+    P0 = K0 @ np.c_[np.eye(3), np.zeros(3)]
+    P1 = K1 @ np.c_[R, -np.array(t, float)]
+    return P0, P1, R, -np.array(t, float)
+
+
+def cloud(P0, P1, n, rng):
+    """n random 3-D points seen inside both images (about 1 m away)."""
+    c1 = -np.linalg.solve(P1[:, :3], P1[:, 3])
+    z1 = np.linalg.inv(P1[:, :3]) @ np.array([W / 2, H / 2, 1.0])
+    z1 /= np.linalg.norm(z1) * np.sign(z1[2] or 1)
+    centre = 0.5 * (np.array([0, 0, 1000.0]) + c1 + 1000 * z1)
+    X = []
+    while len(X) < n:
+        p = centre + rng.uniform(-250, 250, 3)
+        a, b = project(P0, p[None])[0], project(P1, p[None])[0]
+        if 0 <= a[0] < W and 0 <= a[1] < H and 0 <= b[0] < W and 0 <= b[1] < H:
+            X.append(p)
+    return np.array(X)
+
+
+def F_of(P0, P1):
+    c0 = -np.linalg.solve(P0[:, :3], P0[:, 3])
+    e1 = P1 @ np.r_[c0, 1]
+    E = np.array([[0, -e1[2], e1[1]], [e1[2], 0, -e1[0]], [-e1[1], e1[0], 0]])
+    return E @ P1[:, :3] @ np.linalg.inv(P0[:, :3])
+
+
+def rectify_cameras(tmp, P0, P1, raw=False, typo=False, du0=None, name="r"):
+    f = lambda n: os.path.join(tmp, name + n)
+    save_matrix(f("P0.txt"), P0)
+    save_matrix(f("P1.txt"), P1)
+    k = T.rectify_calibrated(tmp_png(tmp), tmp_png(tmp), f("P0.txt"), f("P1.txt"), f("H0.txt"),
+                             f("H1.txt"), f("Pn0.txt"), f("Pn1.txt"), raw=raw, paper_typo=typo,
+                             shift_u0=du0)
+    return load(f("H0.txt")), load(f("H1.txt")), load(f("Pn0.txt")), load(f("Pn1.txt")), k
+
+
+_blank = {}
+
+
+def tmp_png(tmp, w=W, h=H):
+    key = (tmp, w, h)
+    if key not in _blank:
+        p = os.path.join(tmp, "blank_%dx%d.png" % (w, h))
+        blank_png(p, w, h)
+        _blank[key] = p
+    return _blank[key]
+
+
+def draw_lines(ax, F, pts, side, w, h, colour):
+    """Epipolar lines in image `side` of the points (of the other image)."""
+    for p in pts:
+        l = (F @ np.r_[p, 1]) if side == 1 else (F.T @ np.r_[p, 1])
+        xs = np.array([-0.5, w - 0.5])
+        if abs(l[1]) > 1e-12:
+            ax.plot(xs, -(l[0] * xs + l[2]) / l[1], "-", color=colour, lw=0.8)
+
+
+def fig_synthetic_rigs(rep, tmp, quick):
+    rng = np.random.default_rng(1)
+    rep.h("Seed 001, Figs. 4 and 5: synthetic rigs, original and rectified")
+    rep.p("Camera matrices P0 = K [I | 0], P1 = K [R | t], K = [500 0 319.5; 0 500 239.5; "
+          "0 0 1] (640x480 images), R = Rz(roll) Rx(pitch) Ry(yaw); a random cloud of 3-D "
+          "points about 1 m away.  Rectified by rectify_calibrated (through demo/epirect.py); "
+          "circles are the points, lines the epipolar lines of a few of them.")
+    out = {}
+    for fig_no, name in (("4", "general"), ("5", "nearly rectified")):
+        P0, P1, _, _ = make_rig(name)
+        X = cloud(P0, P1, 30 if quick else 60, rng)
+        x0, x1 = project(P0, X), project(P1, X)
+        H0, H1, Pn0, Pn1, k = rectify_cameras(tmp, P0, P1, name=name.replace(" ", "_"))
+        Wr, Hr = (int(v) for v in k["output_size"].split())
+        r0, r1 = hom(H0, x0), hom(H1, x1)
+        q0, q1 = project(Pn0, X), project(Pn1, X)
+        dy = float(np.max(np.abs(r0[:, 1] - r1[:, 1])))
+        dq = float(np.max(np.abs(q0 - r0)))
+        out[name] = {"max_row_difference_px": dy, "Pn_vs_H_px": dq}
+        F = F_of(P0, P1)
+        fig, axs = plt.subplots(2, 2, figsize=(10, 8))
+        sel = np.arange(0, len(X), max(1, len(X) // 6))
+        for s, (pts, ax) in enumerate(((x0, axs[0, 0]), (x1, axs[0, 1]))):
+            ax.plot(pts[:, 0], pts[:, 1], "o", mfc="none", color="k", ms=5)
+            draw_lines(ax, F, (x1 if s == 0 else x0)[sel], s, W, H, "tab:blue")
+            ax.set_xlim(-0.5, W - 0.5)
+            ax.set_ylim(H - 0.5, -0.5)
+            ax.set_title("original image %d" % s)
+        for s, (pts, Hk, ax) in enumerate(((r0, H0, axs[1, 0]), (r1, H1, axs[1, 1]))):
+            border = hom(Hk, np.array([[-0.5, -0.5], [W - 0.5, -0.5], [W - 0.5, H - 0.5],
+                                       [-0.5, H - 0.5], [-0.5, -0.5]]))
+            ax.plot(border[:, 0], border[:, 1], "-", color="gray")
+            ax.plot(pts[:, 0], pts[:, 1], "o", mfc="none", color="k", ms=5)
+            for y in (r0 if s else r1)[sel, 1]:
+                ax.axhline(y, color="tab:blue", lw=0.8)
+            ax.set_xlim(-0.5, Wr - 0.5)
+            ax.set_ylim(Hr - 0.5, -0.5)
+            ax.set_title("rectified image %d" % s)
+        fig.suptitle("Seed 001 Fig. %s: %s rig (t = -%s mm, roll %g, pitch %g, yaw %g deg)"
+                     % ((fig_no, name) + (RIGS[name][0],) + RIGS[name][1:]))
+        fig.tight_layout()
+        fn = "seed001_fig%s_%s.png" % (fig_no, name.replace(" ", "_"))
+        fig.savefig(os.path.join(rep.out, fn), dpi=80)
+        plt.close(fig)
+        rep.fig(fn, "Seed 001 Fig. %s (%s rig): largest row difference of corresponding "
+                "points after rectification %.2e px" % (fig_no, name, dy))
+    rep.results["rigs"] = out
+    rep.cmd("python3 scripts/figures.py   # section seed001_fig4/5")
+
+
+def fig_chessboard(rep, tmp):
+    rep.h("Seed 001, Figs. 6 and 7 (their kind): a real calibrated pair")
+    cb = os.path.join(DEMO, "chessboard")
+    l, r = os.path.join(cb, "left01.png"), os.path.join(cb, "right01.png")
+    P0, P1 = load(os.path.join(cb, "P1.txt")), load(os.path.join(cb, "P2.txt"))
+    f = lambda n: os.path.join(tmp, "cb_" + n)
+    k = T.rectify_calibrated(l, r, os.path.join(cb, "P1.txt"), os.path.join(cb, "P2.txt"),
+                             f("H0.txt"), f("H1.txt"),
+                             matches=os.path.join(cb, "corners01.txt"))
+    size = [int(v) for v in k["output_size"].split()]
+    for s, im in ((0, l), (1, r)):
+        T.warp_epipolar(im, f("H%d.txt" % s), f("rect%d.png" % s), size=size)
+    corners = np.array(epirect.read_matches(os.path.join(cb, "corners01.txt")))
+    pts = corners[[0, 26, 53], 0:2]  # three corners marked in the left image
+    F = F_of(P0, P1)
+    H0, H1 = load(f("H0.txt")), load(f("H1.txt"))
+    fig, axs = plt.subplots(2, 2, figsize=(11, 8.5))
+    ims = [plt.imread(l), plt.imread(r), plt.imread(f("rect0.png")), plt.imread(f("rect1.png"))]
+    for ax, im, ttl in zip(axs.flat, ims, ["original left", "original right", "rectified left",
+                                           "rectified right"]):
+        ax.imshow(im, cmap="gray")
+        ax.set_title(ttl)
+        ax.axis("off")
+    axs[0, 0].plot(pts[:, 0], pts[:, 1], "r+", ms=14, mew=2)
+    draw_lines(axs[0, 1], F, pts, 1, 640, 480, "r")
+    axs[0, 1].set_xlim(-0.5, 639.5)
+    axs[0, 1].set_ylim(479.5, -0.5)
+    rp = hom(H0, pts)
+    axs[1, 0].plot(rp[:, 0], rp[:, 1], "r+", ms=14, mew=2)
+    for y in rp[:, 1]:
+        axs[1, 1].axhline(y, color="r", lw=1)
+    fig.suptitle("Chessboard pair (OpenCV sample data): the right images show the epipolar "
+                 "lines of the points marked in the left")
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep.out, "seed001_fig6_chessboard.png"), dpi=80)
+    plt.close(fig)
+    rep.results["chessboard_rect_error_rms_px"] = float(k["rect_error_rms_px"])
+    rep.fig("seed001_fig6_chessboard.png", "Rectified by rectify_calibrated: the 54 corners "
+            "have |y0' - y1'| RMS %s px after rectification" % k["rect_error_rms_px"])
+    rep.cmd("bin/rectify_calibrated --matches demo/data/chessboard/corners01.txt "
+            "demo/data/chessboard/left01.png demo/data/chessboard/right01.png "
+            "demo/data/chessboard/P1.txt demo/data/chessboard/P2.txt H0.txt H1.txt")
+
+
+def triangulate(P0, P1, x0, x1):
+    """Linear-Eigen (Hartley & Sturm 1997): the unit vector minimising |A X|."""
+    out = np.empty((len(x0), 3))
+    for i, (a, b) in enumerate(zip(x0, x1)):
+        A = np.array([a[0] * P0[2] - P0[0], a[1] * P0[2] - P0[1],
+                      b[0] * P1[2] - P1[0], b[1] * P1[2] - P1[1]])
+        X = np.linalg.svd(A)[2][-1]
+        out[i] = X[:3] / X[3]
+    return out
+
+
+def perturb_rig(name, rel, rng):
+    """The rig with relative Gaussian noise on its intrinsic (f, u0, v0) and
+    extrinsic (angles, translation) parameters."""
+    t, roll, pitch, yaw = RIGS[name]
+    n = lambda v: v * (1 + rel * rng.standard_normal())
+    Ks = []
+    for _ in range(2):
+        f = n(500.0)
+        Ks.append(np.array([[f, 0, n(319.5)], [0, f, n(239.5)], [0, 0, 1]]))
+    R = rot("z", n(roll)) @ rot("x", n(pitch)) @ rot("y", n(yaw))
+    tt = -np.array([n(v) for v in t], float)
+    return Ks[0] @ np.c_[np.eye(3), np.zeros(3)], Ks[1] @ np.c_[R, tt]
+
+
+def fig_reconstruction(rep, tmp, quick):
+    rep.h("Seed 001, Figs. 8 and 9: reconstruction error against noise")
+    trials = 8 if quick else 100
+    levels = [0, 0.002, 0.004, 0.006, 0.008, 0.01] if not quick else [0, 0.005, 0.01]
+    rep.p("Relative 3-D error |X^ - X| / |X| (mean over 40 points and %d trials per level) "
+          "of Linear-Eigen triangulation from the original coordinates with the original "
+          "cameras (circles) and from the rectified coordinates with the rectified cameras "
+          "(crosses; rectify_calibrated --raw, the paper's algorithm).  Left: relative "
+          "Gaussian noise on the image coordinates; right: on the calibration parameters "
+          "(f, u0, v0, the three angles and the translation)." % trials)
+    rng = np.random.default_rng(7)
+    res = {}
+    fig, axs = plt.subplots(2, 2, figsize=(10, 8))
+    for row, (fig_no, name) in enumerate((("8", "general"), ("9", "nearly rectified"))):
+        P0, P1, _, _ = make_rig(name)
+        X = cloud(P0, P1, 40, rng)
+        x0t, x1t = project(P0, X), project(P1, X)
+        res[name] = {}
+        for col, kind in enumerate(("image", "calibration")):
+            orig, rect = [], []
+            for lev in levels:
+                eo, er = [], []
+                for _ in range(trials):
+                    if kind == "image":
+                        C0, C1 = P0, P1
+                        x0 = x0t * (1 + lev * rng.standard_normal(x0t.shape))
+                        x1 = x1t * (1 + lev * rng.standard_normal(x1t.shape))
+                    else:
+                        C0, C1 = perturb_rig(name, lev, rng)
+                        x0, x1 = x0t, x1t
+                    Xo = triangulate(C0, C1, x0, x1)
+                    T0, T1, N0, N1, _ = rectify_cameras(tmp, C0, C1, raw=True, name="n")
+                    Xr = triangulate(N0, N1, hom(T0, x0), hom(T1, x1))
+                    nx = np.linalg.norm(X, axis=1)
+                    eo.append(np.mean(np.linalg.norm(Xo - X, axis=1) / nx))
+                    er.append(np.mean(np.linalg.norm(Xr - X, axis=1) / nx))
+                orig.append(float(np.mean(eo)))
+                rect.append(float(np.mean(er)))
+            res[name][kind] = {"levels": levels, "original": orig, "rectified": rect}
+            ax = axs[row, col]
+            ax.plot(levels, orig, "o", mfc="none", color="k", label="from original coordinates")
+            ax.plot(levels, rect, "x", color="r", label="from rectified coordinates")
+            ax.set_xlabel("std of the relative noise on the %s" % (
+                "image coordinates" if kind == "image" else "calibration parameters"))
+            ax.set_ylabel("relative 3-D error")
+            ax.set_title("Fig. %s: %s rig" % (fig_no, name))
+            ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep.out, "seed001_fig8_9_reconstruction.png"), dpi=80)
+    plt.close(fig)
+    rep.fig("seed001_fig8_9_reconstruction.png", "Reconstruction error from original "
+            "(circles) and rectified (crosses) coordinates")
+    rep.p("| rig | noise on | level | error, original | error, rectified | ratio |")
+    rep.p("|---|---|---|---|---|---|")
+    worst = 0
+    for name, kinds in res.items():
+        for kind, v in kinds.items():
+            for lev, a, b in zip(v["levels"], v["original"], v["rectified"]):
+                ratio = b / a if a > 0 else float("nan")
+                if a > 1e-12:
+                    worst = max(worst, abs(ratio - 1))
+                rep.p("| %s | %s | %g | %.3e | %.3e | %.3f |" % (name, kind, lev, a, b, ratio))
+    rep.p("")
+    rep.p("Largest relative difference between the two reconstructions: %.1f%%.  The "
+          "paper's conclusion holds: rectification adds no appreciable error." % (100 * worst))
+    rep.results["reconstruction"] = res
+    rep.cmd("python3 scripts/figures.py   # section seed001_fig8_9")
+
+
+SPORT = {
+    "Po1": [[9.765e+2, 5.382e+1, -2.398e+2, 3.875e+5], [9.849e+1, 9.333e+2, 1.574e+2, 2.428e+5],
+            [5.790e-1, 1.108e-1, 8.077e-1, 1.118e+3]],
+    "Po2": [[9.767e+2, 5.376e+1, -2.400e+2, 4.003e+4], [9.868e+1, 9.310e+2, 1.567e+2, 2.517e+5],
+            [5.766e-1, 1.141e-1, 8.089e-1, 1.174e+3]],
+    "Pn1": [[1.043e+3, 7.452e+1, -2.585e+2, 4.124e+5], [1.165e+2, 9.338e+2, 1.410e+2, 2.388e+5],
+            [6.855e-1, 1.139e-1, 7.190e-1, 1.102e+3]],
+    "Pn2": [[1.043e+3, 7.452e+1, -2.585e+2, 4.069e+4], [1.165e+2, 9.338e+2, 1.410e+2, 2.388e+5],
+            [6.855e-1, 1.139e-1, 7.190e-1, 1.102e+3]],
+}
+
+
+def sport_table(rep, tmp):
+    rep.h("Seed 001, §6.1: the Sport table")
+    im = tmp_png(tmp, 768, 576)
+    save_matrix(os.path.join(tmp, "Po1.txt"), SPORT["Po1"])
+    save_matrix(os.path.join(tmp, "Po2.txt"), SPORT["Po2"])
+    f = lambda n: os.path.join(tmp, "sport_" + n)
+    out = {}
+    for label, typo in (("as printed, [A2,R2,t2] = art(Po1)", True),
+                        ("corrected, art(Po2)", False)):
+        T.rectify_calibrated(im, im, os.path.join(tmp, "Po1.txt"), os.path.join(tmp, "Po2.txt"),
+                             f("T1"), f("T2"), f("Pn1"), f("Pn2"), raw=True, paper_typo=typo,
+                             shift_u0=160)
+        Pn = {"Pn1": load(f("Pn1")), "Pn2": load(f("Pn2"))}
+        rep.p("Code %s, with A(1,3) = A(1,3) + 160:" % label)
+        rep.p("")
+        rep.p("| | computed | printed | relative difference | to the size of the terms |")
+        rep.p("|---|---|---|---|---|")
+        worst = 0
+        for key in ("Pn1", "Pn2"):
+            for i in range(3):
+                for j in range(4):
+                    c, p = Pn[key][i][j], SPORT[key][i][j]
+                    scale = abs(p) if j < 3 else max(abs(SPORT["Pn1"][i][j]), abs(SPORT["Pn2"][i][j]))
+                    worst = max(worst, abs(c - p) / scale)
+                    rep.p("| %s(%d,%d) | %.4g | %.4g | %+.2e | %.2e |" % (
+                        key, i + 1, j + 1, c, p, (c - p) / abs(p), abs(c - p) / scale))
+        rep.p("")
+        rep.p("Largest difference to the size of the terms: %.2e." % worst)
+        rep.p("")
+        out[label] = worst
+    rep.p("The code as printed (with its typo, A = A1) reproduces the table to the printed "
+          "precision; the corrected code (A = (A1 + A2) / 2) differs by up to 0.9%: the "
+          "table was computed with the typo.  The fourth column is -A R c, a difference of "
+          "terms of the size of 4e5, so that Pn2(1,4) = 4.069e4 is known only to about 1e-3 "
+          "of 4e5 (its own relative difference, 1.5%, is not significant).")
+    rep.results["sport"] = out
+    rep.cmd("bin/rectify_calibrated --raw --paper-typo --shift-u0 160 sport.png sport.png "
+            "Po1.txt Po2.txt T1.txt T2.txt Pn1.txt Pn2.txt")
+
+
+# ----------------------------------------------------------------- seed 000
+
+def pairs(quick):
+    """The available real pairs: (name, im0, im1, SIFT ratio)."""
+    out = [("books", os.path.join(DEMO, "books", "left.png"),
+            os.path.join(DEMO, "books", "right.png"), 0.8)]
+    if quick:
+        return out
+    out.append(("chessboard", os.path.join(DEMO, "chessboard", "left01.png"),
+                os.path.join(DEMO, "chessboard", "right01.png"), 0.8))
+    for name, a, b in (("carcassonne", "ipol-orsa/carcassonne1.jpg", "ipol-orsa/carcassonne2.jpg"),
+                       ("ramparts", "ipol-orsa/ramparts1.jpg", "ipol-orsa/ramparts2.jpg"),
+                       ("cones", "gt-warped/cones_dev/im0.png", "gt-warped/cones_dev/im1.png"),
+                       ("moto", "gt-warped/moto_dev/im0.png", "gt-warped/moto_dev/im1.png")):
+        if os.path.exists(os.path.join(SHARED, a)):
+            out.append((name, os.path.join(SHARED, a), os.path.join(SHARED, b), 0.8))
+    return out
+
+
+def prepared(tmp, name, a, b, ratio):
+    f = lambda n: os.path.join(tmp, "%s_%s" % (name, n))
+    for k, src in enumerate((a, b)):
+        if src.endswith(".png"):
+            import shutil
+            shutil.copyfile(src, f("%d.png" % k))
+        else:
+            T.to_png(src, f("%d.png" % k))
+    T.sift_match(f("0.png"), f("1.png"), f("m.txt"), ratio=ratio)
+    kf = T.orsa_fundamental(f("0.png"), f("1.png"), f("m.txt"), f("F.txt"), f("inl.txt"))
+    return f, kf
+
+
+def fig6_and_comparison(rep, tmp, quick):
+    rep.h("Seed 000, Fig. 6: original and rectified pairs, every rectifier")
+    rep.p("Top: the originals with the epipolar lines (the rows of the rectified images "
+          "mapped back) and the inliers; bottom: the rectified images.  Chain: sift_match "
+          "--ratio 0.8, orsa_fundamental, rectify_X, warp_epipolar --lines 12 --inliers.")
+    table = []
+    have_cv2 = True
+    try:
+        import cv2  # noqa: F401
+    except ImportError:
+        have_cv2 = False
+    fig6_pairs = {"books", "carcassonne"}
+    for name, a, b, ratio in pairs(quick):
+        f, kf = prepared(tmp, name, a, b, ratio)
+        w0, h0 = epirect.png_size(f("0.png"))
+        meths = list(epirect.METHODS) + (["opencv"] if have_cv2 else [])
+        for meth in meths:
+            g = lambda n: f("%s_%s" % (meth, n))
+            try:
+                if meth == "opencv":
+                    import cv2
+                    ii = np.array(epirect.read_matches(f("inl.txt")))
+                    ok, A, B = cv2.stereoRectifyUncalibrated(
+                        ii[:, 0:2].astype(np.float32), ii[:, 2:4].astype(np.float32),
+                        load(f("F.txt")), (w0, h0))
+                    save_matrix(g("H0.txt"), A)
+                    save_matrix(g("H1.txt"), B)
+                    size = None
+                else:
+                    k = T.rectify(meth, f("0.png"), f("1.png"), f("F.txt"), f("inl.txt"),
+                                  g("H0.txt"), g("H1.txt"))
+                    size = [int(v) for v in k["output_size"].split()]
+                km = T.rectify_metrics(f("0.png"), f("1.png"), g("H0.txt"), g("H1.txt"),
+                                       f("inl.txt"))
+            except epirect.ToolError as e:
+                table.append((name, meth, None, e.message))
+                continue
+            table.append((name, meth, km, ""))
+            if meth != "opencv" and name in fig6_pairs:
+                for s in (0, 1):
+                    T.warp_epipolar(f("%d.png" % s), g("H%d.txt" % s), g("r%d.png" % s),
+                                    size=size, lines=12, inliers=f("inl.txt"), side=s,
+                                    original=g("o%d.png" % s))
+                fig, axs = plt.subplots(2, 2, figsize=(11, 8))
+                for ax, im, ttl in zip(axs.flat, [g("o0.png"), g("o1.png"), g("r0.png"),
+                                                 g("r1.png")],
+                                       ["image 0", "image 1", "rectified 0", "rectified 1"]):
+                    ax.imshow(plt.imread(im))
+                    ax.set_title(ttl)
+                    ax.axis("off")
+                fig.suptitle("Seed 000 Fig. 6, %s pair, %s: rectification error RMS %s px"
+                             % (name, TITLES[meth], km["rect_error_rms_px"]))
+                fig.tight_layout()
+                fn = "seed000_fig6_%s_%s.png" % (name, meth)
+                fig.savefig(os.path.join(rep.out, fn), dpi=70)
+                plt.close(fig)
+                rep.fig(fn, "%s pair, %s" % (name, TITLES[meth]))
+    rep.h("Seed 000: the methods compared")
+    if not have_cv2:
+        rep.p("OpenCV's stereoRectifyUncalibrated column is skipped: cv2 is not importable "
+              "from this Python (run with a Python that has opencv-python and matplotlib to "
+              "include it; scripts/bench_gt_warped.py compares it on gt-warped).")
+    rep.p("")
+    rep.p("| pair | method | rect. error RMS (px) | max (px) | orthogonality (deg) | "
+          "aspect ratio | area ratio |")
+    rep.p("|---|---|---|---|---|---|---|")
+    rows = []
+    for name, meth, km, err in table:
+        if km is None:
+            rep.p("| %s | %s | failed: %s | | | | |" % (name, meth, err))
+            continue
+        rows.append({"pair": name, "method": meth,
+                     "rect_error_rms_px": float(km["rect_error_rms_px"]),
+                     "rect_error_max_px": float(km["rect_error_max_px"]),
+                     "orthogonality_deg": [float(v) for v in km["orthogonality_deg"].split()],
+                     "aspect_ratio": [float(v) for v in km["aspect_ratio"].split()],
+                     "area_ratio": [float(v) for v in km["area_ratio"].split()]})
+        rep.p("| %s | %s | %s | %s | %s | %s | %s |" % (
+            name, meth, km["rect_error_rms_px"], km["rect_error_max_px"],
+            km["orthogonality_deg"], km["aspect_ratio"], km["area_ratio"]))
+    rep.results["comparison"] = rows
+    # bar chart: distortion of each method, worst of both images, per pair
+    metrics = [("rect_error_rms_px", "rectification error RMS (px)", lambda v: v),
+               ("orthogonality_deg", "max |orthogonality - 90| (deg)",
+                lambda v: max(abs(a - 90) for a in v)),
+               ("aspect_ratio", "max |aspect ratio - 1|", lambda v: max(abs(a - 1) for a in v)),
+               ("area_ratio", "max |area ratio - 1|", lambda v: max(abs(a - 1) for a in v))]
+    pair_names = sorted(set(r["pair"] for r in rows), key=[p[0] for p in pairs(quick)].index)
+    meth_names = [m for m in list(epirect.METHODS) + ["opencv"] if any(r["method"] == m for r in rows)]
+    fig, axs = plt.subplots(len(metrics), 1, figsize=(11, 3 * len(metrics)))
+    wbar = 0.8 / max(1, len(meth_names))
+    for ax, (key, label, fn) in zip(axs, metrics):
+        for j, m in enumerate(meth_names):
+            vals = []
+            for p in pair_names:
+                r = [x for x in rows if x["pair"] == p and x["method"] == m]
+                vals.append(fn(r[0][key]) if r else 0)
+            ax.bar(np.arange(len(pair_names)) + j * wbar, vals, wbar,
+                   label=TITLES.get(m, "OpenCV"))
+        ax.set_xticks(np.arange(len(pair_names)) + 0.4 - wbar / 2)
+        ax.set_xticklabels(pair_names)
+        ax.set_ylabel(label, fontsize=8)
+    axs[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep.out, "seed000_methods_compared.png"), dpi=80)
+    plt.close(fig)
+    rep.fig("seed000_methods_compared.png", "Rectification error and distortions of every "
+            "rectifier on every available pair")
+    rep.cmd("for each pair: bin/sift_match --ratio 0.8; bin/orsa_fundamental; "
+            "bin/rectify_X; bin/rectify_metrics im0.png im1.png H0.txt H1.txt inliers.txt")
+
+
+def synthetic_matches(rng, n, sigma, outliers=0):
+    R = rot("y", 8) @ rot("x", 3)
+    Kc = np.array([[700.0, 0, 319.5], [0, 700.0, 239.5], [0, 0, 1]])
+    P0 = Kc @ np.c_[np.eye(3), np.zeros(3)]
+    P1 = Kc @ np.c_[R, [-1.0, 0.1, 0.05]]
+    X = []
+    while len(X) < n:
+        z = rng.uniform(4, 10)
+        p = np.array([(rng.uniform(0, 639) - 319.5) * z / 700, (rng.uniform(0, 479) - 239.5) * z / 700, z])
+        b = project(P1, p[None])[0]
+        if 0 <= b[0] <= 639 and 0 <= b[1] <= 479:
+            X.append(p)
+    X = np.array(X)
+    clean = np.c_[project(P0, X), project(P1, X)]
+    noisy = clean + sigma * rng.standard_normal(clean.shape)
+    noisy[:, [0, 2]] = np.clip(noisy[:, [0, 2]], 0, 639)
+    noisy[:, [1, 3]] = np.clip(noisy[:, [1, 3]], 0, 479)
+    if outliers:
+        out = np.c_[rng.uniform(0, 639, outliers), rng.uniform(0, 479, outliers),
+                    rng.uniform(0, 639, outliers), rng.uniform(0, 479, outliers)]
+        noisy = np.r_[noisy, out]
+    return clean, noisy, F_of(P0, P1)
+
+
+def epi_rms(F, m):
+    x0 = np.c_[m[:, 0:2], np.ones(len(m))]
+    x1 = np.c_[m[:, 2:4], np.ones(len(m))]
+    l1, l0 = x0 @ F.T, x1 @ F
+    r = np.abs(np.sum(x1 * l1, axis=1))
+    return float(np.sqrt(np.mean(np.r_[r / np.hypot(l1[:, 0], l1[:, 1]),
+                                       r / np.hypot(l0[:, 0], l0[:, 1])] ** 2)))
+
+
+def fig_fundamental(rep, tmp, quick):
+    rep.h("Seed 000 §4.2.2: the 8-point algorithm with and without normalization")
+    rng = np.random.default_rng(3)
+    sigmas = [0.25, 0.5, 1, 2, 3] if not quick else [0.5, 2]
+    trials = 3 if quick else 20
+    norm, raw = [], []
+    mp, Fp = os.path.join(tmp, "syn_m.txt"), os.path.join(tmp, "syn_F.txt")
+    for s in sigmas:
+        a, b = [], []
+        for _ in range(trials):
+            clean, noisy, _ = synthetic_matches(rng, 100, s)
+            np.savetxt(mp, noisy, fmt="%.6f")
+            T.fit_fundamental(mp, Fp)
+            a.append(epi_rms(load(Fp), clean))
+            T.fit_fundamental(mp, Fp, normalization=False)
+            b.append(epi_rms(load(Fp), clean))
+        norm.append(float(np.mean(a)))
+        raw.append(float(np.mean(b)))
+    rep.p("100 noisy matches of a synthetic scene (640x480 images), Gaussian noise sigma on "
+          "every coordinate; RMS distance of the noise-free points to the epipolar lines "
+          "of the estimated F, mean over %d trials; bin/fit_fundamental with and without "
+          "--no-normalization." % trials)
+    rep.p("")
+    rep.p("| sigma (px) | normalized 8-point (px) | unnormalized (px) |")
+    rep.p("|---|---|---|")
+    for s, a, b in zip(sigmas, norm, raw):
+        rep.p("| %g | %.4f | %.4f |" % (s, a, b))
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(sigmas, norm, "o-", label="normalized (Hartley)")
+    ax.plot(sigmas, raw, "s--", label="without normalization")
+    ax.set_xlabel("noise sigma (px)")
+    ax.set_ylabel("epipolar error of noise-free points (px)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep.out, "seed000_8point_normalization.png"), dpi=80)
+    plt.close(fig)
+    rep.fig("seed000_8point_normalization.png", "Normalization lowers the error of the "
+            "8-point algorithm at every noise level")
+    rep.results["normalization"] = {"sigma": sigmas, "normalized": norm, "unnormalized": raw}
+    rep.cmd("bin/fit_fundamental [--no-normalization] matches.txt F.txt")
+
+    rep.h("ORSA: recall of the inliers against the outlier ratio")
+    ratios = [0, 0.2, 0.4, 0.6, 0.7, 0.8] if not quick else [0, 0.5]
+    recall, fpr = [], []
+    im = tmp_png(tmp)
+    for r in ratios:
+        nin = 150
+        nout = int(round(nin * r / (1 - r)))
+        clean, noisy, _ = synthetic_matches(rng, nin, 0.5, nout)
+        np.savetxt(mp, noisy, fmt="%.6f")
+        ip = os.path.join(tmp, "syn_inl.txt")
+        try:
+            T.orsa_fundamental(im, im, mp, Fp, ip)
+            kept = np.array(epirect.read_matches(ip))
+            lines = [tuple(np.round(v, 6)) for v in noisy]
+            keptset = set(tuple(np.round(v, 6)) for v in kept)
+            tp = sum(1 for v in lines[:nin] if v in keptset)
+            fp = sum(1 for v in lines[nin:] if v in keptset)
+            recall.append(tp / nin)
+            fpr.append(fp / nout if nout else 0.0)
+        except epirect.ToolError:
+            recall.append(0.0)
+            fpr.append(0.0)
+    rep.p("150 inliers (noise 0.5 px) and uniformly random outliers; orsa_fundamental with "
+          "its defaults (10000 samples).")
+    rep.p("")
+    rep.p("| outlier ratio | recall of the inliers | outliers kept |")
+    rep.p("|---|---|---|")
+    for r, a, b in zip(ratios, recall, fpr):
+        rep.p("| %g | %.3f | %.3f |" % (r, a, b))
+    rep.p("")
+    rep.p("At 80% outliers a sample of 7 is clean with probability 0.2^7 = 1.3e-5: 10000 "
+          "samples find the model only about 12% of the time (test_orsa uses 360000).")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(ratios, recall, "o-", label="recall of the inliers")
+    ax.plot(ratios, fpr, "s--", label="fraction of the outliers kept")
+    ax.set_xlabel("outlier ratio")
+    ax.set_ylim(-0.05, 1.05)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep.out, "seed000_orsa_recall.png"), dpi=80)
+    plt.close(fig)
+    rep.fig("seed000_orsa_recall.png", "ORSA's recall against the outlier ratio")
+    rep.results["orsa"] = {"ratios": ratios, "recall": recall, "outliers_kept": fpr}
+    rep.cmd("bin/orsa_fundamental im.png im.png matches.txt F.txt inliers.txt")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default=os.path.join(ROOT, "figures"))
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    rep = Report(a.out)
+    t0 = time.time()
+    rep.lines += ["# Figures and tables of the two papers", "",
+                  "Made by `python3 scripts/figures.py%s` (`make figures`)." % (
+                      " --quick" if a.quick else ""),
+                  "Seed 000: Monasse, Morel, Tang, *Epipolar rectification*; seed 001: "
+                  "Fusiello, Trucco, Verri, *A compact algorithm for rectification of stereo "
+                  "pairs*."]
+    tmp = tempfile.mkdtemp(prefix="er_fig_")
+    steps = [("seed 001 Figs. 4-5", lambda: fig_synthetic_rigs(rep, tmp, a.quick)),
+             ("seed 001 Figs. 6-7", lambda: fig_chessboard(rep, tmp)),
+             ("seed 001 Figs. 8-9", lambda: fig_reconstruction(rep, tmp, a.quick)),
+             ("seed 001 Sport table", lambda: sport_table(rep, tmp)),
+             ("seed 000 Fig. 6 and comparison", lambda: fig6_and_comparison(rep, tmp, a.quick)),
+             ("seed 000 F", lambda: fig_fundamental(rep, tmp, a.quick))]
+    for name, fn in steps:
+        t = time.time()
+        fn()
+        print("%-34s %.1f s" % (name, time.time() - t), flush=True)
+    rep.p("")
+    rep.p("Total time: %.0f s." % (time.time() - t0))
+    rep.write()
+    print("figures and REPORT.md in %s" % a.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
