@@ -125,6 +125,15 @@ int er_calib_rectify(double *T1, double *T2, double *Pn1, double *Pn2,
         R[3 + i] = v2[i] / n2;
         R[6 + i] = v3[i] / n3;
     }
+    /* A [R | t] = (A D)(D R | D t) for any D = diag(+-1): QR fixes A only up to
+     * the signs of its columns, and two cameras can come out with different
+     * signs (a rotated camera), whose mean would then have a focal length
+     * near 0.  The columns of A2 get the signs of those of A1 (D = I for
+     * consistent cameras, as the paper's). */
+    for (j = 0; j < 3; j++)
+        if (A1[4 * j] * A2[4 * j] < 0)
+            for (i = 0; i < 3; i++)
+                A2[3 * i + j] = -A2[3 * i + j];
     for (i = 0; i < 9; i++)
         A[i] = 0.5 * (A1[i] + A2[i]); /* new intrinsics, arbitrary */
     A[1] = 0;                         /* no skew */

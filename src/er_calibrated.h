@@ -18,6 +18,9 @@
  * lengths (the paper's model, §2.1: alpha_u = -f k_u) stay so.
  * The printed code computes [A2, R2, t2] = art(Po1), a typo for art(Po2):
  * with it A = A1, the intrinsics of the left camera alone.
+ * QR fixes A only up to the signs of its columns: before the mean, the columns
+ * of A2 get the signs of those of A1 (else a camera rotated from the other
+ * can give a mean focal length near 0; consistent cameras are unchanged).
  * Note that r1 = (c1 - c2)/|c1 - c2| points from the right camera to the
  * left one: with positive focal lengths the rectified images come out
  * mirrored, which the orientation step of er_rectify.h sets right.

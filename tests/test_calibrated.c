@@ -98,6 +98,10 @@ static void rig(const char *name, const double *t, double roll, double pitch, do
         check(fabs(xn[0] - c) < 1e-6 && fabs(xn[1] - e) < 1e-6, "%s: T1 maps onto Pn1", name);
     }
     check(worst < 1e-9, "%s: rows of the rectified projections differ by %g", name, worst);
+    /* and they are a real image, not a point: the new focal length is close
+     * to the old ones (a degenerate mean of the intrinsics would fail here) */
+    check(fabs(fabs(er_mat3_det(T1)) - 1) < 0.5,
+          "%s: T1 far from a rotation (det %g)", name, er_mat3_det(T1));
 }
 
 int main(void)
