@@ -47,7 +47,7 @@ HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 	test -f /usr/include/opencv4/opencv2/features2d.hpp && \
 	test -f /usr/include/ceres/ceres.h && command -v $(CXX) >/dev/null && echo yes)
 
-.PHONY: all deps demo test clean $(PROGS)
+.PHONY: all deps demo test figures clean $(PROGS)
 
 all: $(PROGS:%=bin/%)
 
@@ -100,6 +100,10 @@ demo: all
 	    --cameras demo/data/chessboard/P1.txt demo/data/chessboard/P2.txt --out demo_output/chessboard
 	@echo "demo results: $(CURDIR)/demo_output/books/index.html"
 	@echo "              $(CURDIR)/demo_output/chessboard/index.html"
+
+figures: all
+	$(PYTHON) scripts/figures.py --out figures
+	@echo "figures: $(CURDIR)/figures/REPORT.md"
 
 clean:
 	rm -rf build bin

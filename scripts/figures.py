@@ -297,7 +297,7 @@ def perturb_rig(name, rel, rng):
 
 def fig_reconstruction(rep, tmp, quick):
     rep.h("Seed 001, Figs. 8 and 9: reconstruction error against noise")
-    trials = 8 if quick else 100
+    trials = 20 if quick else 100
     levels = [0, 0.002, 0.004, 0.006, 0.008, 0.01] if not quick else [0, 0.005, 0.01]
     rep.p("Relative 3-D error |X^ - X| / |X| (mean over 40 points and %d trials per level) "
           "of Linear-Eigen triangulation from the original coordinates with the original "
@@ -461,7 +461,11 @@ def fig6_and_comparison(rep, tmp, quick):
         have_cv2 = False
     fig6_pairs = {"books", "carcassonne"}
     for name, a, b, ratio in pairs(quick):
-        f, kf = prepared(tmp, name, a, b, ratio)
+        try:
+            f, kf = prepared(tmp, name, a, b, ratio)
+        except epirect.ToolError as e:
+            table.append((name, "(F)", None, e.message))
+            continue
         w0, h0 = epirect.png_size(f("0.png"))
         meths = list(epirect.METHODS) + (["opencv"] if have_cv2 else [])
         for meth in meths:
