@@ -28,9 +28,9 @@ CERES_LIBS = -lceres -lglog
 # Executables: those of C only, and those that link the OpenCV shim.
 C_PROGS  = fit_fundamental warp_epipolar compose_pair rectify_hartley rectify_loop_zhang \
            rectify_gluckman rectify_metrics rectify_calibrated
-CV_PROGS = sift_match to_png
+CV_PROGS = to_png
 CERES_PROGS = orsa_fundamental rectify_quasi_euclidean
-PROGS    = $(C_PROGS) $(CV_PROGS) $(CERES_PROGS)
+PROGS    = $(C_PROGS) sift_match $(CV_PROGS) $(CERES_PROGS)
 
 LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c er_linalg.c \
           er_rng.c er_fundamental.c er_homography.c er_orsa.c er_fund_estimate.c \
@@ -63,6 +63,13 @@ build/%.o: src/%.c src/*.h | deps build
 
 build/er_opencv.o: src/er_opencv.cpp src/er_sift.h src/er_decode.h src/er_error.h src/er_image.h | deps build
 	$(CXX) $(CXXFLAGS) -pthread $(CV_CFLAGS) -Isrc -c $< -o $@
+
+# the same shim without image decoding: sift_match does not load imgcodecs
+build/er_opencv_sift.o: src/er_opencv.cpp src/er_sift.h src/er_error.h src/er_image.h | deps build
+	$(CXX) $(CXXFLAGS) -pthread -DER_OPENCV_SIFT_ONLY $(CV_CFLAGS) -Isrc -c $< -o $@
+
+bin/sift_match: build/sift_match.o build/er_opencv_sift.o build/liber.a | bin
+	$(CXX) $^ $(PNG_LIBS) -lopencv_features2d -lopencv_core -pthread -o $@
 
 build/liber.a: $(LIB_OBJ)
 	rm -f $@

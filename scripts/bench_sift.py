@@ -5,8 +5,9 @@ SIFT + BFMatcher + Lowe's ratio test on the same pair, as a ratio of medians.
 Run with a Python that has cv2 (e.g. a virtualenv with opencv-python-headless):
     python scripts/bench_sift.py [--runs 9] [im0.png im1.png]
 The C timing is the whole sift_match process (PNG decoding, SIFT, matching,
-writing); the Python timing is in-process (cv2.imread, SIFT, knnMatch, ratio
-test, writing the file), without the import of cv2, which favours Python.
+writing); the Python timing is given both in-process (cv2.imread, SIFT,
+knnMatch, ratio test, writing the file, warm: without the import of cv2 and
+OpenCV's first-call set-up) and as a whole process like sift_match.
 """
 import argparse
 import os
@@ -42,8 +43,12 @@ def main():
         os.path.join(ROOT, "demo/data/books/right.png")])
     ap.add_argument("--runs", type=int, default=9)
     ap.add_argument("--ratio", type=float, default=0.6)
+    ap.add_argument("--once", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
     im0, im1 = a.images
+    if a.once:  # one run of the OpenCV path, timed from outside as a process
+        python_sift(im0, im1, os.path.join(tempfile.mkdtemp(), "m.txt"), a.ratio)
+        return 0
     out = os.path.join(tempfile.mkdtemp(), "m.txt")
     exe = os.path.join(ROOT, "bin", "sift_match")
     tc, tp = [], []
@@ -54,6 +59,8 @@ def main():
         print("bench_sift: cv2 is not importable from %s: install "
               "opencv-python-headless in a virtualenv" % sys.executable)
         return 1
+    tq = []
+    me = os.path.abspath(__file__)
     for _ in range(a.runs):
         t0 = time.perf_counter()
         p = subprocess.run([exe, "--ratio", str(a.ratio), im0, im1, out],
@@ -62,12 +69,20 @@ def main():
         t0 = time.perf_counter()
         n = python_sift(im0, im1, out + ".py", a.ratio)
         tp.append(time.perf_counter() - t0)
+        # the same as a whole process (import of cv2 included), like sift_match
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, me, "--once", "--ratio", str(a.ratio), im0, im1],
+                       check=True, capture_output=True)
+        tq.append(time.perf_counter() - t0)
     nc = sum(1 for _ in open(out))
     mc, mp = statistics.median(tc), statistics.median(tp)
     print("pair: %s %s, ratio %.2f, %d runs" % (im0, im1, a.ratio, a.runs))
     print("sift_match (C process):      median %.4f s, %d matches" % (mc, nc))
     print("OpenCV Python (in-process):  median %.4f s, %d matches" % (mp, n))
-    print("ratio C / Python = %.3f" % (mc / mp))
+    mq = statistics.median(tq)
+    print("OpenCV Python (process):     median %.4f s (import of cv2 included)" % mq)
+    print("ratio C process / Python in-process = %.3f" % (mc / mp))
+    print("ratio C process / Python process    = %.3f" % (mc / mq))
     return 0
 
 

@@ -1,6 +1,7 @@
 // er_opencv.cpp - the OpenCV shim behind er_sift.h and er_decode.h, the only
-// translation unit that sees OpenCV (and the only C++ of the project besides
-// the Ceres glue).  Exceptions never cross the extern "C" boundary.
+// source file that sees OpenCV (and the only C++ of the project besides the
+// Ceres glue).  Exceptions never cross the extern "C" boundary.  Built twice:
+// whole for to_png, with -DER_OPENCV_SIFT_ONLY for sift_match.
 #include "er_decode.h"
 #include "er_sift.h"
 
@@ -13,8 +14,10 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+#ifndef ER_OPENCV_SIFT_ONLY
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
+#endif
 #include <cerrno>
 #include <cstdio>
 
@@ -124,6 +127,10 @@ extern "C" int er_sift_detect_pair(er_features **out0, er_features **out1,
     return ER_OK;
 }
 
+#ifndef ER_OPENCV_SIFT_ONLY
+// Compiled out for the executables that need SIFT alone (-DER_OPENCV_SIFT_ONLY):
+// imgcodecs brings some 100 shared libraries (GDAL, codecs) whose loading
+// costs about 80 ms at every start of sift_match.
 extern "C" int er_decode_image(er_image **out, const char *path, er_error *err)
 {
     *out = nullptr;
@@ -165,3 +172,4 @@ extern "C" int er_decode_image(er_image **out, const char *path, er_error *err)
         return er_fail(err, ER_ERR, "%s: OpenCV could not decode it: %s", path, e.what());
     }
 }
+#endif
