@@ -38,6 +38,7 @@ static void pair(const char *label, const double *ang, const double *t, double r
     er_rect_input in;
     int k, i;
     er_rng_seed(&rng, 17);
+    memset(&in, 0, sizeof in);
     synth_make_rig(&g, 800, 820, 640, 480, ang, t);
     if (same_camera) { /* Gluckman & Nayar assume one camera: K1 = K0 */
         memcpy(g.K1, g.K0, sizeof g.K0);
@@ -143,6 +144,43 @@ int main(void)
               area[1]);
     }
     pair("camera 1 rolled by 180 degrees", a1, t1, 3.14159265358979323846, 0, area, 0);
+    /* an epipole 9 px from the image: refused by the default margin; with no
+     * margin, the framing (which keeps the total area) gives a 974x1210
+     * output, 3.8 times the input: the area bound (4 by default, 3 here)
+     * refuses it and says why */
+    {
+        double a[3] = {0, 0, 0}, t[3] = {1, 0, -2.43}, H0[9], H1[9]; /* epipoles 9 and 14 px left */
+        synth_rig g;
+        er_match m[40];
+        er_rect_input in;
+        er_error err;
+        er_rng rng;
+        int W, H, r;
+        er_rng_seed(&rng, 3);
+        synth_make_rig(&g, 800, 800, 640, 480, a, t);
+        synth_matches(m, 40, &g, 640, 480, &rng);
+        memcpy(in.F, g.F, sizeof g.F);
+        in.m = m;
+        in.n = 40;
+        in.w0 = in.w1 = 640;
+        in.h0 = in.h1 = 480;
+        in.report = NULL;
+        in.common_offset = 0;
+        /* refused by the default margin (2% of the diagonal) ... */
+        check(er_rect_check_epipoles(in.F, 640, 480, 640, 480, 0.02, &err) != ER_OK &&
+              strstr(err.msg, "too close to image"), "margin: %s", err.msg);
+        /* ... and, with no margin, by the framing */
+        r = er_rect_check_epipoles(in.F, 640, 480, 640, 480, 0, &err);
+        check(r == ER_OK, "epipole outside: %s", err.msg);
+        if (r == ER_OK) {
+            er_rectify_hartley(H0, H1, &in, &err);
+            er_rect_orient(H0, H1, &in, &err);
+            r = er_rect_frame(H0, H1, &W, &H, &in, ER_FRAME_FULL, 3, &err);
+            check(r != ER_OK && strstr(err.msg, "more than 3 times the input area") &&
+                  strstr(err.msg, "epipole is too close"),
+                  "absurd output refused: %s (%dx%d)", r == ER_OK ? "accepted" : err.msg, W, H);
+        }
+    }
     /* forward motion: epipoles inside both images */
     {
         double a[3] = {0.01, 0.02, 0}, t[3] = {0.05, 0.02, -1};

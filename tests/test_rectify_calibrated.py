@@ -84,3 +84,23 @@ def test_bad_input():
     assert not os.path.exists(H0) and not os.path.exists(H1)
     p = run(PROG, l, r, P1, P2, H0, H1, os.path.join(d, "Pn0.txt"))
     assert p.returncode == 2 and "usage:" in p.stderr
+
+
+def test_sign_conventions():
+    """P and -P are the same camera: any sign of the input matrices gives an
+    upright, unmirrored, rectified pair."""
+    d = tmpdir()
+    l, r = os.path.join(CB, "left01.png"), os.path.join(CB, "right01.png")
+    P = [read_matrix(os.path.join(CB, n)) for n in ("P1.txt", "P2.txt")]
+    corners = os.path.join(CB, "corners01.txt")
+    for s0, s1 in ((1, 1), (-1, 1), (1, -1), (-1, -1)):
+        p0, p1 = os.path.join(d, "p0.txt"), os.path.join(d, "p1.txt")
+        write34(p0, [[s0 * v for v in row] for row in P[0]])
+        write34(p1, [[s1 * v for v in row] for row in P[1]])
+        H0, H1 = os.path.join(d, "H0.txt"), os.path.join(d, "H1.txt")
+        k = kv(run(PROG, "--matches", corners, l, r, p0, p1, H0, H1, check=0).stdout)
+        assert float(k["rect_error_rms_px"]) < 0.3, (s0, s1, k)
+        for Hp in (H0, H1):
+            H = read_matrix(Hp)
+            a, b, c = apply_h(H, 320, 240), apply_h(H, 330, 240), apply_h(H, 320, 250)
+            assert b[0] > a[0] and c[1] > a[1], (s0, s1, Hp)
