@@ -6,6 +6,7 @@
 #include "er_fundamental.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -244,4 +245,13 @@ int er_fund_epipoles(double *e0, double *e1, const double *F)
         for (i = 0; i < 3; i++)
             e1[i] = -e1[i];
     return 1;
+}
+
+void er_epipole_format(char *buf, size_t size, const double *e)
+{
+    double n = hypot(e[0], e[1]);
+    if (fabs(e[2]) <= 1e-12 * n)
+        snprintf(buf, size, "at_infinity %.9g %.9g", e[0] / n, e[1] / n);
+    else
+        snprintf(buf, size, "%.9g %.9g", e[0] / e[2], e[1] / e[2]);
 }

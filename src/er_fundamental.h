@@ -11,6 +11,8 @@
 #ifndef ER_FUNDAMENTAL_H
 #define ER_FUNDAMENTAL_H
 
+#include <stddef.h>
+
 #include "er_error.h"
 #include "er_io.h"
 
@@ -49,6 +51,10 @@ double er_fund_sampson2(const double *F, const er_match *m);
 /* Epipoles: e0 with F e0 = 0, e1 with F^T e1 = 0 (unit homogeneous 3-vectors,
  * sign so that the third coordinate is >= 0). */
 int er_fund_epipoles(double *e0, double *e1, const double *F);
+
+/* An epipole as text: "x y" (its inhomogeneous coordinates), or
+ * "at_infinity dx dy" (the unit direction) when it is at infinity. */
+void er_epipole_format(char *buf, size_t size, const double *e);
 
 /* Enforce rank 2 (closest rank-2 matrix in Frobenius norm) and unit norm. */
 int er_fund_rank2(double *F);

@@ -13,6 +13,7 @@
 
 #include "er_cli.h"
 #include "er_fund_estimate.h"
+#include "er_fundamental.h"
 #include "er_io.h"
 #include "er_png.h"
 
@@ -50,11 +51,9 @@ static int write_kept_lines(const char *out, const char *in, const int *lines,
 
 static void print_epipole(const char *name, const double *e)
 {
-    double n = hypot(e[0], e[1]);
-    if (fabs(e[2]) <= 1e-12 * n)
-        printf("%s=at_infinity %.9g %.9g\n", name, e[0] / n, e[1] / n);
-    else
-        printf("%s=%.9g %.9g\n", name, e[0] / e[2], e[1] / e[2]);
+    char buf[128];
+    er_epipole_format(buf, sizeof buf, e);
+    printf("%s=%s\n", name, buf);
 }
 
 static int run(char **pos, const er_fund_params *p, er_error *err)

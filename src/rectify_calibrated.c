@@ -101,14 +101,10 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     }
     printf("condition_residual=%.3g\n", er_rect_condition(in.F, T[0], T[1]));
     if (er_fund_epipoles(e0, e1, in.F)) {
-        for (k = 0; k < 2; k++) {
-            const double *e = k ? e1 : e0;
-            double nn = hypot(e[0], e[1]);
-            if (fabs(e[2]) <= 1e-12 * nn)
-                printf("epipole%d=at_infinity %.9g %.9g\n", k, e[0] / nn, e[1] / nn);
-            else
-                printf("epipole%d=%.9g %.9g\n", k, e[0] / e[2], e[1] / e[2]);
-        }
+        char b0[128], b1[128];
+        er_epipole_format(b0, sizeof b0, e0);
+        er_epipole_format(b1, sizeof b1, e1);
+        printf("epipole0=%s\nepipole1=%s\n", b0, b1);
     }
     r = ER_OK;
 done:

@@ -16,7 +16,7 @@ typedef struct {
 } synth_rig;
 
 /* R = Rz(c) Ry(b) Rx(a) */
-static void synth_rotation(double *R, double a, double b, double c)
+static inline void synth_rotation(double *R, double a, double b, double c)
 {
     double Rx[9] = {1, 0, 0, 0, cos(a), -sin(a), 0, sin(a), cos(a)};
     double Ry[9] = {cos(b), 0, sin(b), 0, 1, 0, -sin(b), 0, cos(b)};
@@ -27,7 +27,7 @@ static void synth_rotation(double *R, double a, double b, double c)
 
 /* The rig of intrinsics K0, K1, rotation R = Rz Ry Rx (angles) and
  * translation t of camera 1: F, P0, P1. */
-static void synth_rig_finish(synth_rig *g)
+static inline void synth_rig_finish(synth_rig *g)
 {
     double K0i[9], K1i[9], K1it[9], Tx[9];
     int i, j;
@@ -51,7 +51,7 @@ static void synth_rig_finish(synth_rig *g)
 
 /* Camera 0 of focal f0, camera 1 of focal f1 (aspect 1.01, principal point
  * moved by (3, -2)), both centred on a w x h image. */
-static void synth_make_rig(synth_rig *g, double f0, double f1, double w, double h,
+static inline void synth_make_rig(synth_rig *g, double f0, double f1, double w, double h,
                            const double *angles, const double *t)
 {
     int i;
@@ -67,7 +67,7 @@ static void synth_make_rig(synth_rig *g, double f0, double f1, double w, double 
     synth_rig_finish(g);
 }
 
-static void synth_project(double *u, double *v, const double *P, const double *X)
+static inline void synth_project(double *u, double *v, const double *P, const double *X)
 {
     double x = P[0] * X[0] + P[1] * X[1] + P[2] * X[2] + P[3];
     double y = P[4] * X[0] + P[5] * X[1] + P[6] * X[2] + P[7];
@@ -77,7 +77,7 @@ static void synth_project(double *u, double *v, const double *P, const double *X
 }
 
 /* n matches of random points in front of both cameras, depth in [zmin, zmax]. */
-static void synth_matches(er_match *m, int n, const synth_rig *g, double w, double h,
+static inline void synth_matches(er_match *m, int n, const synth_rig *g, double w, double h,
                           er_rng *rng)
 {
     int i = 0;
