@@ -73,15 +73,17 @@ static void log_combi(double *logc_n, double *logc_s, int n, int s)
                                    : logc_s[k - 1] + log10((double)k / (k - s));
 }
 
-/* Errors are bucketed by u = alpha0 e on a log scale, NBIN bins of ratio 2
- * below u = 1 (read off the binary exponent, no logarithm), bin 0 holding u
- * below the smallest edge.
+/* Errors are bucketed by u = alpha0 e on a log scale: OCT octaves below
+ * u = 1 (read off the binary exponent, no logarithm), each cut into SUB
+ * bins of equal width, bin 0 holding u below the smallest edge.
  * Within bin b, every u_k is at least its lower edge L_b, so that
  *     NFA(k) >= loge0 + logC(n,k) + logC(k,s) + (k - s) log10(L_b):
  * a bin whose bound cannot beat the best NFA so far is neither sorted nor
  * evaluated.  The result is exact (the same as sorting all errors), at the
  * cost of one pass over the data for most models. */
-#define NBIN 24
+#define OCT 24
+#define SUB 8
+#define NBIN (OCT * SUB)
 
 typedef struct {
     const er_orsa_problem *pb;
@@ -90,16 +92,31 @@ typedef struct {
     unsigned char *side;
     err_idx *buf;
     int *bin_of;   /* n: bin of each datum, -1 when not a candidate */
+    double log_edge[NBIN]; /* log10 of the lower edges of the bins */
 } orsa_ws;
 
 static int bin_index(double u)
 {
-    /* u in (0, 1): u = f 2^x, f in [0.5, 1), x <= 0; bin b covers
-     * [2^(b - NBIN), 2^(b + 1 - NBIN)), bin 0 everything below */
-    int x, b;
-    frexp(u, &x);
-    b = x - 1 + NBIN;
-    return b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b;
+    /* u in (0, 1): u = f 2^x, f in [0.5, 1), x <= 0; octave x - 1 + OCT
+     * covers [2^(x-1), 2^x), cut at 2^(x-1) (1 + j / SUB), j = 0..SUB-1 */
+    int x, o, j;
+    double f = frexp(u, &x);
+    o = x - 1 + OCT;
+    if (o < 0)
+        return 0;
+    if (o >= OCT)
+        return NBIN - 1;
+    j = (int)((2 * f - 1) * SUB);
+    if (j >= SUB)
+        j = SUB - 1;
+    return o * SUB + j;
+}
+
+/* log10 of the lower edge of bin b (b >= 1; bin 0 has no lower edge). */
+static double bin_log_edge(int b)
+{
+    int o = b / SUB, j = b % SUB;
+    return (o - OCT) * 0.30102999566398120 + log10(1 + (double)j / SUB);
 }
 
 /* Best NFA of a model whose errors are in ws->err, if it can be below 'beat'
@@ -140,7 +157,7 @@ static double best_nfa(orsa_ws *ws, double cap, double beat, int *kbest, double 
     }
     for (b = 0; b < NBIN; b++) {
         int k0 = start[b] + 1, k1 = start[b + 1];
-        double logL = b == 0 ? -HUGE_VAL : (b - NBIN) * 0.30102999566398120; /* log10 2 */
+        double logL = b == 0 ? -HUGE_VAL : ws->log_edge[b];
         int sorted = 0;
         if (k1 < s + 1 || k1 < k0)
             continue;
@@ -161,9 +178,14 @@ static double best_nfa(orsa_ws *ws, double cap, double beat, int *kbest, double 
         sorted = 1;
         for (k = k0; k <= k1 && sorted; k++) {
             const err_idx *e = &ws->buf[k - 1];
+            double c = ws->loge0 + ws->logc_n[k] + ws->logc_s[k], la, v;
+            /* log10(alpha0 e_k) >= logL in this bin: skip the logarithm when
+             * even that bound cannot beat the best */
+            if (b > 0 && c + (k - s) * logL >= best)
+                continue;
             /* float log: the NFA needs no more than 7 digits */
-            double la = pb->logalpha0[ws->side[e->i]] + log10f(e->e);
-            double v = ws->loge0 + ws->logc_n[k] + ws->logc_s[k] + (k - s) * la;
+            la = pb->logalpha0[ws->side[e->i]] + log10f(e->e);
+            v = c + (k - s) * la;
             if (v < best) {
                 best = v;
                 *kbest = k;
@@ -255,6 +277,8 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
         goto done;
     }
     log_combi(ws.logc_n, ws.logc_s, n, s);
+    for (it = 1; it < NBIN; it++)
+        ws.log_edge[it] = bin_log_edge(it);
     ws.loge0 = log10((double)pb->max_models * (n - s));
     for (it = 0; it < n; it++)
         pool[it] = it;
