@@ -75,27 +75,35 @@ static void f_errors(void *ctx, const double *F, float *err, unsigned char *side
     }
 }
 
-static int cmp_match(const void *a, const void *b, const er_match *m)
+/* Order of matches by key: ER_KEY_ALL (x0, y0, x1, y1), ER_KEY_P0 (x0, y0)
+ * or ER_KEY_P1 (x1, y1); ties by index, so that the order is total. */
+enum { ER_KEY_ALL, ER_KEY_P0, ER_KEY_P1 };
+
+static int cmp_match(int a, int b, const er_match *m, int key)
 {
-    const er_match *p = &m[*(const int *)a], *q = &m[*(const int *)b];
-    if (p->x0 != q->x0) return p->x0 < q->x0 ? -1 : 1;
-    if (p->y0 != q->y0) return p->y0 < q->y0 ? -1 : 1;
-    if (p->x1 != q->x1) return p->x1 < q->x1 ? -1 : 1;
-    if (p->y1 != q->y1) return p->y1 < q->y1 ? -1 : 1;
-    return *(const int *)a - *(const int *)b;
+    const er_match *p = &m[a], *q = &m[b];
+    if (key != ER_KEY_P1) {
+        if (p->x0 != q->x0) return p->x0 < q->x0 ? -1 : 1;
+        if (p->y0 != q->y0) return p->y0 < q->y0 ? -1 : 1;
+    }
+    if (key != ER_KEY_P0) {
+        if (p->x1 != q->x1) return p->x1 < q->x1 ? -1 : 1;
+        if (p->y1 != q->y1) return p->y1 < q->y1 ? -1 : 1;
+    }
+    return a - b;
 }
 
 /* qsort has no context argument: a small merge sort of indices instead. */
-static void sort_idx(int *idx, int *tmp, int n, const er_match *m)
+static void sort_idx(int *idx, int *tmp, int n, const er_match *m, int key)
 {
     int h, i, j, k;
     if (n < 2)
         return;
     h = n / 2;
-    sort_idx(idx, tmp, h, m);
-    sort_idx(idx + h, tmp, n - h, m);
+    sort_idx(idx, tmp, h, m, key);
+    sort_idx(idx + h, tmp, n - h, m, key);
     for (i = 0, j = h, k = 0; i < h || j < n;)
-        tmp[k++] = (j >= n || (i < h && cmp_match(&idx[i], &idx[j], m) <= 0))
+        tmp[k++] = (j >= n || (i < h && cmp_match(idx[i], idx[j], m, key) <= 0))
                        ? idx[i++] : idx[j++];
     memcpy(idx, tmp, (size_t)n * sizeof *idx);
 }
@@ -163,7 +171,7 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
     /* duplicates fake consensus: keep the first occurrence of each match */
     for (i = 0; i < n; i++)
         idx[i] = i;
-    sort_idx(idx, tmp, n, m);
+    sort_idx(idx, tmp, n, m, ER_KEY_ALL);
     for (i = 0; i < n; i++)
         tmp[i] = 1;
     for (i = 1; i < n; i++) {
@@ -175,35 +183,15 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
      * one of these matches is right, and a model whose epipole falls on the
      * point fits them all exactly: all are set aside */
     for (k = 0; k < 2; k++) {
-        int *ord = malloc((size_t)n * sizeof *ord), j, a2;
-        if (!ord) {
-            er_fail(err, ER_ERR_ALLOC, "out of memory");
-            goto done;
-        }
-        for (i = 0, j = 0; i < n; i++)
+        int j = 0;
+        for (i = 0; i < n; i++)
             if (tmp[i])
-                ord[j++] = i;
-        /* sort the kept matches by the point of side k (insertion into runs) */
-        for (i = 1; i < j; i++) {
-            int o = ord[i];
-            double xo = k ? m[o].x1 : m[o].x0, yo = k ? m[o].y1 : m[o].y0;
-            for (a2 = i; a2 > 0; a2--) {
-                int q = ord[a2 - 1];
-                double xq = k ? m[q].x1 : m[q].x0, yq = k ? m[q].y1 : m[q].y0;
-                if (xq < xo || (xq == xo && yq <= yo))
-                    break;
-                ord[a2] = q;
-            }
-            ord[a2] = o;
-        }
-        for (i = 0; i + 1 < j; i++) {
-            int a = ord[i], b = ord[i + 1];
-            if ((k ? m[a].x1 == m[b].x1 && m[a].y1 == m[b].y1
-                   : m[a].x0 == m[b].x0 && m[a].y0 == m[b].y0)) {
-                tmp[a] = tmp[b] = 2; /* ambiguous */
-            }
-        }
-        free(ord);
+                idx[j++] = i;
+        sort_idx(idx, orig, j, m, k ? ER_KEY_P1 : ER_KEY_P0); /* orig: scratch */
+        for (i = 0; i + 1 < j; i++)
+            if (k ? m[idx[i]].x1 == m[idx[i + 1]].x1 && m[idx[i]].y1 == m[idx[i + 1]].y1
+                  : m[idx[i]].x0 == m[idx[i + 1]].x0 && m[idx[i]].y0 == m[idx[i + 1]].y0)
+                tmp[idx[i]] = tmp[idx[i + 1]] = 2; /* ambiguous */
     }
     for (i = 0; i < n; i++) {
         if (tmp[i] == 1) {
