@@ -11,21 +11,26 @@
 
 #define PROG "compose_pair"
 
-static int run(char **pos, int lines, int gap, int level, er_error *err)
+typedef struct {
+    int lines, gap, level;
+} opts_t;
+
+static int run(char **pos, int npos, void *ctx, er_error *err)
 {
+    const opts_t *o = ctx;
     er_image *im[2] = {NULL, NULL};
     er_canvas *cv = NULL;
     int k, y, W, H, x0[2], r = ER_ERR;
     for (k = 0; k < 2; k++)
         if (er_png_read(&im[k], pos[k], err) != ER_OK)
             goto done;
-    W = im[0]->w + gap + im[1]->w;
+    W = im[0]->w + o->gap + im[1]->w;
     H = im[0]->h > im[1]->h ? im[0]->h : im[1]->h;
     cv = er_canvas_new(W, H, err);
     if (!cv)
         goto done;
     x0[0] = 0;
-    x0[1] = im[0]->w + gap;
+    x0[1] = im[0]->w + o->gap;
     for (k = 0; k < 2; k++) {
         er_canvas strip = *cv;
         for (y = 0; y < im[k]->h; y++) {
@@ -36,11 +41,12 @@ static int run(char **pos, int lines, int gap, int level, er_error *err)
                               im[k]->c);
         }
     }
-    for (k = 0; k < lines; k++) {
-        double yk = (k + 0.5) * H / lines;
+    for (k = 0; k < o->lines; k++) {
+        double yk = (k + 0.5) * H / o->lines;
         er_canvas_line(cv, -1, yk, W, yk, ER_LINE_COLOURS[k % ER_NLINE_COLOURS]);
     }
-    r = er_png_write8(pos[2], cv->rgb, W, H, 3, level, err);
+    (void)npos;
+    r = er_png_write8(pos[2], cv->rgb, W, H, 3, o->level, err);
     if (r == ER_OK)
         printf("output_size=%d %d\n", W, H);
 done:
@@ -52,14 +58,13 @@ done:
 
 int main(int argc, char **argv)
 {
-    int lines, gap, level, npos, code;
-    char **pos = malloc((size_t)argc * sizeof *pos);
+    opts_t o;
     const er_opt opts[] = {
-        {"lines", ER_OPT_INT, &lines, "0", 0, 10000, NULL, "N",
+        {"lines", ER_OPT_INT, &o.lines, "0", 0, 10000, NULL, "N",
          "draw N evenly spaced horizontal lines across both images"},
-        {"gap", ER_OPT_INT, &gap, "4", 0, 10000, NULL, "G",
+        {"gap", ER_OPT_INT, &o.gap, "4", 0, 10000, NULL, "G",
          "black columns between the images"},
-        {"compression", ER_OPT_INT, &level, "1", 0, 9, NULL, "L",
+        {"compression", ER_OPT_INT, &o.level, "1", 0, 9, NULL, "L",
          "PNG (zlib) compression level"},
     };
     const er_cli cli = {
@@ -68,21 +73,5 @@ int main(int argc, char **argv)
         "  left.png, right.png  the pair (rows aligned at the top)\n"
         "  out.png              output RGB composite\n",
         opts, (int)(sizeof opts / sizeof *opts), 3, 3};
-    er_error err;
-    if (!pos) {
-        fprintf(stderr, PROG ": out of memory\n");
-        return 1;
-    }
-    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
-        free(pos);
-        return code;
-    }
-    er_error_clear(&err);
-    code = run(pos, lines, gap, level, &err);
-    free(pos);
-    if (code != ER_OK) {
-        fprintf(stderr, PROG ": %s\n", err.msg);
-        return 1;
-    }
-    return 0;
+    return er_cli_run(&cli, argc, argv, run, &o);
 }

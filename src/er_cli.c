@@ -166,8 +166,9 @@ void er_cli_usage(const er_cli *cli, FILE *f)
     fprintf(f, "  %-26s %s\n", "--help", "print this text and exit");
 }
 
-int er_cli_main(const er_cli *cli, int argc, char **argv, char **pos, int *npos,
-                int *exit_code)
+/* Parse; on --help (exit 0) or a usage error (exit 2), print and return 1. */
+static int cli_main(const er_cli *cli, int argc, char **argv, char **pos, int *npos,
+                    int *exit_code)
 {
     er_error err;
     int r;
@@ -185,4 +186,30 @@ int er_cli_main(const er_cli *cli, int argc, char **argv, char **pos, int *npos,
         return 1;
     }
     return 0;
+}
+
+int er_cli_run(const er_cli *cli, int argc, char **argv, er_cli_body body, void *ctx)
+{
+    er_error err;
+    int npos, code;
+    char **pos = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *pos);
+    if (!pos) {
+        fprintf(stderr, "%s: out of memory\n", cli->prog);
+        return 1;
+    }
+    if (cli_main(cli, argc, argv, pos, &npos, &code)) {
+        free(pos);
+        return code;
+    }
+    er_error_clear(&err);
+    code = body(pos, npos, ctx, &err);
+    free(pos);
+    if (code == ER_OK)
+        return 0;
+    fprintf(stderr, "%s: %s\n", cli->prog, err.msg);
+    if (code == ER_ERR_USAGE) {
+        er_cli_usage(cli, stderr);
+        return 2;
+    }
+    return 1;
 }

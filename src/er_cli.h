@@ -52,10 +52,15 @@ int er_cli_parse(const er_cli *cli, int argc, char **argv, char **pos, int *npos
 /* Print the usage text generated from the declaration. */
 void er_cli_usage(const er_cli *cli, FILE *f);
 
-/* The standard handling in a main: parse, print usage on --help (exit 0 is
- * returned as 0 in *exit_code) or on error (message + usage on stderr, exit
- * 2).  Returns 1 when the program must stop with *exit_code. */
-int er_cli_main(const er_cli *cli, int argc, char **argv, char **pos, int *npos,
-                int *exit_code);
+/* The body of a program: the work on the positional arguments, with the
+ * options in ctx.  Returns ER_OK, ER_ERR_USAGE (a usage error: the message
+ * and the usage are printed, exit 2) or another code (exit 1). */
+typedef int (*er_cli_body)(char **pos, int npos, void *ctx, er_error *err);
+
+/* The whole of a program's main: parse argv by cli (--help prints the
+ * usage, exit 0; a usage error prints "prog: message" and the usage, exit
+ * 2), run body, print "prog: message" on stderr when it fails (exit 1).
+ * Returns the exit status. */
+int er_cli_run(const er_cli *cli, int argc, char **argv, er_cli_body body, void *ctx);
 
 #endif

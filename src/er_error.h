@@ -18,7 +18,8 @@ enum {
     ER_OK = 0,
     ER_ERR = -1,       /* generic failure (bad input, degenerate data, ...) */
     ER_ERR_ALLOC = -2, /* out of memory */
-    ER_ERR_IO = -3     /* file missing, unreadable or unwritable */
+    ER_ERR_IO = -3,    /* file missing, unreadable or unwritable */
+    ER_ERR_USAGE = -4  /* wrong command line (programs exit with status 2) */
 };
 
 typedef struct {

@@ -96,21 +96,33 @@ done:
     return r;
 }
 
+typedef struct {
+    const char *frame;
+    double margin;
+    er_rectifier method;
+    int exact;
+} opts_t;
+
+static int body(char **pos, int npos, void *ctx, er_error *err)
+{
+    const opts_t *o = ctx;
+    (void)npos;
+    return run(pos, o->frame, o->margin, o->method, o->exact, err);
+}
+
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
                      er_rectifier method, int exact)
 {
-    const char *frame;
-    double margin;
-    int npos, code;
-    char **pos = malloc((size_t)argc * sizeof *pos);
+    opts_t o;
     const er_opt opts[] = {
-        {"frame", ER_OPT_CHOICE, &frame, "full", 0, 0, "full|valid|input", NULL,
+        {"frame", ER_OPT_CHOICE, &o.frame, "full", 0, 0, "full|valid|input", NULL,
          "output framing: both images whole, largest common valid region, input size"},
-        {"margin", ER_OPT_DOUBLE, &margin, "0.02", 0, 10, NULL, "M",
+        {"margin", ER_OPT_DOUBLE, &o.margin, "0.02", 0, 10, NULL, "M",
          "refuse epipoles within M image diagonals of an image"},
     };
     er_cli cli;
-    er_error err;
+    o.method = method;
+    o.exact = exact;
     cli.prog = prog;
     cli.synopsis = "im0.png im1.png F.txt inliers.txt H0.txt H1.txt";
     cli.purpose = purpose;
@@ -125,20 +137,5 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
     cli.opts = opts;
     cli.nopts = (int)(sizeof opts / sizeof *opts);
     cli.npos_min = cli.npos_max = 6;
-    if (!pos) {
-        fprintf(stderr, "%s: out of memory\n", prog);
-        return 1;
-    }
-    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
-        free(pos);
-        return code;
-    }
-    er_error_clear(&err);
-    code = run(pos, frame, margin, method, exact, &err);
-    free(pos);
-    if (code != ER_OK) {
-        fprintf(stderr, "%s: %s\n", prog, err.msg);
-        return 1;
-    }
-    return 0;
+    return er_cli_run(&cli, argc, argv, body, &o);
 }

@@ -11,10 +11,33 @@
 
 #define PROG "fit_fundamental"
 
+static int run(char **pos, int npos, void *ctx, er_error *err)
+{
+    const int *nonorm = ctx;
+    er_match *m = NULL;
+    double F[9], s2 = 0;
+    int i, n = 0;
+    (void)npos;
+    if (er_matches_read(&m, NULL, &n, pos[0], err) != ER_OK ||
+        er_fund_8point(F, m, n, !*nonorm, err) != ER_OK ||
+        er_matrix_write(pos[1], F, 3, 3, err) != ER_OK) {
+        free(m);
+        return ER_ERR;
+    }
+    for (i = 0; i < n; i++) {
+        double d0, d1, e;
+        er_fund_distances(&d0, &d1, F, &m[i]);
+        e = d0 > d1 ? d0 : d1;
+        s2 += e * e;
+    }
+    printf("matches=%d\nrms_error_px=%.6g\n", n, n ? sqrt(s2 / n) : 0);
+    free(m);
+    return ER_OK;
+}
+
 int main(int argc, char **argv)
 {
-    int nonorm, npos, code, n = 0;
-    char **pos = malloc((size_t)argc * sizeof *pos);
+    int nonorm;
     const er_opt opts[] = {
         {"no-normalization", ER_OPT_FLAG, &nonorm, NULL, 0, 0, NULL, NULL,
          "skip Hartley's normalization (step 1 of Algorithm 1)"},
@@ -26,35 +49,5 @@ int main(int argc, char **argv)
         "  F.txt        output, rank 2, unit Frobenius norm\n"
         "stdout: matches=, rms_error_px= (larger of the two epipolar distances)\n",
         opts, (int)(sizeof opts / sizeof *opts), 2, 2};
-    er_error err;
-    er_match *m = NULL;
-    double F[9], s2 = 0;
-    int i;
-    if (!pos) {
-        fprintf(stderr, PROG ": out of memory\n");
-        return 1;
-    }
-    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
-        free(pos);
-        return code;
-    }
-    er_error_clear(&err);
-    if (er_matches_read(&m, NULL, &n, pos[0], &err) != ER_OK ||
-        er_fund_8point(F, m, n, !nonorm, &err) != ER_OK ||
-        er_matrix_write(pos[1], F, 3, 3, &err) != ER_OK) {
-        fprintf(stderr, PROG ": %s\n", err.msg);
-        free(m);
-        free(pos);
-        return 1;
-    }
-    for (i = 0; i < n; i++) {
-        double d0, d1, e;
-        er_fund_distances(&d0, &d1, F, &m[i]);
-        e = d0 > d1 ? d0 : d1;
-        s2 += e * e;
-    }
-    printf("matches=%d\nrms_error_px=%.6g\n", n, n ? sqrt(s2 / n) : 0);
-    free(m);
-    free(pos);
-    return 0;
+    return er_cli_run(&cli, argc, argv, run, &nonorm);
 }

@@ -102,24 +102,41 @@ done:
     return r;
 }
 
+typedef struct {
+    double precision, ransac;
+    int iterations, seed, refine, allowdeg;
+} opts_t;
+
+static int body(char **pos, int npos, void *ctx, er_error *err)
+{
+    const opts_t *o = ctx;
+    er_fund_params p;
+    (void)npos;
+    er_fund_params_default(&p);
+    p.precision = o->precision;
+    p.ransac_threshold = o->ransac;
+    p.iterations = o->iterations;
+    p.seed = o->seed ? (unsigned)o->seed : (unsigned)time(NULL);
+    p.refine = o->refine;
+    p.check_degenerate = !o->allowdeg;
+    return run(pos, &p, err);
+}
+
 int main(int argc, char **argv)
 {
-    er_fund_params p;
-    double precision, ransac;
-    int iterations, seed, refine, allowdeg, npos, code;
-    char **pos = malloc((size_t)argc * sizeof *pos);
+    opts_t o;
     const er_opt opts[] = {
-        {"precision", ER_OPT_DOUBLE, &precision, "0", 0, 1e6, NULL, "P",
+        {"precision", ER_OPT_DOUBLE, &o.precision, "0", 0, 1e6, NULL, "P",
          "cap on the inlier threshold, pixels (0 = automatic, the ORSA way)"},
-        {"ransac", ER_OPT_DOUBLE, &ransac, "0", 0, 1e6, NULL, "T",
+        {"ransac", ER_OPT_DOUBLE, &o.ransac, "0", 0, 1e6, NULL, "T",
          "plain RANSAC with fixed threshold T pixels instead of ORSA (0 = off)"},
-        {"iterations", ER_OPT_INT, &iterations, "10000", 1, 1e8, NULL, "N",
+        {"iterations", ER_OPT_INT, &o.iterations, "10000", 1, 1e8, NULL, "N",
          "number of random samples"},
-        {"seed", ER_OPT_INT, &seed, "42", 0, 2147483647, NULL, "S",
+        {"seed", ER_OPT_INT, &o.seed, "42", 0, 2147483647, NULL, "S",
          "random seed (0 = from the clock)"},
-        {"refine", ER_OPT_FLAG, &refine, NULL, 0, 0, NULL, NULL,
+        {"refine", ER_OPT_FLAG, &o.refine, NULL, 0, 0, NULL, NULL,
          "refine F by the Sampson error (Ceres) after the 8-point refit"},
-        {"allow-degenerate", ER_OPT_FLAG, &allowdeg, NULL, 0, 0, NULL, NULL,
+        {"allow-degenerate", ER_OPT_FLAG, &o.allowdeg, NULL, 0, 0, NULL, NULL,
          "output F even when one homography explains the inliers"},
     };
     const er_cli cli = {
@@ -132,28 +149,5 @@ int main(int argc, char **argv)
         "stdout: matches=, inliers=, log10_nfa=, precision_px=, rms_error_px=,\n"
         "  max_error_px=, iterations=, epipole0=, epipole1= (x y, or at_infinity dx dy)\n",
         opts, (int)(sizeof opts / sizeof *opts), 5, 5};
-    er_error err;
-    if (!pos) {
-        fprintf(stderr, PROG ": out of memory\n");
-        return 1;
-    }
-    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
-        free(pos);
-        return code;
-    }
-    er_fund_params_default(&p);
-    p.precision = precision;
-    p.ransac_threshold = ransac;
-    p.iterations = iterations;
-    p.seed = seed ? (unsigned)seed : (unsigned)time(NULL);
-    p.refine = refine;
-    p.check_degenerate = !allowdeg;
-    er_error_clear(&err);
-    code = run(pos, &p, &err);
-    free(pos);
-    if (code != ER_OK) {
-        fprintf(stderr, PROG ": %s\n", err.msg);
-        return 1;
-    }
-    return 0;
+    return er_cli_run(&cli, argc, argv, body, &o);
 }

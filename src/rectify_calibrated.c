@@ -112,22 +112,33 @@ done:
     return r;
 }
 
+typedef struct {
+    const char *frame, *matches;
+    int raw, typo;
+    double du0;
+} opts_t;
+
+static int body(char **pos, int npos, void *ctx, er_error *err)
+{
+    const opts_t *o = ctx;
+    if (npos == 7)
+        return er_fail(err, ER_ERR_USAGE, "give both Pn0.txt and Pn1.txt, or neither");
+    return run(pos, npos, o->frame, o->raw, o->typo, o->du0, o->matches, err);
+}
+
 int main(int argc, char **argv)
 {
-    const char *frame, *matches;
-    int raw, typo, npos, code;
-    double du0;
-    char **pos = malloc((size_t)argc * sizeof *pos);
+    opts_t o;
     const er_opt opts[] = {
-        {"frame", ER_OPT_CHOICE, &frame, "full", 0, 0, "full|valid|input", NULL,
+        {"frame", ER_OPT_CHOICE, &o.frame, "full", 0, 0, "full|valid|input", NULL,
          "output framing (as the uncalibrated rectifiers, one offset for both)"},
-        {"matches", ER_OPT_STRING, &matches, NULL, 0, 0, NULL, "FILE",
+        {"matches", ER_OPT_STRING, &o.matches, NULL, 0, 0, NULL, "FILE",
          "report the rectification error of these matches (x0 y0 x1 y1)"},
-        {"raw", ER_OPT_FLAG, &raw, NULL, 0, 0, NULL, NULL,
+        {"raw", ER_OPT_FLAG, &o.raw, NULL, 0, 0, NULL, NULL,
          "write T1, T2, Pn1, Pn2 exactly as the paper's rectify (no orientation, framing)"},
-        {"paper-typo", ER_OPT_FLAG, &typo, NULL, 0, 0, NULL, NULL,
+        {"paper-typo", ER_OPT_FLAG, &o.typo, NULL, 0, 0, NULL, NULL,
          "as the printed code: [A2,R2,t2] = art(Po1), i.e. A = A1"},
-        {"shift-u0", ER_OPT_DOUBLE, &du0, "0", -1e6, 1e6, NULL, "D",
+        {"shift-u0", ER_OPT_DOUBLE, &o.du0, "0", -1e6, 1e6, NULL, "D",
          "add D to A(1,3) (the paper adds 160 for the Sport pair)"},
     };
     const er_cli cli = {
@@ -142,27 +153,5 @@ int main(int argc, char **argv)
         "  disparity_min=, disparity_max=; condition_residual= (against the F of\n"
         "  the cameras), epipole0=, epipole1=\n",
         opts, (int)(sizeof opts / sizeof *opts), 6, 8};
-    er_error err;
-    if (!pos) {
-        fprintf(stderr, PROG ": out of memory\n");
-        return 1;
-    }
-    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
-        free(pos);
-        return code;
-    }
-    if (npos == 7) {
-        fprintf(stderr, PROG ": give both Pn0.txt and Pn1.txt, or neither\n");
-        er_cli_usage(&cli, stderr);
-        free(pos);
-        return 2;
-    }
-    er_error_clear(&err);
-    code = run(pos, npos, frame, raw, typo, du0, matches, &err);
-    free(pos);
-    if (code != ER_OK) {
-        fprintf(stderr, PROG ": %s\n", err.msg);
-        return 1;
-    }
-    return 0;
+    return er_cli_run(&cli, argc, argv, body, &o);
 }

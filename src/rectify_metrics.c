@@ -14,13 +14,15 @@
 
 #define PROG "rectify_metrics"
 
-static int run(char **pos, er_error *err)
+static int run(char **pos, int npos, void *ctx, er_error *err)
 {
     int w[2], h[2], n = 0, k;
     double H[2][9];
     er_match *m = NULL;
     er_rect_errors e;
     er_metrics mt[2];
+    (void)npos;
+    (void)ctx;
     for (k = 0; k < 2; k++)
         if (er_png_read_size(&w[k], &h[k], pos[k], err) != ER_OK ||
             er_matrix_read(H[k], 3, 3, pos[2 + k], err) != ER_OK)
@@ -51,8 +53,6 @@ static int run(char **pos, er_error *err)
 
 int main(int argc, char **argv)
 {
-    int npos, code;
-    char **pos = malloc((size_t)argc * sizeof *pos);
     const er_cli cli = {
         PROG, "im0.png im1.png H0.txt H1.txt inliers.txt",
         "Figures of a pair of rectifying homographies.",
@@ -63,21 +63,5 @@ int main(int argc, char **argv)
         "  for image 0 then image 1: orthogonality_deg=, aspect_ratio=, area_ratio=,\n"
         "  projective_distortion=, area_term=\n",
         NULL, 0, 5, 5};
-    er_error err;
-    if (!pos) {
-        fprintf(stderr, PROG ": out of memory\n");
-        return 1;
-    }
-    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
-        free(pos);
-        return code;
-    }
-    er_error_clear(&err);
-    code = run(pos, &err);
-    free(pos);
-    if (code != ER_OK) {
-        fprintf(stderr, PROG ": %s\n", err.msg);
-        return 1;
-    }
-    return 0;
+    return er_cli_run(&cli, argc, argv, run, NULL);
 }

@@ -50,17 +50,27 @@ done:
     return r;
 }
 
+typedef struct {
+    double ratio;
+    int mutual, max_features;
+} opts_t;
+
+static int body(char **pos, int npos, void *ctx, er_error *err)
+{
+    const opts_t *o = ctx;
+    (void)npos;
+    return run(pos[0], pos[1], pos[2], o->ratio, o->mutual, o->max_features, err);
+}
+
 int main(int argc, char **argv)
 {
-    double ratio;
-    int mutual, max_features, npos, code;
-    char **pos = malloc((size_t)argc * sizeof *pos);
+    opts_t o;
     const er_opt opts[] = {
-        {"ratio", ER_OPT_DOUBLE, &ratio, "0.6", 1e-6, 1.0, NULL, "R",
+        {"ratio", ER_OPT_DOUBLE, &o.ratio, "0.6", 1e-6, 1.0, NULL, "R",
          "Lowe's ratio: keep a match when d1 < R d2"},
-        {"mutual", ER_OPT_FLAG, &mutual, NULL, 0, 0, NULL, NULL,
+        {"mutual", ER_OPT_FLAG, &o.mutual, NULL, 0, 0, NULL, NULL,
          "keep only mutual nearest neighbours"},
-        {"max-features", ER_OPT_INT, &max_features, "0", 0, 1e9, NULL, "N",
+        {"max-features", ER_OPT_INT, &o.max_features, "0", 0, 1e9, NULL, "N",
          "keep the N strongest keypoints per image (0 = all)"},
     };
     const er_cli cli = {
@@ -70,21 +80,5 @@ int main(int argc, char **argv)
         "  matches.txt       output, one match per line: x0 y0 x1 y1\n"
         "stdout: keypoints0=, keypoints1=, matches= lines\n",
         opts, (int)(sizeof opts / sizeof *opts), 3, 3};
-    er_error err;
-    if (!pos) {
-        fprintf(stderr, PROG ": out of memory\n");
-        return 1;
-    }
-    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
-        free(pos);
-        return code;
-    }
-    er_error_clear(&err);
-    code = run(pos[0], pos[1], pos[2], ratio, mutual, max_features, &err);
-    free(pos);
-    if (code != ER_OK) {
-        fprintf(stderr, PROG ": %s\n", err.msg);
-        return 1;
-    }
-    return 0;
+    return er_cli_run(&cli, argc, argv, body, &o);
 }

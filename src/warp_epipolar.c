@@ -43,8 +43,9 @@ static void draw_matches(er_canvas *cv, const double *H, const er_match *m, int 
     }
 }
 
-static int run(char **pos, const opts_t *o, er_error *err)
+static int run(char **pos, int npos, void *ctx, er_error *err)
 {
+    const opts_t *o = ctx;
     er_image *in = NULL;
     er_canvas *cv = NULL, *orig = NULL;
     unsigned char *grey = NULL, *mask = NULL;
@@ -52,7 +53,9 @@ static int run(char **pos, const opts_t *o, er_error *err)
     double H[9], Hi[9], sigma;
     int W, Hh, y, nm = 0, ni = 0, npts, k, r = ER_ERR, overlay;
     long valid;
-    er_interp interp = strcmp(o->interp, "bilinear") == 0 ? ER_INTERP_BILINEAR
+    er_interp interp;
+    (void)npos;
+    interp = strcmp(o->interp, "bilinear") == 0 ? ER_INTERP_BILINEAR
                      : strcmp(o->interp, "bicubic") == 0 ? ER_INTERP_BICUBIC
                                                           : ER_INTERP_SPLINE;
     if (er_matrix_read(H, 3, 3, pos[1], err) != ER_OK)
@@ -147,8 +150,6 @@ done:
 int main(int argc, char **argv)
 {
     opts_t o;
-    int npos, code;
-    char **pos = malloc((size_t)argc * sizeof *pos);
     const er_opt opts[] = {
         {"size", ER_OPT_INT2, o.size, "0 0", 0, 1e6, NULL, "W H",
          "output size (0 0 = the input size)"},
@@ -184,21 +185,5 @@ int main(int argc, char **argv)
         "  out.png  output image (8-bit; RGB when overlays are drawn)\n"
         "stdout: output_size=W H, valid_fraction=, antialias_sigma=\n",
         opts, (int)(sizeof opts / sizeof *opts), 3, 3};
-    er_error err;
-    if (!pos) {
-        fprintf(stderr, PROG ": out of memory\n");
-        return 1;
-    }
-    if (er_cli_main(&cli, argc, argv, pos, &npos, &code)) {
-        free(pos);
-        return code;
-    }
-    er_error_clear(&err);
-    code = run(pos, &o, &err);
-    free(pos);
-    if (code != ER_OK) {
-        fprintf(stderr, PROG ": %s\n", err.msg);
-        return 1;
-    }
-    return 0;
+    return er_cli_run(&cli, argc, argv, run, &o);
 }

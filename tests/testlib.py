@@ -1,6 +1,7 @@
 """Helpers shared by the Python tests (standard library only)."""
 import os
 import struct
+import sys
 import subprocess
 import tempfile
 import zlib
@@ -9,6 +10,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
 BUILD = os.path.join(ROOT, "build")
 DEMO_DATA = os.path.join(ROOT, "demo", "data")
+sys.path.insert(0, os.path.join(ROOT, "demo"))
+from epirect import parse_kv as kv, read_matches, read_matrix  # noqa: E402,F401
 SHARED = os.environ.get("ER_SHARED_DATA",
                         os.path.join(os.path.dirname(ROOT), "shared", "data"))
 
@@ -42,16 +45,6 @@ def run(prog, *args, check=None):
     return p
 
 
-def kv(stdout):
-    """Parse key=value lines."""
-    out = {}
-    for line in stdout.splitlines():
-        if "=" in line:
-            k, v = line.split("=", 1)
-            out[k.strip()] = v.strip()
-    return out
-
-
 def assert_error(p, prog, code=1, part=None):
     """A run-time error: exit code, one line 'prog: ...' on stderr."""
     assert p.returncode == code, "expected exit %d, got %d (stderr %r)" % (
@@ -62,26 +55,6 @@ def assert_error(p, prog, code=1, part=None):
         assert len(lines) == 1, "one error line expected: %r" % p.stderr
     if part:
         assert part in p.stderr, "%r not in %r" % (part, p.stderr)
-
-
-def read_matches(path):
-    out = []
-    with open(path) as f:
-        for line in f:
-            line = line.split("#")[0].split()
-            if line:
-                out.append(tuple(float(v) for v in line))
-    return out
-
-
-def read_matrix(path):
-    rows = []
-    with open(path) as f:
-        for line in f:
-            line = line.split("#")[0].split()
-            if line:
-                rows.append([float(v) for v in line])
-    return rows
 
 
 def write_png(path, w, h, pixels, grey=True, declared=None):

@@ -6,13 +6,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "er_linalg.h"
 #include "er_png.h"
 
 int main(int argc, char **argv)
 {
     er_image *in = NULL, *out;
     er_error err;
-    double H[9], Hi[9], det;
+    double H[9], Hi[9];
     int i, w, h, x, y, k;
     if (argc != 14) {
         fprintf(stderr, "usage: tool_warp in.png out.png W H h11 ... h33\n");
@@ -26,18 +27,7 @@ int main(int argc, char **argv)
     h = atoi(argv[4]);
     for (i = 0; i < 9; i++)
         H[i] = atof(argv[5 + i]);
-    /* inverse by the adjugate */
-    Hi[0] = H[4] * H[8] - H[5] * H[7];
-    Hi[1] = H[2] * H[7] - H[1] * H[8];
-    Hi[2] = H[1] * H[5] - H[2] * H[4];
-    Hi[3] = H[5] * H[6] - H[3] * H[8];
-    Hi[4] = H[0] * H[8] - H[2] * H[6];
-    Hi[5] = H[2] * H[3] - H[0] * H[5];
-    Hi[6] = H[3] * H[7] - H[4] * H[6];
-    Hi[7] = H[1] * H[6] - H[0] * H[7];
-    Hi[8] = H[0] * H[4] - H[1] * H[3];
-    det = H[0] * Hi[0] + H[1] * Hi[3] + H[2] * Hi[6];
-    if (fabs(det) < 1e-300)
+    if (!er_mat3_inverse(Hi, H))
         return 1;
     out = er_image_new(w, h, in->c, &err);
     if (!out)
