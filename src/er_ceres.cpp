@@ -16,6 +16,21 @@
 
 namespace {
 
+// The options of every solve here: Levenberg-Marquardt, dense QR (few
+// parameters), silent (Ceres would print its report), one thread.
+ceres::Solver::Options lm_options(int max_iterations)
+{
+    ceres::Solver::Options opt;
+    opt.minimizer_type = ceres::TRUST_REGION;
+    opt.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    opt.linear_solver_type = ceres::DENSE_QR;
+    opt.max_num_iterations = max_iterations;
+    opt.minimizer_progress_to_stdout = false;
+    opt.logging_type = ceres::SILENT;
+    opt.num_threads = 1;
+    return opt;
+}
+
 // Sampson distance of one match under F = T1^T (U diag(1, sigma, 0) V^T) T0,
 // with U = U0 R(wu), V = V0 R(wv).
 struct SampsonCost {
@@ -113,14 +128,8 @@ extern "C" int er_fund_refine_sampson(double *F, const er_match *m, int n,
                 new ceres::AutoDiffCostFunction<SampsonCost, 1, 3, 3, 1>(
                     new SampsonCost(m[i], U0, V0, T0, T1)),
                 nullptr, wu, wv, &sigma);
-        ceres::Solver::Options opt;
-        opt.linear_solver_type = ceres::DENSE_QR;
-        opt.max_num_iterations = 100;
-        opt.minimizer_progress_to_stdout = false;
-        opt.logging_type = ceres::SILENT;
-        opt.num_threads = 1;
         ceres::Solver::Summary sum;
-        ceres::Solve(opt, &problem, &sum);
+        ceres::Solve(lm_options(100), &problem, &sum);
         // rebuild F
         double Ru[9], Rv[9], U[9], V[9], S[9] = {1, 0, 0, 0, sigma, 0, 0, 0, 0}, G[9];
         ceres::AngleAxisToRotationMatrix(wu, ceres::RowMajorAdapter3x3(Ru));
@@ -199,16 +208,8 @@ extern "C" int er_qe_solve(er_qe_result *res, const er_match *m, int n,
             ceres::Problem problem;
             for (int i = 0; i < n; i++)
                 problem.AddResidualBlock(new QeCost(m[i], *s), nullptr, p);
-            ceres::Solver::Options opt;
-            opt.minimizer_type = ceres::TRUST_REGION;
-            opt.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-            opt.linear_solver_type = ceres::DENSE_QR;
-            opt.max_num_iterations = 200;
-            opt.minimizer_progress_to_stdout = false;
-            opt.logging_type = ceres::SILENT;
-            opt.num_threads = 1;
             ceres::Solver::Summary sum;
-            ceres::Solve(opt, &problem, &sum);
+            ceres::Solve(lm_options(200), &problem, &sum);
             double r1 = qe_rms(p, m, n, s);
             if (!std::isfinite(r1))
                 continue;
