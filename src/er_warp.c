@@ -111,8 +111,10 @@ int er_warp_prepare(er_image *in, const double *H, er_interp interp,
     }
     if (antialias) {
         double s = er_warp_min_scale(H, in->w, in->h);
-        if (s < 0.9 && s > 0) {
-            double sg = 0.8 * sqrt(1 / (s * s) - 1);
+        double sg = s < 1 && s > 0 ? 0.8 * sqrt(1 / (s * s) - 1) : 0;
+        /* below 0.3 px the side weights of the Gaussian, exp(-1/(2 sg^2)),
+         * are under 0.4%: no visible effect on 8-bit samples */
+        if (sg >= 0.3) {
             int r = (int)ceil(3 * sg), j;
             float *kern = malloc((size_t)(r + 1) * sizeof *kern);
             double tot = 0;

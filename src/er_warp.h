@@ -13,11 +13,11 @@
  * Outside the input domain [-0.5, w - 0.5] x [-0.5, h - 0.5] the output gets
  * 'fill'; inside, taps beyond the border read the mirrored image (half-sample
  * symmetric).  Where H shrinks the image (smallest singular value s of its
- * Jacobian over the input below 0.9), the input is first blurred by a
+ * Jacobian over the input below 1), the input is first blurred by a
  * Gaussian of standard deviation 0.8 sqrt(1/s^2 - 1) (anti-aliasing as in
  * IPOL's homography tool); it is one blur for the whole image, sized for the
- * strongest shrinking.  Above s = 0.9 the blur (below 0.4 px) is skipped:
- * the aliasing it would remove is below what the interpolation itself does.
+ * strongest shrinking.  A blur below 0.3 px (s above 0.936) is skipped: its
+ * side weights, exp(-1 / (2 sigma^2)), are under 0.4%, invisible in 8 bits.
  */
 #ifndef ER_WARP_H
 #define ER_WARP_H

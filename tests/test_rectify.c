@@ -100,6 +100,20 @@ static void pair(const char *label, const double *ang, const double *t, double r
             check(fabs(mt.orthogonality_deg - 90) < 1e-6 && fabs(m1.orthogonality_deg - 90) < 1e-6,
                   "%s loop_zhang: orthogonality %g %g", label, mt.orthogonality_deg,
                   m1.orthogonality_deg);
+            /* eq. 80: the images of the midlines keep the aspect (w-1)/(h-1) */
+            {
+                const double *Hs[2] = {H0, H1};
+                int q;
+                for (q = 0; q < 2; q++) {
+                    double ax, ay, bx, by, cx, cy, dx, dy;
+                    er_homog_apply(&ax, &ay, Hs[q], 319.5, 0);
+                    er_homog_apply(&bx, &by, Hs[q], 639, 239.5);
+                    er_homog_apply(&cx, &cy, Hs[q], 319.5, 479);
+                    er_homog_apply(&dx, &dy, Hs[q], 0, 239.5);
+                    check(fabs(hypot(bx - dx, by - dy) / hypot(cx - ax, cy - ay) - 639.0 / 479.0)
+                              < 1e-9, "%s loop_zhang: midline aspect of image %d", label, q);
+                }
+            }
         }
         {
             er_metrics m1;

@@ -145,3 +145,28 @@ def test_bad_input():
     assert not os.path.exists(out)
     p = run(PROG, "--interp", "nearest", left, Hm, out)
     assert p.returncode == 2 and "usage:" in p.stderr
+
+
+def test_antialiasing():
+    """Shrinking a 1-pixel stripe pattern by 3: with the anti-aliasing blur the
+    result is nearly uniform grey; without it, the stripes alias."""
+    d = tmpdir()
+    w, h = 120, 60
+    src = os.path.join(d, "stripes.png")
+    write_png(src, w, h, [255 * (x % 2) for y in range(h) for x in range(w)])
+    Hm = os.path.join(d, "S.txt")
+    write_matrix(Hm, [[1 / 3, 0, 0], [0, 1 / 3, 0], [0, 0, 1]])
+    outs = {}
+    for flag in ([], ["--no-antialias"]):
+        out = os.path.join(d, "o%d.png" % len(flag))
+        k = kv(run(PROG, "--size", 40, 20, "--interp", "bilinear", *flag, src, Hm, out,
+                   check=0).stdout)
+        _, _, _, px = read_png(out)
+        vals = [px[y * 40 + x] for y in range(3, 17) for x in range(3, 37)]
+        mean = sum(vals) / len(vals)
+        outs[bool(flag)] = (float(k["antialias_sigma"]),
+                            math.sqrt(sum((v - mean) ** 2 for v in vals) / len(vals)))
+    assert outs[False][0] > 1.5, outs  # 0.8 sqrt(9 - 1) = 2.26
+    assert outs[True][0] == 0
+    assert outs[False][1] < 3, outs    # blurred: grey
+    assert outs[True][1] > 30, outs    # aliased stripes
