@@ -47,13 +47,23 @@ HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 	test -f /usr/include/opencv4/opencv2/features2d.hpp && \
 	test -f /usr/include/ceres/ceres.h && command -v $(CXX) >/dev/null && echo yes)
 
-.PHONY: all deps demo test figures clean $(PROGS)
+# what the full test suite and the figures need besides (chromium for the
+# results page, matplotlib for the plots): installed by make test / figures
+HAVE_TEST_DEPS := $(shell command -v chromium >/dev/null && \
+	$(PYTHON) -c 'import matplotlib' 2>/dev/null && echo yes)
+
+.PHONY: all deps test-deps demo test figures clean $(PROGS)
 
 all: $(PROGS:%=bin/%)
 
 deps:
 ifneq ($(HAVE_DEPS),yes)
 	sh scripts/install_deps.sh
+endif
+
+test-deps:
+ifneq ($(HAVE_TEST_DEPS),yes)
+	sh scripts/install_deps.sh --test
 endif
 
 $(PROGS): %: bin/%
@@ -97,7 +107,7 @@ build/tool_%: tests/tool_%.c build/liber.a | build
 build bin:
 	mkdir -p $@
 
-test: all $(TESTS:%=build/%)
+test: all $(TESTS:%=build/%) | test-deps
 	$(PYTHON) tests/run_tests.py
 
 demo: all
@@ -108,7 +118,7 @@ demo: all
 	@echo "demo results: $(CURDIR)/demo_output/books/index.html"
 	@echo "              $(CURDIR)/demo_output/chessboard/index.html"
 
-figures: all
+figures: all | test-deps
 	$(PYTHON) scripts/figures.py --out figures
 	@echo "figures: $(CURDIR)/figures/REPORT.md"
 
