@@ -158,7 +158,6 @@ static double best_nfa(orsa_ws *ws, double cap, double beat, int *kbest, double 
     for (b = 0; b < NBIN; b++) {
         int k0 = start[b] + 1, k1 = start[b + 1];
         double logL = b == 0 ? -HUGE_VAL : ws->log_edge[b];
-        int sorted = 0;
         if (k1 < s + 1 || k1 < k0)
             continue;
         if (k0 < s + 1)
@@ -175,8 +174,7 @@ static double best_nfa(orsa_ws *ws, double cap, double beat, int *kbest, double 
                 continue;
         }
         sort_errors(ws->buf + start[b], k1 - start[b]);
-        sorted = 1;
-        for (k = k0; k <= k1 && sorted; k++) {
+        for (k = k0; k <= k1; k++) {
             const err_idx *e = &ws->buf[k - 1];
             double c = ws->loge0 + ws->logc_n[k] + ws->logc_s[k], la, v;
             /* log10(alpha0 e_k) >= logL in this bin: skip the logarithm when
