@@ -10,32 +10,6 @@
 
 #include "er_linalg.h"
 
-double er_warp_min_scale(const double *H, int w, int h)
-{
-    double smin = HUGE_VAL;
-    int i, j;
-    for (i = 0; i <= 8; i++)
-        for (j = 0; j <= 8; j++) {
-            double x = (w - 1) * i / 8.0, y = (h - 1) * j / 8.0;
-            double z = H[6] * x + H[7] * y + H[8];
-            double u = H[0] * x + H[1] * y + H[2], v = H[3] * x + H[4] * y + H[5];
-            double a, b, c, d, t, q, s2;
-            if (z == 0)
-                return HUGE_VAL;
-            /* Jacobian of (u/z, v/z) */
-            a = (H[0] * z - u * H[6]) / (z * z);
-            b = (H[1] * z - u * H[7]) / (z * z);
-            c = (H[3] * z - v * H[6]) / (z * z);
-            d = (H[4] * z - v * H[7]) / (z * z);
-            /* smallest singular value of [a b; c d] */
-            t = a * a + b * b + c * c + d * d;
-            q = sqrt(fmax(0, t * t / 4 - (a * d - b * c) * (a * d - b * c)));
-            s2 = t / 2 - q;
-            smin = fmin(smin, sqrt(fmax(0, s2)));
-        }
-    return smin;
-}
-
 /* Half-sample symmetric index. */
 static int mirror(int i, int n)
 {
@@ -48,20 +22,6 @@ static int mirror(int i, int n)
             i = 2 * n - 1 - i;
     }
     return i;
-}
-
-/* Separable Gaussian blur of one line of n samples (stride s) in place. */
-static void blur_line(float *p, int n, int s, const float *k, int r, float *tmp)
-{
-    int i, j;
-    for (i = 0; i < n; i++)
-        tmp[i] = p[(size_t)i * s];
-    for (i = 0; i < n; i++) {
-        double acc = k[0] * tmp[i];
-        for (j = 1; j <= r; j++)
-            acc += k[j] * (tmp[mirror(i - j, n)] + tmp[mirror(i + j, n)]);
-        p[(size_t)i * s] = (float)acc;
-    }
 }
 
 /* B-spline prefilter of one line (causal + anticausal recursions, for each
@@ -97,61 +57,22 @@ static void spline_line(float *p, int n, int s, double *tmp)
         p[(size_t)i * s] = (float)tmp[i];
 }
 
-int er_warp_prepare(er_image *in, const double *H, er_interp interp,
-                    int antialias, double *sigma, er_error *err)
+int er_warp_prepare(er_image *in, er_interp interp, er_error *err)
 {
     int n = in->w > in->h ? in->w : in->h, x, y, k;
-    double *dtmp = malloc((size_t)n * sizeof *dtmp);
-    float *ftmp = malloc((size_t)n * sizeof *ftmp);
-    *sigma = 0;
-    if (!dtmp || !ftmp) {
-        free(dtmp);
-        free(ftmp);
+    double *tmp;
+    if (interp != ER_INTERP_SPLINE)
+        return ER_OK;
+    tmp = malloc((size_t)n * sizeof *tmp);
+    if (!tmp)
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    for (k = 0; k < in->c; k++) {
+        for (y = 0; y < in->h; y++)
+            spline_line(in->data + k + (size_t)in->c * in->w * y, in->w, in->c, tmp);
+        for (x = 0; x < in->w; x++)
+            spline_line(in->data + k + (size_t)in->c * x, in->h, in->c * in->w, tmp);
     }
-    if (antialias) {
-        double s = er_warp_min_scale(H, in->w, in->h);
-        double sg = s < 1 && s > 0 ? 0.8 * sqrt(1 / (s * s) - 1) : 0;
-        /* below 0.3 px the side weights of the Gaussian, exp(-1/(2 sg^2)),
-         * are under 0.4%: no visible effect on 8-bit samples */
-        if (sg >= 0.3) {
-            int r = (int)ceil(3 * sg), j;
-            float *kern = malloc((size_t)(r + 1) * sizeof *kern);
-            double tot = 0;
-            if (!kern || r > 1000) {
-                free(kern);
-                free(dtmp);
-                free(ftmp);
-                return er_fail(err, ER_ERR, "the homography shrinks the image by a "
-                               "factor %.3g: too much", 1 / s);
-            }
-            for (j = 0; j <= r; j++) {
-                kern[j] = (float)exp(-0.5 * j * j / (sg * sg));
-                tot += j ? 2 * kern[j] : kern[j];
-            }
-            for (j = 0; j <= r; j++)
-                kern[j] = (float)(kern[j] / tot);
-            for (k = 0; k < in->c; k++) {
-                for (y = 0; y < in->h; y++)
-                    blur_line(in->data + k + (size_t)in->c * in->w * y, in->w, in->c,
-                              kern, r, ftmp);
-                for (x = 0; x < in->w; x++)
-                    blur_line(in->data + k + (size_t)in->c * x, in->h,
-                              in->c * in->w, kern, r, ftmp);
-            }
-            free(kern);
-            *sigma = sg;
-        }
-    }
-    if (interp == ER_INTERP_SPLINE)
-        for (k = 0; k < in->c; k++) {
-            for (y = 0; y < in->h; y++)
-                spline_line(in->data + k + (size_t)in->c * in->w * y, in->w, in->c, dtmp);
-            for (x = 0; x < in->w; x++)
-                spline_line(in->data + k + (size_t)in->c * x, in->h, in->c * in->w, dtmp);
-        }
-    free(dtmp);
-    free(ftmp);
+    free(tmp);
     return ER_OK;
 }
 
@@ -192,18 +113,91 @@ static void spline_weights(float *w, double t) /* taps -2..3 */
         w[i] = (float)bspline5(t - (i - 2));
 }
 
-int er_warp_row(float *row, unsigned char *mask, int W, int y,
-                const er_image *in, const double *Hi, er_interp interp, float fill)
+/* The interpolated value of the (prepared) input at (u, v), inside the
+ * domain, into o[c]. */
+static inline void sample(float *o, const er_image *in, double u, double v,
+                          er_interp interp)
 {
     const int c = in->c, w = in->w, h = in->h;
     const size_t rs = (size_t)c * w;
+    int iu = (int)floor(u), iv = (int)floor(v), n, off, i, j, k;
+    double tu = u - iu, tv = v - iv;
+    float wu[6], wv[6], acc[4] = {0, 0, 0, 0};
+    if (interp == ER_INTERP_BILINEAR) {
+        n = 2; off = 0;
+        wu[0] = (float)(1 - tu); wu[1] = (float)tu;
+        wv[0] = (float)(1 - tv); wv[1] = (float)tv;
+    } else if (interp == ER_INTERP_BICUBIC) {
+        n = 4; off = -1;
+        keys_weights(wu, tu);
+        keys_weights(wv, tv);
+    } else {
+        n = 6; off = -2;
+        spline_weights(wu, tu);
+        spline_weights(wv, tv);
+    }
+    if (iu + off >= 0 && iu + off + n <= w && iv + off >= 0 && iv + off + n <= h) {
+        const float *p = in->data + (size_t)(iv + off) * rs + (size_t)c * (iu + off);
+        for (j = 0; j < n; j++, p += rs)
+            for (i = 0; i < n; i++) {
+                float ww = wu[i] * wv[j];
+                for (k = 0; k < c; k++)
+                    acc[k] += ww * p[c * i + k];
+            }
+    } else {
+        int xs[6], ys[6];
+        for (i = 0; i < n; i++) {
+            xs[i] = mirror(iu + off + i, w);
+            ys[i] = mirror(iv + off + i, h);
+        }
+        for (j = 0; j < n; j++)
+            for (i = 0; i < n; i++) {
+                const float *p = in->data + (size_t)ys[j] * rs + (size_t)c * xs[i];
+                float ww = wu[i] * wv[j];
+                for (k = 0; k < c; k++)
+                    acc[k] += ww * p[k];
+            }
+    }
+    for (k = 0; k < c; k++)
+        o[k] = acc[k];
+}
+
+/* Input pixels per output pixel at (x, y): the largest singular value of the
+ * Jacobian of (u, v) = H^-1 (x, y). */
+static double local_scale(const double *Hi, double x, double y)
+{
+    double z = Hi[6] * x + Hi[7] * y + Hi[8], iz = 1 / z;
+    double u = (Hi[0] * x + Hi[1] * y + Hi[2]) * iz, v = (Hi[3] * x + Hi[4] * y + Hi[5]) * iz;
+    double a = (Hi[0] - u * Hi[6]) * iz, b = (Hi[1] - u * Hi[7]) * iz;
+    double c = (Hi[3] - v * Hi[6]) * iz, d = (Hi[4] - v * Hi[7]) * iz;
+    double t = a * a + b * b + c * c + d * d, det = a * d - b * c;
+    return sqrt(0.5 * t + sqrt(fmax(0, 0.25 * t * t - det * det)));
+}
+
+/* H^-1 of (x, y); 0 when outside the input domain. */
+static inline int inverse_map(double *u, double *v, const double *Hi, double x, double y,
+                       int w, int h)
+{
+    double z = Hi[6] * x + Hi[7] * y + Hi[8];
+    if (!(z > 0 || z < 0))
+        return 0;
+    *u = (Hi[0] * x + Hi[1] * y + Hi[2]) / z;
+    *v = (Hi[3] * x + Hi[4] * y + Hi[5]) / z;
+    return *u >= -0.5 && *u <= w - 0.5 && *v >= -0.5 && *v <= h - 0.5;
+}
+
+int er_warp_row(float *row, unsigned char *mask, int W, int y, const er_image *in,
+                const double *Hi, er_interp interp, float fill, int antialias,
+                int *max_samples)
+{
+    const int c = in->c;
     int x, k, valid = 0;
     for (x = 0; x < W; x++) {
-        double z = Hi[6] * x + Hi[7] * y + Hi[8];
-        double u = (Hi[0] * x + Hi[1] * y + Hi[2]) / z;
-        double v = (Hi[3] * x + Hi[4] * y + Hi[5]) / z;
+        double u, v;
         float *o = row + (size_t)c * x;
-        if (!(z > 0 || z < 0) || !(u >= -0.5 && u <= w - 0.5 && v >= -0.5 && v <= h - 0.5)) {
+        int n = 1;
+        double r = 0;
+        if (!inverse_map(&u, &v, Hi, x, y, in->w, in->h)) {
             for (k = 0; k < c; k++)
                 o[k] = fill;
             if (mask)
@@ -213,55 +207,51 @@ int er_warp_row(float *row, unsigned char *mask, int W, int y,
         valid++;
         if (mask)
             mask[x] = 255;
-        {
-            int iu = (int)floor(u), iv = (int)floor(v), n, off, i, j;
-            double tu = u - iu, tv = v - iv;
-            float wu[6], wv[6], acc[4] = {0, 0, 0, 0};
-            int xs[6], ys[6];
-            if (interp == ER_INTERP_BILINEAR) {
-                n = 2; off = 0;
-                wu[0] = (float)(1 - tu); wu[1] = (float)tu;
-                wv[0] = (float)(1 - tv); wv[1] = (float)tv;
-            } else if (interp == ER_INTERP_BICUBIC) {
-                n = 4; off = -1;
-                keys_weights(wu, tu);
-                keys_weights(wv, tv);
-            } else {
-                n = 6; off = -2;
-                spline_weights(wu, tu);
-                spline_weights(wv, tv);
+        if (antialias) {
+            /* s input pixels per output pixel; the blur an alias-free
+             * sampling needs is a Gaussian of sigma 0.8 sqrt(s^2 - 1) input
+             * pixels (IPOL's homography tool), here a tent of the same
+             * variance, half-width r = sqrt(6) sigma */
+            double ls = local_scale(Hi, x, y);
+            r = ls > 1 ? 1.96 * sqrt(ls * ls - 1) : 0;
+            if (r >= 0.735) { /* sigma >= 0.3 px; below, the Gaussian's side
+                                 weights are under 0.4%: invisible in 8 bits */
+                n = (int)ceil(2 * r);
+                n = n < 2 ? 2 : n > 16 ? 16 : n;
+                r /= ls; /* in output pixels */
             }
-            if (iu + off >= 0 && iu + off + n <= w && iv + off >= 0 && iv + off + n <= h) {
-                const float *p = in->data + (size_t)(iv + off) * rs + (size_t)c * (iu + off);
-                for (j = 0; j < n; j++, p += rs)
-                    for (i = 0; i < n; i++) {
-                        float ww = wu[i] * wv[j];
-                        for (k = 0; k < c; k++)
-                            acc[k] += ww * p[c * i + k];
-                    }
-            } else {
-                for (i = 0; i < n; i++) {
-                    xs[i] = mirror(iu + off + i, w);
-                    ys[i] = mirror(iv + off + i, h);
-                }
-                for (j = 0; j < n; j++)
-                    for (i = 0; i < n; i++) {
-                        const float *p = in->data + (size_t)ys[j] * rs + (size_t)c * xs[i];
-                        float ww = wu[i] * wv[j];
-                        for (k = 0; k < c; k++)
-                            acc[k] += ww * p[k];
-                    }
-            }
-            for (k = 0; k < c; k++)
-                o[k] = acc[k];
         }
+        if (n == 1) {
+            sample(o, in, u, v, interp);
+        } else {
+            /* n x n samples over [-r, r]^2 output pixels around (x, y),
+             * tent weights */
+            double acc[4] = {0, 0, 0, 0}, wsum = 0;
+            float sm[4];
+            int i, j;
+            for (j = 0; j < n; j++)
+                for (i = 0; i < n; i++) {
+                    double tx = (i + 0.5) * 2.0 / n - 1, ty = (j + 0.5) * 2.0 / n - 1;
+                    double wt = (1 - fabs(tx)) * (1 - fabs(ty)), su, sv;
+                    if (!inverse_map(&su, &sv, Hi, x + r * tx, y + r * ty, in->w, in->h))
+                        continue;
+                    sample(sm, in, su, sv, interp);
+                    for (k = 0; k < c; k++)
+                        acc[k] += wt * sm[k];
+                    wsum += wt;
+                }
+            for (k = 0; k < c; k++)
+                o[k] = (float)(acc[k] / wsum);
+        }
+        if (max_samples && n > *max_samples)
+            *max_samples = n;
     }
     return valid;
 }
 
 typedef struct {
     unsigned char *out, *mask;
-    int c_out, W, H, y0, step;
+    int c_out, W, H, y0, step, antialias, max_samples;
     const er_image *in;
     const double *Hi;
     er_interp interp;
@@ -283,7 +273,8 @@ static void *warp_rows(void *arg)
     for (y = j->y0; y < j->H; y += j->step) {
         unsigned char *o = j->out + (size_t)j->W * j->c_out * y;
         j->valid += er_warp_row(row, j->mask ? j->mask + (size_t)j->W * y : NULL,
-                                j->W, y, j->in, j->Hi, j->interp, j->fill);
+                                j->W, y, j->in, j->Hi, j->interp, j->fill, j->antialias,
+                                &j->max_samples);
         for (x = 0; x < j->W; x++)
             for (k = 0; k < j->c_out; k++) {
                 float v = row[(size_t)c * x + (c == 1 ? 0 : k)] + 0.5f;
@@ -297,7 +288,8 @@ static void *warp_rows(void *arg)
 
 long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
                       int H, const er_image *in, const double *Hi,
-                      er_interp interp, float fill, int nthreads)
+                      er_interp interp, float fill, int antialias, int nthreads,
+                      int *max_samples)
 {
     warp_job jobs[16];
     pthread_t th[16];
@@ -307,6 +299,20 @@ long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
         nthreads = 1;
     if (nthreads > 16)
         nthreads = 16;
+    if (antialias) {
+        /* the local scale of a homography varies smoothly: when it stays
+         * below 1.06 on a 33 x 33 grid of the output (no filter is used
+         * below 1.068), no pixel needs anti-aliasing: skip the test */
+        double smax = 0;
+        int i, j;
+        for (j = 0; j <= 32; j++)
+            for (i = 0; i <= 32; i++) {
+                double ls = local_scale(Hi, (W - 1) * i / 32.0, (H - 1) * j / 32.0);
+                smax = isfinite(ls) ? fmax(smax, ls) : HUGE_VAL;
+            }
+        if (smax < 1.06)
+            antialias = 0;
+    }
     for (t = 0; t < nthreads; t++) {
         warp_job *j = &jobs[t];
         j->out = out;
@@ -320,6 +326,8 @@ long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
         j->Hi = Hi;
         j->interp = interp;
         j->fill = fill;
+        j->antialias = antialias;
+        j->max_samples = 1;
         j->valid = 0;
         j->fail = 0;
     }
@@ -335,10 +343,14 @@ long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
     warp_rows(&jobs[0]);
     for (t = 1; t <= started; t++)
         pthread_join(th[t], NULL);
+    if (max_samples)
+        *max_samples = 1;
     for (t = 0; t < nthreads; t++) {
         if (jobs[t].fail)
             return -1;
         valid += jobs[t].valid;
+        if (max_samples && jobs[t].max_samples > *max_samples)
+            *max_samples = jobs[t].max_samples;
     }
     return valid;
 }

@@ -12,12 +12,18 @@
  *                       signal and image processing", IEEE SPM 16(6), 1999.
  * Outside the input domain [-0.5, w - 0.5] x [-0.5, h - 0.5] the output gets
  * 'fill'; inside, taps beyond the border read the mirrored image (half-sample
- * symmetric).  Where H shrinks the image (smallest singular value s of its
- * Jacobian over the input below 1), the input is first blurred by a
- * Gaussian of standard deviation 0.8 sqrt(1/s^2 - 1) (anti-aliasing as in
- * IPOL's homography tool); it is one blur for the whole image, sized for the
- * strongest shrinking.  A blur below 0.3 px (s above 0.936) is skipped: its
- * side weights, exp(-1 / (2 sigma^2)), are under 0.4%, invisible in 8 bits.
+ * symmetric).
+ * Anti-aliasing, where H shrinks the image: at each output pixel, s is the
+ * largest singular value of the Jacobian of H^-1 (input pixels per output
+ * pixel).  Sampling without aliasing needs a blur of the input by a Gaussian
+ * of sigma = 0.8 sqrt(s^2 - 1) input pixels (the rule of IPOL's homography
+ * tool); here it is a tent of the same variance, half-width r = sqrt(6)
+ * sigma, integrated by n x n interpolated samples (n = ceil(2 r), 2 to 16)
+ * at each output pixel: a filter that follows the local scale of the
+ * projective map, where one blur of the whole input, sized for its most
+ * shrunk part, would blur the rest.  Below sigma = 0.3 (s < 1.068) one
+ * sample is taken: the Gaussian's side weights, exp(-1 / (2 sigma^2)), would
+ * be under 0.4%, invisible in 8-bit output.
  */
 #ifndef ER_WARP_H
 #define ER_WARP_H
@@ -27,22 +33,18 @@
 
 typedef enum { ER_INTERP_BILINEAR, ER_INTERP_BICUBIC, ER_INTERP_SPLINE } er_interp;
 
-/* Smallest singular value of the Jacobian of H over the w x h input (checked
- * on a grid), i.e. its strongest local shrinking; HUGE_VAL if H is invalid. */
-double er_warp_min_scale(const double *H, int w, int h);
-
-/* Prepare the input for sampling, in place: anti-aliasing blur when H
- * shrinks (antialias != 0), B-spline prefilter for ER_INTERP_SPLINE.
- * *sigma receives the blur applied (0 if none). */
-int er_warp_prepare(er_image *in, const double *H, er_interp interp,
-                    int antialias, double *sigma, er_error *err);
+/* Prepare the input for sampling, in place: the B-spline prefilter for
+ * ER_INTERP_SPLINE (nothing for the others). */
+int er_warp_prepare(er_image *in, er_interp interp, er_error *err);
 
 /* Compute output row y (W pixels, in->c channels) into row[W * c]; mask
  * (may be NULL) gets 255 where the pixel maps inside the input, else 0.
- * Hinv is the inverse of H.  Returns the number of valid pixels. */
+ * Hinv is the inverse of H; antialias: see above; *max_samples (may be
+ * NULL) is raised to the largest n used.  Returns the number of valid
+ * pixels. */
 int er_warp_row(float *row, unsigned char *mask, int W, int y,
                 const er_image *prepared, const double *Hinv, er_interp interp,
-                float fill);
+                float fill, int antialias, int *max_samples);
 
 /* Warp the whole output: W x H pixels of c_out 8-bit samples (c_out = 3
  * with a grey input replicates it), rounded and clamped; mask as in
@@ -50,6 +52,7 @@ int er_warp_row(float *row, unsigned char *mask, int W, int y,
  * Returns the number of valid pixels, or -1 when a thread cannot start. */
 long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
                       int H, const er_image *prepared, const double *Hinv,
-                      er_interp interp, float fill, int nthreads);
+                      er_interp interp, float fill, int antialias, int nthreads,
+                      int *max_samples);
 
 #endif

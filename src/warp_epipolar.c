@@ -50,7 +50,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     er_canvas *cv = NULL, *orig = NULL;
     unsigned char *grey = NULL, *mask = NULL;
     er_match *m = NULL, *inl = NULL, *pts;
-    double H[9], Hi[9], sigma;
+    double H[9], Hi[9];
+    int nsamples = 1;
     int W, Hh, y, nm = 0, ni = 0, npts, k, r = ER_ERR, overlay;
     long valid;
     er_interp interp;
@@ -83,7 +84,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         for (y = 0; y < in->h; y++)
             er_canvas_set_row(orig, y, in->data + (size_t)y * in->w * in->c, in->c);
     }
-    if (er_warp_prepare(in, H, interp, !o->noaa, &sigma, err) != ER_OK)
+    if (er_warp_prepare(in, interp, err) != ER_OK)
         goto done;
     if (o->mask)
         mask = malloc((size_t)W * Hh);
@@ -96,7 +97,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         goto done;
     }
     valid = er_warp_to_bytes(cv ? cv->rgb : grey, cv ? 3 : 1, mask, W, Hh, in, Hi,
-                             interp, (float)o->fill, o->threads);
+                             interp, (float)o->fill, !o->noaa, o->threads, &nsamples);
     if (valid < 0) {
         er_fail(err, ER_ERR_ALLOC, "out of memory");
         goto done;
@@ -134,8 +135,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
             remove(o->mask);
         goto done;
     }
-    printf("output_size=%d %d\nvalid_fraction=%.6g\nantialias_sigma=%.4g\n", W, Hh,
-           (double)valid / ((double)W * Hh), sigma);
+    printf("output_size=%d %d\nvalid_fraction=%.6g\nantialias_samples=%d\n", W, Hh,
+           (double)valid / ((double)W * Hh), nsamples);
 done:
     er_image_delete(in);
     er_canvas_delete(cv);
@@ -161,7 +162,7 @@ int main(int argc, char **argv)
         {"mask", ER_OPT_STRING, &o.mask, NULL, 0, 0, NULL, "FILE",
          "also write the validity mask (255 inside the input, 0 outside)"},
         {"no-antialias", ER_OPT_FLAG, &o.noaa, NULL, 0, 0, NULL, NULL,
-         "do not blur before sampling where H shrinks the image"},
+         "no anti-aliasing where H shrinks the image (one sample per pixel)"},
         {"lines", ER_OPT_INT, &o.lines, "0", 0, 10000, NULL, "N",
          "draw N evenly spaced horizontal epipolar lines"},
         {"matches", ER_OPT_STRING, &o.matches, NULL, 0, 0, NULL, "FILE",
@@ -183,7 +184,8 @@ int main(int argc, char **argv)
         "  im.png   input image (any PNG; colour kept)\n"
         "  H.txt    3x3 homography, original pixel coordinates -> output pixel coordinates\n"
         "  out.png  output image (8-bit; RGB when overlays are drawn)\n"
-        "stdout: output_size=W H, valid_fraction=, antialias_sigma=\n",
+        "stdout: output_size=W H, valid_fraction=, antialias_samples= (largest n of\n"
+        "  the n x n anti-aliasing samples; 1: the image is nowhere shrunk)\n",
         opts, (int)(sizeof opts / sizeof *opts), 3, 3};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

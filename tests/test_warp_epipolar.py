@@ -148,14 +148,14 @@ def test_bad_input():
 
 
 def test_antialiasing():
-    """Shrinking a 1-pixel stripe pattern by 3: with the anti-aliasing blur the
+    """Shrinking a 1-pixel stripe pattern by 2.7: with the anti-aliasing the
     result is nearly uniform grey; without it, the stripes alias."""
     d = tmpdir()
     w, h = 120, 60
     src = os.path.join(d, "stripes.png")
     write_png(src, w, h, [255 * (x % 2) for y in range(h) for x in range(w)])
     Hm = os.path.join(d, "S.txt")
-    write_matrix(Hm, [[1 / 3, 0, 0], [0, 1 / 3, 0], [0, 0, 1]])
+    write_matrix(Hm, [[1 / 2.7, 0, 0.3], [0, 1 / 2.7, 0.1], [0, 0, 1]])
     outs = {}
     for flag in ([], ["--no-antialias"]):
         out = os.path.join(d, "o%d.png" % len(flag))
@@ -164,9 +164,9 @@ def test_antialiasing():
         _, _, _, px = read_png(out)
         vals = [px[y * 40 + x] for y in range(3, 17) for x in range(3, 37)]
         mean = sum(vals) / len(vals)
-        outs[bool(flag)] = (float(k["antialias_sigma"]),
+        outs[bool(flag)] = (float(k["antialias_samples"]),
                             math.sqrt(sum((v - mean) ** 2 for v in vals) / len(vals)))
-    assert outs[False][0] > 1.5, outs  # 0.8 sqrt(9 - 1) = 2.26
-    assert outs[True][0] == 0
-    assert outs[False][1] < 3, outs    # blurred: grey
+    assert outs[False][0] == 10, outs  # n = ceil(2 x 1.96 sqrt(2.7^2 - 1))
+    assert outs[True][0] == 1
+    assert outs[False][1] < 3, outs    # filtered: grey
     assert outs[True][1] > 30, outs    # aliased stripes
