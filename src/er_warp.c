@@ -138,12 +138,35 @@ static inline void sample(float *o, const er_image *in, double u, double v,
     }
     if (iu + off >= 0 && iu + off + n <= w && iv + off >= 0 && iv + off + n <= h) {
         const float *p = in->data + (size_t)(iv + off) * rs + (size_t)c * (iu + off);
-        for (j = 0; j < n; j++, p += rs)
-            for (i = 0; i < n; i++) {
-                float ww = wu[i] * wv[j];
-                for (k = 0; k < c; k++)
-                    acc[k] += ww * p[c * i + k];
+        /* separable: each row interpolated horizontally, then the rows;
+         * constant channel counts let the compiler unroll */
+        if (c == 3) {
+            for (j = 0; j < n; j++, p += rs) {
+                float r0 = 0, r1 = 0, r2 = 0;
+                for (i = 0; i < n; i++) {
+                    r0 += wu[i] * p[3 * i];
+                    r1 += wu[i] * p[3 * i + 1];
+                    r2 += wu[i] * p[3 * i + 2];
+                }
+                acc[0] += wv[j] * r0;
+                acc[1] += wv[j] * r1;
+                acc[2] += wv[j] * r2;
             }
+        } else if (c == 1) {
+            for (j = 0; j < n; j++, p += rs) {
+                float r0 = 0;
+                for (i = 0; i < n; i++)
+                    r0 += wu[i] * p[i];
+                acc[0] += wv[j] * r0;
+            }
+        } else {
+            for (j = 0; j < n; j++, p += rs)
+                for (i = 0; i < n; i++) {
+                    float ww = wu[i] * wv[j];
+                    for (k = 0; k < c; k++)
+                        acc[k] += ww * p[c * i + k];
+                }
+        }
     } else {
         int xs[6], ys[6];
         for (i = 0; i < n; i++) {
