@@ -41,7 +41,7 @@ LIB_OBJ = $(LIB_SRC:%.c=build/%.o)
 SHIM_OBJ = build/er_opencv.o
 CERES_OBJ = build/er_ceres.o
 
-TESTS = test_png test_io test_fundamental test_orsa test_rectify test_quasi_euclidean test_calibrated tool_warp
+TESTS = test_png test_io test_cli test_fundamental test_orsa test_rectify test_quasi_euclidean test_calibrated tool_warp
 
 HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 	test -f /usr/include/opencv4/opencv2/features2d.hpp && \
