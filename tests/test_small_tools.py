@@ -1,0 +1,66 @@
+"""rectify_metrics, compose_pair, fit_fundamental: results and bad input."""
+import os
+
+from testlib import (DEMO_DATA, assert_error, kv, read_matrix, read_png, run,
+                     shared, tmpdir, write_matrix)
+
+LEFT = os.path.join(DEMO_DATA, "books", "left.png")
+RIGHT = os.path.join(DEMO_DATA, "books", "right.png")
+
+
+def test_rectify_metrics_identity_and_bad_input():
+    d = tmpdir()
+    I = os.path.join(d, "I.txt")
+    write_matrix(I, [[1, 0, 0], [0, 1, 0], [0, 0, 1]])
+    m = os.path.join(d, "m.txt")
+    with open(m, "w") as f:
+        f.write("10 20 30 20\n100 200 50 203\n")
+    k = kv(run("rectify_metrics", LEFT, RIGHT, I, I, m, check=0).stdout)
+    # the identity: no distortion; errors |dy| = 0 and 3
+    assert k["orthogonality_deg"] == "90 90" and k["aspect_ratio"] == "1 1"
+    assert k["area_ratio"] == "1 1" and k["projective_distortion"] == "0 0"
+    assert k["area_term"] == "0 0"
+    assert float(k["rect_error_max_px"]) == 3 and float(k["rect_error_mean_px"]) == 1.5
+    assert float(k["disparity_min"]) == -50 and float(k["disparity_max"]) == 20
+    sing = os.path.join(d, "S.txt")
+    write_matrix(sing, [[1, 2, 3], [2, 4, 6], [0, 0, 1]])
+    assert_error(run("rectify_metrics", LEFT, RIGHT, sing, I, m), "rectify_metrics", 1, "singular")
+    inf = os.path.join(d, "Inf.txt")
+    write_matrix(inf, [[1, 0, 1], [0, 1, 0], [1, 1, 0]])  # sends the corner (0, 0) to infinity
+    assert_error(run("rectify_metrics", LEFT, RIGHT, inf, I, m), "rectify_metrics", 1, "infinity")
+    assert_error(run("rectify_metrics", LEFT, RIGHT, I, I, os.path.join(d, "none.txt")),
+                 "rectify_metrics", 1, "cannot open")
+    p = run("rectify_metrics", LEFT, RIGHT, I, I)
+    assert p.returncode == 2 and "usage:" in p.stderr
+
+
+def test_compose_pair():
+    d = tmpdir()
+    out = os.path.join(d, "c.png")
+    k = kv(run("compose_pair", "--lines", 5, "--gap", 10, LEFT,
+               os.path.join(DEMO_DATA, "chessboard", "left01.png"), out, check=0).stdout)
+    assert k["output_size"] == "%d %d" % (612 + 10 + 640, 480)
+    w, h, c, px = read_png(out)
+    assert (w, h, c) == (1262, 480, 3)
+    # the gap is black outside the lines, line 0 (cyan) crosses it at y = 48
+    assert px[3 * (5 * w + 615):3 * (5 * w + 615) + 3] == bytearray(3)
+    assert px[3 * (48 * w + 615) + 1] > 150 and px[3 * (48 * w + 615)] < 100
+    assert_error(run("compose_pair", LEFT, os.path.join(d, "no.png"), out), "compose_pair", 1,
+                 "cannot open")
+    assert_error(run("compose_pair", LEFT, RIGHT, "/nonexistent/c.png"), "compose_pair", 1,
+                 "cannot write")
+
+
+def test_fit_fundamental():
+    inl = shared("ipol-orsa", "carcassonne_inliers.txt")
+    d = tmpdir()
+    F = os.path.join(d, "F.txt")
+    a = float(kv(run("fit_fundamental", inl, F, check=0).stdout)["rms_error_px"])
+    b = float(kv(run("fit_fundamental", "--no-normalization", inl, F, check=0).stdout)
+              ["rms_error_px"])
+    assert a < 0.5 and a < b, (a, b)
+    assert len(read_matrix(F)) == 3
+    few = os.path.join(d, "few.txt")
+    with open(few, "w") as f:
+        f.write("".join(open(inl).readlines()[:7]))
+    assert_error(run("fit_fundamental", few, F), "fit_fundamental", 1, "at least 8")
