@@ -1,7 +1,7 @@
 /* er_sift.h - SIFT keypoints and descriptors (Lowe 2004), computed by OpenCV.
  *
  * OpenCV 4 has no C API: this header is the C face of one C++ translation
- * unit (er_sift.cpp), the only place of the project that sees OpenCV.
+ * unit (er_opencv.cpp), the only place of the project that sees OpenCV.
  * Keypoint coordinates follow the project's convention (pixel centre at
  * (x = column, y = row)), which is OpenCV's.  Keypoints are returned in a
  * deterministic order (by y, x, scale, angle), so that the same image always
