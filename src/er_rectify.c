@@ -215,6 +215,7 @@ int er_rect_frame(double *H0, double *H1, int *W, int *H, const er_rect_input *i
         enum { R = 200 };
         double ya = fmax(ymin[0], ymin[1]), yb = fmin(ymax[0], ymax[1]);
         double L[2][R + 1], Rr[2][R + 1], best = 0, bx[2] = {0, 0}, by = 0, bw = 0, bh = 0;
+        double br[2] = {0, 0};
         int a, b;
         if (!(yb > ya))
             return er_fail(err, ER_ERR, "the rectified images have no row in common");
@@ -245,12 +246,30 @@ int er_rect_frame(double *H0, double *H1, int *W, int *H, const er_rect_input *i
                     bw = wid;
                     bh = hgt;
                     by = ya + (yb - ya) * a / R;
-                    bx[0] = lk[0];
-                    bx[1] = lk[1];
+                    for (k = 0; k < 2; k++) {
+                        bx[k] = lk[k];
+                        br[k] = in->common_offset ? lk[k] + wid : fmin(Rr[k][a], Rr[k][b]);
+                    }
                 }
             }
         if (best < 1)
             return er_fail(err, ER_ERR, "the rectified images have no valid region in common");
+        /* an image whose valid span is wider than the window: the window
+         * goes where its matches are (centred on their mean abscissa) */
+        for (k = 0; k < 2 && in->n > 0; k++)
+            if (br[k] - bx[k] > bw + 1) {
+                double mx = 0, u, v;
+                int c = 0;
+                for (i = 0; i < in->n; i++) {
+                    double x = k ? in->m[i].x1 : in->m[i].x0, y = k ? in->m[i].y1 : in->m[i].y0;
+                    if (er_homog_apply(&u, &v, Hk[k], x, y)) {
+                        mx += u;
+                        c++;
+                    }
+                }
+                if (c > 0)
+                    bx[k] = fmin(fmax(mx / c - 0.5 * bw, bx[k]), br[k] - bw);
+            }
         /* stay half a pixel inside the valid region */
         *W = (int)floor(bw - 1);
         *H = (int)floor(bh - 1);
