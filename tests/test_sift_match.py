@@ -30,12 +30,18 @@ def test_synthetic_homography():
     m = read_matches(out)
     assert int(kv(p.stdout)["matches"]) == len(m)
     assert len(m) >= 50, "only %d matches" % len(m)
-    good = 0
+    good, dx, dy = 0, [], []
     for x0, y0, x1, y1 in m:
         u, v = apply_h(H, x0, y0)
         if math.hypot(u - x1, v - y1) <= 1.0:
             good += 1
+            dx.append(x1 - u)
+            dy.append(y1 - v)
     assert good >= 0.95 * len(m), "%d of %d within 1 px" % (good, len(m))
+    # the pixel-centre convention: no systematic shift (a half-pixel slip
+    # between OpenCV's keypoints and the warp would show here)
+    mx, my = sorted(dx)[len(dx) // 2], sorted(dy)[len(dy) // 2]
+    assert abs(mx) < 0.15 and abs(my) < 0.15, (mx, my)
 
 
 def test_default_pair():
