@@ -336,23 +336,23 @@ long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
         if (smax < 1.06)
             antialias = 0;
     }
-    for (t = 0; t < nthreads; t++) {
-        warp_job *j = &jobs[t];
-        j->out = out;
-        j->mask = mask;
-        j->c_out = c_out;
-        j->W = W;
-        j->H = H;
-        j->y0 = t;
-        j->step = nthreads;
-        j->in = in;
-        j->Hi = Hi;
-        j->interp = interp;
-        j->fill = fill;
-        j->antialias = antialias;
-        j->max_samples = 1;
-        j->valid = 0;
-        j->fail = 0;
+    /* one job per thread: the same task, rows t, t + nthreads, ... */
+    memset(&jobs[0], 0, sizeof jobs[0]);
+    jobs[0].out = out;
+    jobs[0].mask = mask;
+    jobs[0].c_out = c_out;
+    jobs[0].W = W;
+    jobs[0].H = H;
+    jobs[0].step = nthreads;
+    jobs[0].in = in;
+    jobs[0].Hi = Hi;
+    jobs[0].interp = interp;
+    jobs[0].fill = fill;
+    jobs[0].antialias = antialias;
+    jobs[0].max_samples = 1;
+    for (t = 1; t < nthreads; t++) {
+        jobs[t] = jobs[0];
+        jobs[t].y0 = t;
     }
     /* job 0 runs in this thread, the others in their own */
     for (t = 1; t < nthreads; t++) {
