@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 # Epipolar rectification - build, test and demo.
 #
 #   make            build every executable into bin/
@@ -36,12 +37,12 @@ LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c er_linalg.c \
           er_rng.c er_fundamental.c er_homography.c er_orsa.c er_fund_estimate.c \
           er_warp.c er_draw.c er_rectify.c er_hartley.c er_loop_zhang.c \
           er_gluckman.c er_rect_cli.c er_metrics.c \
-          er_quasi_euclidean.c er_calibrated.c
+          er_quasi_euclidean.c er_calibrated.c er_reduce.c
 LIB_OBJ = $(LIB_SRC:%.c=build/%.o)
 SHIM_OBJ = build/er_opencv.o
 CERES_OBJ = build/er_ceres.o
 
-TESTS = test_png test_io test_cli test_fundamental test_orsa test_rectify test_quasi_euclidean test_calibrated tool_warp
+TESTS = test_png test_io test_cli test_linalg test_reduce test_fundamental test_orsa test_rectify test_quasi_euclidean test_calibrated tool_warp
 
 HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 	test -f /usr/include/opencv4/opencv2/features2d.hpp && \

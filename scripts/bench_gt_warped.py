@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Accuracy on ../shared/data/gt-warped (real rectified pairs warped by known
 homographies, with thousands of dense ground-truth matches over the whole
 image): fundamental matrices and rectifiers, against OpenCV on the same
@@ -16,42 +17,17 @@ stereoRectifyUncalibrated on the same F and inliers.
 """
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 
 import numpy as np
 
+from benchlib import dense_vertical, epi_rms, run
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-warped")
 METHODS = ["hartley", "loop_zhang", "gluckman", "quasi_euclidean"]
-
-
-def run(*args):
-    p = subprocess.run([str(a) for a in args], capture_output=True, text=True)
-    if p.returncode != 0:
-        raise RuntimeError(p.stderr.strip())
-    return dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l)
-
-
-def epi_rms(F, g):
-    x0 = np.c_[g[:, 0:2], np.ones(len(g))]
-    x1 = np.c_[g[:, 2:4], np.ones(len(g))]
-    l1 = x0 @ F.T
-    l0 = x1 @ F
-    r = np.abs(np.sum(x1 * l1, axis=1))
-    d1 = r / np.hypot(l1[:, 0], l1[:, 1])
-    d0 = r / np.hypot(l0[:, 0], l0[:, 1])
-    return float(np.sqrt(np.mean(np.r_[d0, d1] ** 2)))
-
-
-def dense_vertical(H0, H1, g):
-    def ap(H, p):
-        q = np.c_[p, np.ones(len(p))] @ H.T
-        return q[:, :2] / q[:, 2:3]
-    a, b = ap(H0, g[:, 0:2]), ap(H1, g[:, 2:4])
-    return float(np.sqrt(np.mean((a[:, 1] - b[:, 1]) ** 2)))
 
 
 def main():

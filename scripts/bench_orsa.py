@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Benchmark: orsa_fundamental (whole process, 10000 iterations) on 300 and
 3000 synthetic matches (30% outliers) and on the 330 carcassonne matches,
 against OpenCV's findFundamentalMat USAC_MAGSAC (in-process, same matches),

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Benchmark: sift_match (C, OpenCV through the shim) against OpenCV's Python
 SIFT + BFMatcher + Lowe's ratio test on the same pair, as a ratio of medians.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Benchmark: warp_epipolar against OpenCV (cv2.imread, cv2.warpPerspective,
 cv2.imwrite) on a 4000x3000 RGB PNG made from the default pair, for each
 interpolation, whole processes (reading and writing the PNG included), as

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Reproduce the figures and tables of the two papers (make figures).
 
     python3 scripts/figures.py [--out figures] [--quick]
@@ -6,7 +7,7 @@
 Writes PNG figures and REPORT.md (every number, and the command that made
 it) into --out, and results.json (the figures' numbers, read by the test).
 --quick runs a reduced version (fewer trials and points) for the test suite.
-Images are made by the project's executables through demo/epirect.py; plots
+Images are made by the project's executables through demo/epirect/; plots
 with matplotlib; the synthetic experiments use numpy.
 
 Seed 001 (Fusiello, Trucco, Verri): Figs. 4-5 (synthetic rigs), Figs. 6-7
@@ -181,7 +182,7 @@ def fig_synthetic_rigs(rep, tmp, quick):
     rep.h("Seed 001, Figs. 4 and 5: synthetic rigs, original and rectified")
     rep.p("Camera matrices P0 = K [I | 0], P1 = K [R | t], K = [500 0 319.5; 0 500 239.5; "
           "0 0 1] (640x480 images), R = Rz(roll) Rx(pitch) Ry(yaw); a random cloud of 3-D "
-          "points about 1 m away.  Rectified by rectify_calibrated (through demo/epirect.py); "
+          "points about 1 m away.  Rectified by rectify_calibrated (through demo/epirect/); "
           "circles are the points, lines the epipolar lines of a few of them.")
     out = {}
     for fig_no, name in (("4", "general"), ("5", "nearly rectified")):

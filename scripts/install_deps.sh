@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 # install_deps.sh - install the Debian 12 packages this project needs, and only the missing ones.
 #
 # Idempotent: a package already installed is not touched.  Prints what it installs.

@@ -1,6 +1,8 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* compose_pair - side-by-side composite of a pair (left | right, same rows),
  * with horizontal epipolar lines drawn across both images: on a rectified
  * pair, corresponding points lie on the same line. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,12 +10,34 @@
 #include "er_cli.h"
 #include "er_draw.h"
 #include "er_png.h"
+#include "er_reduce.h"
 
 #define PROG "compose_pair"
 
 typedef struct {
     int lines, gap, level;
+    double max_pixels;
 } opts_t;
+
+/* Both images reduced by one factor (rows stay aligned) so that the
+ * composite fits max_pixels (0: no limit). */
+static int fit(er_image **im, int gap, double max_pixels, er_error *err)
+{
+    double W = im[0]->w + gap + im[1]->w, H = im[0]->h > im[1]->h ? im[0]->h : im[1]->h, s;
+    int k;
+    if (!(max_pixels > 0) || W * H <= max_pixels)
+        return ER_OK;
+    s = sqrt(W * H / max_pixels);
+    for (k = 0; k < 2; k++) {
+        int w = (int)floor(im[k]->w / s), h = (int)floor(im[k]->h / s);
+        er_image *r = er_reduce(im[k], w < 1 ? 1 : w, h < 1 ? 1 : h, err);
+        if (!r)
+            return ER_ERR;
+        er_image_delete(im[k]);
+        im[k] = r;
+    }
+    return ER_OK;
+}
 
 static int run(char **pos, int npos, void *ctx, er_error *err)
 {
@@ -24,6 +48,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     for (k = 0; k < 2; k++)
         if (er_png_read(&im[k], pos[k], err) != ER_OK)
             goto done;
+    if (fit(im, o->gap, o->max_pixels, err) != ER_OK)
+        goto done;
     W = im[0]->w + o->gap + im[1]->w;
     H = im[0]->h > im[1]->h ? im[0]->h : im[1]->h;
     cv = er_canvas_new(W, H, err);
@@ -66,6 +92,9 @@ int main(int argc, char **argv)
          "black columns between the images"},
         {"compression", ER_OPT_INT, &o.level, "1", 0, 9, NULL, "L",
          "PNG (zlib) compression level"},
+        {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
+         "reduce both images by one factor (Gaussian prefilter) so that the composite "
+         "has at most P pixels (0 = full size)"},
     };
     const er_cli cli = {
         PROG, "left.png right.png out.png",

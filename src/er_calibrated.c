@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_calibrated.c - see er_calibrated.h (seed 001, §3-5). */
 #include "er_calibrated.h"
 

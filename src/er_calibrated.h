@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_calibrated.h - rectification of a calibrated pair from its two camera
  * matrices: Fusiello, Trucco, Verri, "A compact algorithm for rectification
  * of stereo pairs", Machine Vision and Applications 12(1), 2000,

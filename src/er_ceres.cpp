@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 // er_ceres.cpp - glue between the C library and Ceres Solver (the only C++
 // of the project besides the OpenCV shim).  Each function sets the solver's
 // options (Levenberg-Marquardt, silent) and returns its result through the

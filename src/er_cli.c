@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_cli.c - see er_cli.h */
 #include "er_cli.h"
 

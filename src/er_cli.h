@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_cli.h - command-line options declared once.
  *
  * A program declares its options in a table (name, type, default, range,

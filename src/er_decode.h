@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_decode.h - decoding of the image formats a user may upload besides PNG
  * (JPEG, TIFF, BMP, ...), by OpenCV's imgcodecs (libjpeg, libtiff): the C
  * face of the OpenCV shim er_opencv.cpp.  The demo converts every input to

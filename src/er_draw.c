@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_draw.c - see er_draw.h */
 #include "er_draw.h"
 

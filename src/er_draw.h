@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_draw.h - overlays on 8-bit RGB images: antialiased lines, crosses.
  *
  * A canvas is w x h RGB pixels, rgb[3 * (x + w * y) + k], pixel centres at

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_error.c - see er_error.h */
 #include "er_error.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_error.h - error reporting of the library.
  *
  * The library never prints and never exits: a function that can fail returns

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_fund_estimate.c - see er_fund_estimate.h */
 #include "er_fund_estimate.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_fund_estimate.h - robust estimation of the fundamental matrix from
  * SIFT matches: checks, duplicate removal, ORSA (or RANSAC) with the 7-point
  * solver, normalized 8-point refit on the inliers, optional non-linear

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_fund_refine.h - non-linear refinement of F (Ceres, Levenberg-Marquardt).
  *
  * Minimises the sum of squared Sampson distances of the matches,

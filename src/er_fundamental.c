@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_fundamental.c - see er_fundamental.h
  *
  * References: seed 000, §4.2 (eq. 22-23, Algorithm 1); R. Hartley, "In defense
@@ -165,7 +166,7 @@ int er_fund_7point(double *F, const er_match *m)
     double A[63], F1[9], F2[9], G[9], H[9], roots[3];
     double T0[9], T1[9], T1t[9];
     double c0, c1, c2, c3, dp, dm;
-    int i, k, nr, nsol = 0;
+    int i, k, nr, inv, nsol = 0;
     /* Hartley's normalization of the sample, for conditioning */
     if (!er_fund_normalization(T0, &m[0].x0, 4, 7) ||
         !er_fund_normalization(T1, &m[0].x1, 4, 7))
@@ -188,11 +189,15 @@ int er_fund_7point(double *F, const er_match *m)
     dm = er_mat3_det(H);
     c2 = 0.5 * (dp + dm) - c0;
     c1 = 0.5 * (dp - dm) - c3;
-    nr = er_cubic_roots(roots, c3, c2, c1, c0);
+    /* The roots in the better-conditioned variable: a, or t = 1/a when
+     * |c3| < |c0| (det(t F2 + G) = c0 t^3 + c1 t^2 + c2 t + c3), so that the
+     * solution F ~ G (a at infinity, c3 ~ 0) is never lost by a degree drop. */
+    inv = fabs(c3) < fabs(c0);
+    nr = inv ? er_cubic_roots(roots, c0, c1, c2, c3) : er_cubic_roots(roots, c3, c2, c1, c0);
     for (k = 0; k < nr; k++) {
         double *Fk = F + 9 * nsol;
         for (i = 0; i < 9; i++)
-            Fk[i] = roots[k] * F1[i] + (1 - roots[k]) * F2[i];
+            Fk[i] = inv ? roots[k] * F2[i] + G[i] : F2[i] + roots[k] * G[i];
         if (er_mat3_norm(Fk) == 0)
             continue;
         er_mat3_mul(Fk, T1t, Fk); /* denormalize: F = T1^T Fn T0 */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_fundamental.h - the fundamental matrix: 7-point and normalized 8-point
  * solvers, epipolar errors, epipoles.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_gluckman.c - Gluckman & Nayar's rectification (seed 000 §7.2).
  *
  * Pre-transforms (rigid, area preserving): T0 takes the centre of image 0 to

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_hartley.c - Hartley's rectification (seed 000 §7.1).
  *
  * H1 = G R T (eq. 46-47): T takes the centre of image 1 to the origin, R

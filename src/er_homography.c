@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_homography.c - see er_homography.h */
 #include "er_homography.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_homography.h - plane homographies estimated from matches (normalized
  * DLT, Hartley & Zisserman, "Multiple View Geometry", 2nd ed., Alg. 4.2).
  * Used to detect configurations where F is not determined (a planar scene,

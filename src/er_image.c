@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_image.c - see er_image.h */
 #include "er_image.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_image.h - images of float samples.
  *
  * Layout: interleaved channels, row-major, data[k + c * (x + w * y)] for the

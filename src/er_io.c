@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_io.c - see er_io.h */
 #define _POSIX_C_SOURCE 200809L
 #include "er_io.h"

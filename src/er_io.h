@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_io.h - text file formats shared by all executables, and atomic output.
  *
  * Matches: one match per line, "x0 y0 x1 y1" (x0 in image 0, x1 in image 1,

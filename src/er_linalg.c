@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_linalg.c - see er_linalg.h */
 #include "er_linalg.h"
 
@@ -126,6 +127,11 @@ int er_svd(double *A, int m, int n, double *s, double *V, double *U)
 {
     int i, j, k, sweep, *order;
     double *tmp, norm2 = 0, tiny;
+    /* Two columns count as orthogonal when |gamma| <= tol sqrt(alpha beta):
+     * gamma is a sum of m products whose rounding error grows like sqrt(m)
+     * eps, so a fixed eps would rotate a converged pair forever by rounding
+     * noise (a limit cycle); LAPACK's dgesvj uses the same sqrt(m) eps. */
+    const double tol = sqrt((double)m) * DBL_EPSILON;
     for (i = 0; i < m * n; i++)
         norm2 += A[i] * A[i];
     /* columns below this squared norm are numerically zero (rank deficiency):
@@ -149,7 +155,7 @@ int er_svd(double *A, int m, int n, double *s, double *V, double *U)
                     gamma += ap * aq;
                 }
                 if (gamma == 0 || alpha <= tiny || beta <= tiny ||
-                    fabs(gamma) <= DBL_EPSILON * sqrt(alpha * beta))
+                    fabs(gamma) <= tol * sqrt(alpha * beta))
                     continue;
                 off = fmax(off, fabs(gamma) / sqrt(alpha * beta));
                 zeta = (beta - alpha) / (2 * gamma);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_linalg.h - small dense linear algebra: 3x3 matrices, SVD, null spaces.
  *
  * Matrices are arrays of doubles in row-major order: M[3 * i + j] is the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_loop_zhang.c - Loop & Zhang's rectification (seed 000 §7.3).
  *
  * H = Hs Hr Hp for each image (eq. 64-66).

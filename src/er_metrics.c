@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_metrics.c - see er_metrics.h */
 #include "er_metrics.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_metrics.h - distortion figures of a rectifying homography.
  *
  * For H over a w x h image (pixel centres 0..w-1, 0..h-1):

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_nn.c - see er_nn.h */
 #include "er_nn.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_nn.h - matching of SIFT descriptors by nearest neighbour.
  *
  * Exhaustive search in L2 distance, with Lowe's ratio test (Lowe 2004,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 // er_opencv.cpp - the OpenCV shim behind er_sift.h and er_decode.h, the only
 // source file that sees OpenCV (and the only C++ of the project besides the
 // Ceres glue).  Exceptions never cross the extern "C" boundary.  Built twice:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_orsa.c - see er_orsa.h.  The loop follows Moisan, Moulon, Monasse, IPOL
  * 2016, Algorithm 1: 'iterations' samples, of which the last 10% are drawn
  * among the inliers of the best model once a meaningful one exists. */

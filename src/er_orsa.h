@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_orsa.h - ORSA, the a contrario RANSAC, and plain RANSAC, for any model.
  *
  * L. Moisan, B. Stival, "A probabilistic criterion to detect rigid point

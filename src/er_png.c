@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_png.c - see er_png.h */
 #define _POSIX_C_SOURCE 200809L
 #include "er_png.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_png.h - PNG reading and writing with libpng.
  *
  * Reading accepts every PNG: grey, grey+alpha, RGB, RGBA, palette, with or

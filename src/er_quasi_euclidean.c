@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_quasi_euclidean.c - the model of er_quasi_euclidean.h (seed 000 §6). */
 #include "er_quasi_euclidean.h"
 

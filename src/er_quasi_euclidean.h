@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_quasi_euclidean.h - quasi-Euclidean rectification (Fusiello & Irsara,
  * "Quasi-Euclidean uncalibrated epipolar rectification", ICPR 2008,
  * doi:10.1109/ICPR.2008.4761561; seed 000 §6).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_rect_cli.c - see er_rect_cli.h */
 #include "er_rect_cli.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_rect_cli.h - the command line shared by the uncalibrated rectifiers:
  *   rectify_X [options] im0.png im1.png F.txt inliers.txt H0.txt H1.txt
  * so that the demo and users can swap them.  Each executable's main is one

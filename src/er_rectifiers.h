@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_rectifiers.h - the uncalibrated rectifiers of seed 000, section 7.
  *
  * Each returns (H0, H1) with F ~ H1^T [i]_x H0 exactly (er_rectify.h), before

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_rectify.c - see er_rectify.h */
 #include "er_rectify.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_rectify.h - what all rectifiers share: the rectification condition, the
  * epipole check, orientation, framing of the output, and the figures.
  *

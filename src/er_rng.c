@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_rng.c - see er_rng.h */
 #include "er_rng.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_rng.h - a small seeded random generator (splitmix64 / xorshift64*).
  *
  * Randomness always goes through an er_rng passed by the caller: no global

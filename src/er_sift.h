@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_sift.h - SIFT keypoints and descriptors (Lowe 2004), computed by OpenCV.
  *
  * OpenCV 4 has no C API: this header is the C face of one C++ translation

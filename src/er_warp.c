@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_warp.c - see er_warp.h */
 #define _POSIX_C_SOURCE 200809L
 #include "er_warp.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_warp.h - resampling of an image through a homography.
  *
  * Inverse mapping: the output pixel p (centre at integer coordinates) takes

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* fit_fundamental - F fitted to all the matches, without outlier removal:
  * the normalized 8-point algorithm (seed 000, Algorithm 1), or without its
  * normalization (the comparison of seed 000 §4.2.2; Hartley 1997). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* orsa_fundamental - robust fundamental matrix of a pair from its matches.
  *
  * ORSA (Moisan & Stival 2004; Moisan, Moulon, Monasse, IPOL 2016,

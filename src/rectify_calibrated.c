@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* rectify_calibrated - rectification of a calibrated pair from its camera
  * matrices (Fusiello, Trucco, Verri 2000, seed 001): the rectifying
  * homographies T_k = Q_nk Q_ok^-1 of er_calibrated.h, then the project's

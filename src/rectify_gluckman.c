@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* rectify_gluckman - uncalibrated rectification of a pair from F and its inliers.
  * Gluckman-Nayar (2001): least change of local area (seed 000 7.2).
  * The method is in er_rectifiers.h; the command line in er_rect_cli.h. */

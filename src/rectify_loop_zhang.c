@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* rectify_loop_zhang - uncalibrated rectification of a pair from F and its inliers.
  * Loop-Zhang (1999): projective, similarity and shear parts of least distortion (seed 000 7.3).
  * The method is in er_rectifiers.h; the command line in er_rect_cli.h. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* rectify_metrics - figures of any pair of rectifying homographies (ours or
  * OpenCV's): rectification error on the inliers, orthogonality, aspect ratio,
  * area ratio, projective distortion, area term, disparity range.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* rectify_quasi_euclidean - uncalibrated rectification by the quasi-Euclidean
  * method of Fusiello & Irsara (2008), seed 000 section 6: two rotations and a
  * focal length fitted to the inliers with Ceres (Levenberg-Marquardt,

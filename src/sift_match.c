@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* sift_match - SIFT keypoints of two images matched by Lowe's ratio test.
  *
  * Lowe, "Distinctive image features from scale-invariant keypoints",
@@ -12,34 +13,60 @@
 #include "er_io.h"
 #include "er_nn.h"
 #include "er_png.h"
+#include "er_reduce.h"
 #include "er_sift.h"
 
 #define PROG "sift_match"
 
-static int run(const char *in0, const char *in1, const char *out, double ratio,
-               int mutual, int max_features, er_error *err)
+/* The grey image of a file, reduced to max_pixels (0: as it is); sx, sy
+ * take the reduced coordinates back to the file's (er_reduce.h). */
+static er_image *load_grey(const char *path, double max_pixels, double *sx, double *sy,
+                           er_error *err)
 {
+    er_image *im = NULL, *g, *r;
+    int w, h;
+    if (er_png_read(&im, path, err) != ER_OK)
+        return NULL;
+    g = er_image_grey(im, err);
+    er_image_delete(im);
+    if (!g)
+        return NULL;
+    er_reduce_size(g->w, g->h, max_pixels, &w, &h);
+    *sx = (double)g->w / w;
+    *sy = (double)g->h / h;
+    if (w == g->w && h == g->h)
+        return g;
+    r = er_reduce(g, w, h, err);
+    er_image_delete(g);
+    return r;
+}
+
+static int run(const char *in0, const char *in1, const char *out, double ratio,
+               int mutual, int max_features, double max_pixels, er_error *err)
+{
+    double sx[2] = {1, 1}, sy[2] = {1, 1};
     const char *in[2] = {in0, in1};
     er_features *f[2] = {NULL, NULL};
     er_image *g[2] = {NULL, NULL};
     er_match *m = NULL;
-    int k, n = 0, r = ER_ERR;
-    for (k = 0; k < 2; k++) {
-        er_image *im = NULL;
-        if (er_png_read(&im, in[k], err) != ER_OK)
+    int k, i, n = 0, r = ER_ERR;
+    for (k = 0; k < 2; k++)
+        if (!(g[k] = load_grey(in[k], max_pixels, &sx[k], &sy[k], err)))
             goto done;
-        g[k] = er_image_grey(im, err);
-        er_image_delete(im);
-        if (!g[k])
-            goto done;
-    }
     if (er_sift_detect_pair(&f[0], &f[1], g[0], g[1], max_features, err) != ER_OK)
         goto done;
+    for (k = 0; k < 2; k++)
+        for (i = 0; i < f[k]->n; i++) {
+            f[k]->kp[i].x = (float)er_reduce_to_full(f[k]->kp[i].x, sx[k]);
+            f[k]->kp[i].y = (float)er_reduce_to_full(f[k]->kp[i].y, sy[k]);
+            f[k]->kp[i].scale *= (float)(0.5 * (sx[k] + sy[k]));
+        }
     if (er_nn_match(&m, &n, f[0], f[1], ratio, mutual, err) != ER_OK)
         goto done;
     if (er_matches_write(out, m, n, err) != ER_OK)
         goto done;
     printf("keypoints0=%d\nkeypoints1=%d\nmatches=%d\n", f[0]->n, f[1]->n, n);
+    printf("matched_size0=%d %d\nmatched_size1=%d %d\n", g[0]->w, g[0]->h, g[1]->w, g[1]->h);
     r = ER_OK;
 done:
     er_image_delete(g[0]);
@@ -53,13 +80,15 @@ done:
 typedef struct {
     double ratio;
     int mutual, max_features;
+    double max_pixels;
 } opts_t;
 
 static int body(char **pos, int npos, void *ctx, er_error *err)
 {
     const opts_t *o = ctx;
     (void)npos;
-    return run(pos[0], pos[1], pos[2], o->ratio, o->mutual, o->max_features, err);
+    return run(pos[0], pos[1], pos[2], o->ratio, o->mutual, o->max_features, o->max_pixels,
+               err);
 }
 
 int main(int argc, char **argv)
@@ -72,13 +101,17 @@ int main(int argc, char **argv)
          "keep only mutual nearest neighbours"},
         {"max-features", ER_OPT_INT, &o.max_features, "0", 0, 1e9, NULL, "N",
          "keep the N strongest keypoints per image (0 = all)"},
+        {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
+         "match on copies reduced to at most P pixels (Gaussian prefilter), the match "
+         "coordinates taken back to the full images (0 = full size)"},
     };
     const er_cli cli = {
         PROG, "im0.png im1.png matches.txt",
         "SIFT keypoints of both images (OpenCV), matched by nearest neighbour and ratio test.",
         "  im0.png, im1.png  input images (any PNG; colour is converted to grey)\n"
         "  matches.txt       output, one match per line: x0 y0 x1 y1\n"
-        "stdout: keypoints0=, keypoints1=, matches= lines\n",
+        "stdout: keypoints0=, keypoints1=, matches=, matched_size0=, matched_size1= lines\n"
+        "(matched_size: the size SIFT ran at, the image's own unless --max-pixels)\n",
         opts, (int)(sizeof opts / sizeof *opts), 3, 3};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* to_png - convert an image of any format OpenCV reads (JPEG, TIFF, BMP, PNG,
  * ...) to PNG (8-bit grey or RGB), as the IPOL server does with uploads. */
 #include <stdio.h>

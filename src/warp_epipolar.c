@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* warp_epipolar - resample an image through a rectifying homography and draw
  * epipolar lines and matches on the result (and on the original).
  *

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Test runner of the project (make test).
 
 Runs the C unit-test programs build/test_* and every function test_* of the
@@ -10,8 +11,10 @@ failure.  Usage: run_tests.py [substring ...] to run only matching tests.
 import glob
 import importlib.util
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 import traceback
 
@@ -22,7 +25,29 @@ import testlib  # noqa: E402
 
 
 def main():
-    only = sys.argv[1:]
+    """Every test runs with TMPDIR (and Python's tempfile) pointed at one
+    folder of the suite's own, removed at the end; the system temp folder
+    must hold nothing new afterwards."""
+    system_tmp = tempfile.gettempdir()
+    before = set(os.listdir(system_tmp))
+    root = tempfile.mkdtemp(prefix="er_suite_")
+    os.environ["TMPDIR"] = root
+    tempfile.tempdir = root
+    try:
+        status = run_all(sys.argv[1:])
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+    # what the suite's own programs would leave if they ignored TMPDIR (other
+    # processes of the machine may create files there meanwhile: not counted)
+    own = ("er_", "test_", "tmp", ".org.chromium", "demo")
+    left = sorted(n for n in set(os.listdir(system_tmp)) - before if n.startswith(own))
+    if left:
+        print("FAIL the suite left files in %s: %s" % (system_tmp, " ".join(left[:10])))
+        status = 1
+    return status
+
+
+def run_all(only):
     tests = []
     for exe in sorted(glob.glob(os.path.join(ROOT, "build", "test_*"))):
         if os.path.isfile(exe) and os.access(exe, os.X_OK) and not exe.endswith((".o", ".c")):

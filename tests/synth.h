@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* synth.h - synthetic two-view scenes for the tests: random 3-D points seen
  * by two cameras P0 = K0 [I | 0], P1 = K1 [R | t], exact projections and the
  * true F = K1^-T [t]_x R K0^-1 (seed 000, eq. 19, with x1^T F x0 = 0). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* test_calibrated - Fusiello-Trucco-Verri rectification (seed 001): the Sport
  * table of §6.1 (which variant of the printed code matches it), the synthetic
  * rigs of §6.1 (equal rows to 1e-9, new cameras differing only in the fourth

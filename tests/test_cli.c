@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* test_cli - option parsing from the declaration: defaults, ranges, choices,
  * two-valued options, flags, "--name=value", "--", positional counts. */
 #include <string.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """The demo: end to end on the default pair, JPEG input, different sizes,
 the epipole inside (polarect), unrelated images, a missing file; the IPOL
 description; the results page in a real headless browser."""
@@ -54,37 +55,52 @@ def test_default_pair_end_to_end():
     assert re.search(r"sift_match\s+ok \(\d+\.\d+ s\)", _cache["stdout"])
 
 
-def test_ipol_description():
-    ddl = json.load(open(os.path.join(ROOT, "ipol_description.json")))
-    for section in ("general", "build", "inputs", "params", "run", "results", "archive"):
-        assert section in ddl, section
-    assert "xlink_article" in ddl["general"]
-    assert len(ddl["inputs"]) == 2
-    for i in ddl["inputs"]:
-        assert i["dtype"] == "3x8i" and i["ext"] == ".png" and int(i["max_pixels"]) > 0
-    for prm in ddl["params"]:
-        assert "$" + prm["id"] in ddl["run"], prm["id"]
-        assert "default_value" in prm, prm["id"]
-    assert "${bin}" in ddl["run"] and "run_demo.py" in ddl["run"]
-    # every file named in results and archive is produced by a run
-    out = default_run()
-    named = []
-    for r in ddl["results"]:
-        c = r["contents"]
-        if r["type"] == "gallery":
-            named += [v["img"] for v in c.values()]
-        elif r["type"] in ("html_text", "text_file"):
-            named.append(c)
-        elif r["type"] == "file_download":
-            named += list(c.values())
-    named += list(ddl["archive"]["files"])
-    for f in named:
-        assert os.path.exists(os.path.join(out, f)), "%s is named in the DDL, not produced" % f
-    # the run command parses with the defaults (as IPOL substitutes them)
-    cmd = ddl["run"]
-    for prm in ddl["params"]:
-        cmd = cmd.replace("$" + prm["id"], str(prm["default_value"]))
-    assert "$" not in cmd.replace("${bin}", ""), cmd
+def test_rerun_into_used_folder():
+    """A second run into the same folder writes a fresh set: the files of the
+    first run that the second does not make are gone, other files stay."""
+    out = os.path.join(tmpdir(), "rerun")
+    p = demo(LEFT, RIGHT, "--out", out, "--method", "all")
+    assert p.returncode == 0, p.stderr
+    mine = os.path.join(out, "notes.txt")
+    open(mine, "w").write("the user's own file\n")
+    cb = os.path.join(DEMO_DATA, "chessboard")
+    p = demo(os.path.join(cb, "left01.png"), os.path.join(cb, "right01.png"), "--out", out,
+             "--method", "calibrated", "--cameras", os.path.join(cb, "P1.txt"),
+             os.path.join(cb, "P2.txt"))
+    assert p.returncode == 0, p.stderr
+    assert open(mine).read() == "the user's own file\n"
+    assert not os.path.exists(os.path.join(out, "hartley", "H0.txt"))
+    s = json.load(open(os.path.join(out, "summary.json")))
+    assert list(s["methods"]) == ["calibrated"]
+    # a failed run leaves no stale page of the earlier one
+    p = demo(LEFT, os.path.join(cb, "left01.png"), "--out", out)
+    assert p.returncode == 1
+    assert os.path.exists(os.path.join(out, "demo_failure.txt"))
+    for f in ("index.html", "summary.json", "algo_info.txt", "calibrated/H0.txt"):
+        assert not os.path.exists(os.path.join(out, f)), f
+    assert os.path.exists(mine)
+
+
+def test_inputs_already_in_place():
+    """IPOL's run: the inputs are ./input_0.png and ./input_1.png, --out ."""
+    d = tmpdir()
+    for k, src in enumerate((LEFT, RIGHT)):
+        shutil.copyfile(src, os.path.join(d, "input_%d.png" % k))
+    p = subprocess.run([sys.executable, DEMO, "input_0.png", "input_1.png", "--out", ".",
+                        "--method", "hartley"], cwd=d, capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+    with open(os.path.join(d, "input_0.png"), "rb") as f, open(LEFT, "rb") as g:
+        assert f.read() == g.read()
+    assert os.path.exists(os.path.join(d, "hartley", "composite.png"))
+
+
+def test_ipol_mode_failures_exit_0():
+    d = tmpdir()
+    p = demo("--ipol", os.path.join(d, "nope.png"), RIGHT, "--out", d)
+    assert p.returncode == 0, p.stderr
+    assert "nope.png" in open(os.path.join(d, "demo_failure.txt")).read()
+    p = demo(os.path.join(d, "nope.png"), RIGHT, "--out", d)
+    assert p.returncode == 1
 
 
 def test_jpeg_input():
@@ -162,7 +178,19 @@ def test_results_page_in_browser():
     if not exe:
         raise Skip("no chromium (scripts/install_deps.sh --test installs it)")
     out = default_run()
-    page = "file://" + os.path.join(out, "index.html")
+    # the page with a check appended: its title says whether every image loaded
+    check = os.path.join(out, "_check.html")
+    with open(os.path.join(out, "index.html")) as f:
+        html = f.read()
+    html = html.replace("</body>", "<script>window.addEventListener('load',function(){"
+                        "var bad=[],im=document.images;for(var i=0;i<im.length;i++){"
+                        "if(!im[i].complete||im[i].naturalWidth===0)"
+                        "bad.push(im[i].getAttribute('src'));}document.title=bad.length?"
+                        "'IMAGES BROKEN: '+bad.join(' '):'images ok: '+im.length;});"
+                        "</script></body>")
+    with open(check, "w") as f:
+        f.write(html)
+    page = "file://" + check
     prof = tmpdir()
     flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
              "--disable-background-networking", "--disable-component-update", "--disable-sync",
@@ -180,4 +208,5 @@ def test_results_page_in_browser():
     subprocess.run([exe] + flags + ["--window-size=1400,2400", "--screenshot=" + shot, page],
                    capture_output=True, timeout=120)
     assert os.path.getsize(shot) > 10000, "no screenshot"
+    os.remove(check)
     print("screenshot: %s" % shot)

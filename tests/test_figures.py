@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """make figures, reduced (scripts/figures.py --quick): the shape of every
 result the papers claim."""
 import json

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* test_fundamental - 7- and 8-point solvers on exact synthetic data (seed 000
  * §4.2), linear algebra helpers, epipoles. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* test_io - text formats: matches and matrices, plain and bracket forms,
  * comments, and bad lines (the error names the file and the line). */
 #define _POSIX_C_SOURCE 200809L
@@ -39,8 +40,7 @@ int main(void)
     er_match *m = NULL;
     int *lines = NULL, n = 0, i;
     const char *p;
-    snprintf(dir, sizeof dir, "/tmp/test_io_XXXXXX");
-    if (!mkdtemp(dir))
+    if (check_tmpdir(dir, sizeof dir, "test_io") != 0)
         return 1;
 
     /* matches: comments, blank lines, line numbers */

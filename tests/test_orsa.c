@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* test_orsa - ORSA on synthetic scenes with Gaussian noise (sigma 0.5 px) and
  * 0%, 30%, 60%, 80% uniformly random outliers: recall of the true inliers,
  * rejection of the outliers, accuracy of F; plain RANSAC; failures. */

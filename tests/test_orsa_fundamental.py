@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """orsa_fundamental: the IPOL reference data, outputs, and every failure."""
 import math
 import os
@@ -178,3 +179,21 @@ def test_books_default_pair():
     e0 = [float(v) for v in k["epipole0"].split()]
     e1 = [float(v) for v in k["epipole1"].split()]
     assert e0[0] > 612 and e1[0] < 0, k
+
+
+def test_gt_warped_seeds_svd_converges():
+    """The one-sided Jacobi SVD of the 8-point refit once cycled forever at
+    rounding level on ordinary data (moto_dev, default seed; moto at ratio
+    0.8 seed 17; cones at 0.8 seed 40): "SVD did not converge"."""
+    d = tmpdir()
+    for pair, ratio, seeds in (("moto_dev", 0.6, [None, 1, 2]), ("moto_dev", 0.8, [17]),
+                               ("cones_dev", 0.8, [40])):
+        im0, im1 = shared("gt-warped", pair, "im0.png"), shared("gt-warped", pair, "im1.png")
+        m = os.path.join(d, "m.txt")
+        run("sift_match", "--ratio", ratio, im0, im1, m, check=0)
+        for seed in seeds:
+            opt = [] if seed is None else ["--seed", seed]
+            p = run("orsa_fundamental", *opt, im0, im1, m, os.path.join(d, "F.txt"),
+                    os.path.join(d, "i.txt"))
+            assert p.returncode == 0, (pair, ratio, seed, p.stderr)
+            assert int(kv(p.stdout)["inliers"]) > 100, (pair, ratio, seed, p.stdout)

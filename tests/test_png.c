@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* test_png - PNG reader and writer: every colour type and bit depth round
  * trips to the same values; bad files give the documented error. */
 #define _POSIX_C_SOURCE 200809L
@@ -191,8 +192,7 @@ int main(void)
     FILE *f;
     er_error err;
     er_image *big;
-    snprintf(dir, sizeof dir, "/tmp/test_png_XXXXXX");
-    if (!mkdtemp(dir))
+    if (check_tmpdir(dir, sizeof dir, "test_png") != 0)
         return 1;
     for (i = 0; i < 5; i++) {
         roundtrip(PNG_COLOR_TYPE_GRAY, depths_grey[i], 0, 0);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* test_quasi_euclidean - the analytic Jacobian of eq. 37-43 against finite
  * differences; the model F(p) against its homographies (F ~ H1^T [i]_x H0,
  * also for images of different sizes); Ceres recovers a rig that fits the

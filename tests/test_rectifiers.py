@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """The rectifier executables: default pair, framing modes, the epipole inside
 (polarect), dense ground truth (gt-warped), bad input."""
 import math

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* test_rectify - the uncalibrated rectifiers on exact synthetic pairs:
  * F ~ H1^T [i]_x H0 to 1e-9 after orientation and framing, equal rows for
  * exact matches, orientation kept (epipole left or right, camera rolled by

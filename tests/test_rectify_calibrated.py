@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """rectify_calibrated: the chessboard pair (rows after rectification), never
 mirrored, the Sport table through the command line, bad input."""
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """sift_match: accuracy on a synthetic pair with a known homography, the
 default pair, determinism, and every bad input."""
 import filecmp
@@ -20,6 +21,18 @@ def similarity(angle_deg, scale, cx, cy, tx, ty):
             [0.0, 0.0, 1.0]]
 
 
+def agreement(m, H, tol):
+    """Matches within tol px of H (count), and the median shift of those."""
+    good, dx, dy = 0, [], []
+    for x0, y0, x1, y1 in m:
+        u, v = apply_h(H, x0, y0)
+        if math.hypot(u - x1, v - y1) <= tol:
+            good += 1
+            dx.append(x1 - u)
+            dy.append(y1 - v)
+    return good, sorted(dx)[len(dx) // 2], sorted(dy)[len(dy) // 2]
+
+
 def test_synthetic_homography():
     d = tmpdir()
     H = similarity(10, 0.9, 306, 229.5, 3.3, -2.7)
@@ -30,17 +43,10 @@ def test_synthetic_homography():
     m = read_matches(out)
     assert int(kv(p.stdout)["matches"]) == len(m)
     assert len(m) >= 50, "only %d matches" % len(m)
-    good, dx, dy = 0, [], []
-    for x0, y0, x1, y1 in m:
-        u, v = apply_h(H, x0, y0)
-        if math.hypot(u - x1, v - y1) <= 1.0:
-            good += 1
-            dx.append(x1 - u)
-            dy.append(y1 - v)
+    good, mx, my = agreement(m, H, 1.0)
     assert good >= 0.95 * len(m), "%d of %d within 1 px" % (good, len(m))
     # the pixel-centre convention: no systematic shift (a half-pixel slip
     # between OpenCV's keypoints and the warp would show here)
-    mx, my = sorted(dx)[len(dx) // 2], sorted(dy)[len(dy) // 2]
     assert abs(mx) < 0.15 and abs(my) < 0.15, (mx, my)
 
 
@@ -131,3 +137,38 @@ def test_bad_inputs():
         assert not os.path.exists(out)
     p = run("sift_match", "--help")
     assert p.returncode == 0 and "--ratio" in p.stdout and "(default 0.6)" in p.stdout
+
+
+def mat_mul(A, B):
+    return [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+
+
+def test_max_pixels_reduced_matching():
+    """--max-pixels: matches found on reduced copies, taken back to the full
+    images (x = (x' + 0.5) s - 0.5): image 0 upsampled 2x and reduced back,
+    image 1 at its own size: the matches obey the composed homography with no
+    systematic shift (x = x' s would shift image 0 by half a pixel)."""
+    d = tmpdir()
+    S = [[2.0, 0, 0.5], [0, 2.0, 0.5], [0, 0, 1.0]]        # 2x zoom, pixel centres
+    H = similarity(10, 0.9, 306, 229.5, 3.3, -2.7)
+    Si = [[0.5, 0, -0.25], [0, 0.5, -0.25], [0, 0, 1.0]]
+    big0, big1 = os.path.join(d, "b0.png"), os.path.join(d, "b1.png")
+    run("tool_warp", LEFT, big0, 1224, 918, *[v for r in S for v in r], check=0)
+    run("tool_warp", LEFT, big1, 612, 459, *[v for r in H for v in r], check=0)
+    Hbig = mat_mul(H, Si)
+    out = os.path.join(d, "m.txt")
+    p = run("sift_match", "--max-pixels", 612 * 459, big0, big1, out, check=0)
+    k = kv(p.stdout)
+    assert k["matched_size0"] == "612 459" and k["matched_size1"] == "612 459", k
+    m = read_matches(out)
+    assert len(m) >= 50, k
+    assert max(x for x, _, _, _ in m) > 700, "coordinates not taken back to the full image"
+    good, mx, my = agreement(m, Hbig, 2.0)
+    assert good >= 0.95 * len(m), "%d of %d within 2 px" % (good, len(m))
+    assert abs(mx) < 0.2 and abs(my) < 0.2, (mx, my)
+    # a budget above the images' size changes nothing
+    full = os.path.join(d, "full.txt")
+    run("sift_match", LEFT, RIGHT, full, check=0)
+    same = os.path.join(d, "same.txt")
+    run("sift_match", "--max-pixels", 1e7, LEFT, RIGHT, same, check=0)
+    assert filecmp.cmp(full, same, shallow=False)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """rectify_metrics, compose_pair, fit_fundamental: results and bad input."""
 import os
 

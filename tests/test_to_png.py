@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """to_png: JPEG input decoded to the same pixels as the embedded PNG (made by
 OpenCV from the same JPEG); bad input."""
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """warp_epipolar: sub-pixel accuracy, round trip, overlays, bad input."""
 import math
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Helpers shared by the Python tests (standard library only)."""
 import os
 import struct

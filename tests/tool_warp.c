@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* tool_warp - test helper: warp a PNG by a homography (bilinear, inverse
  * mapping), to make synthetic pairs with a known ground truth.
  * usage: tool_warp in.png out.png W H h11 h12 h13 h21 h22 h23 h31 h32 h33

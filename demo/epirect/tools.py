@@ -1,4 +1,5 @@
-"""epirect - the Python wrapper of the project's executables.
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
+"""epirect.tools - the executables of one bin/ folder, called from Python.
 
 One tested way of calling the binaries, shared by the demo and the figure
 scripts: each function builds the command line, runs the executable, parses
@@ -17,7 +18,18 @@ error line when it fails.  Standard library only.
 import os
 import subprocess
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from .formats import parse_kv
+
+PACKAGE_PARENT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(PACKAGE_PARENT)
+
+
+def default_bin_dir():
+    """bin/ of the repository; or, when the package was installed beside the
+    executables (IPOL's flat bin/ folder, the Docker image), that folder."""
+    if os.path.exists(os.path.join(PACKAGE_PARENT, "sift_match")):
+        return PACKAGE_PARENT
+    return os.path.join(ROOT, "bin")
 
 METHODS = ("hartley", "loop_zhang", "gluckman", "quasi_euclidean")
 
@@ -32,61 +44,11 @@ class ToolError(RuntimeError):
         self.message = message
 
 
-def parse_kv(text):
-    """key=value lines into a dict of strings."""
-    out = {}
-    for line in text.splitlines():
-        if "=" in line:
-            k, v = line.split("=", 1)
-            out[k.strip()] = v.strip()
-    return out
-
-
-def floats(value):
-    """'1.5 2' -> [1.5, 2.0]; 'at_infinity dx dy' -> None."""
-    if value is None or value.startswith("at_infinity"):
-        return None
-    return [float(v) for v in value.split()]
-
-
-def read_matrix(path):
-    """A matrix file (plain or bracket form) as a list of rows of floats."""
-    rows = []
-    with open(path) as f:
-        for line in f:
-            line = line.split("#")[0].replace("[", " ").replace("]", " ").replace(",", " ")
-            for part in line.split(";"):
-                vals = part.split()
-                if vals:
-                    rows.append([float(v) for v in vals])
-    return rows
-
-
-def read_matches(path):
-    """A match file as a list of (x0, y0, x1, y1)."""
-    out = []
-    with open(path) as f:
-        for line in f:
-            vals = line.split("#")[0].split()
-            if vals:
-                out.append(tuple(float(v) for v in vals))
-    return out
-
-
-def png_size(path):
-    """(width, height) of a PNG file from its header."""
-    with open(path, "rb") as f:
-        head = f.read(24)
-    if head[:8] != b"\x89PNG\r\n\x1a\n":
-        raise ValueError("%s: not a PNG file" % path)
-    return (int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big"))
-
-
 class Tools:
     """The executables of one bin/ folder."""
 
     def __init__(self, bin_dir=None):
-        self.bin_dir = bin_dir or os.path.join(ROOT, "bin")
+        self.bin_dir = bin_dir or default_bin_dir()
 
     def run(self, program, *args):
         """Run bin/program with args; returns its key=value output."""
@@ -110,8 +72,10 @@ class Tools:
                 else:
                     args.append(value)
 
-    def sift_match(self, im0, im1, matches, ratio=None, mutual=False, max_features=None):
+    def sift_match(self, im0, im1, matches, ratio=None, mutual=False, max_features=None,
+                   max_pixels=None):
         a = []
+        self._opt(a, "max-pixels", max_pixels)
         self._opt(a, "ratio", ratio)
         self._opt(a, "mutual", mutual)
         self._opt(a, "max-features", max_features)
@@ -165,8 +129,9 @@ class Tools:
         self._opt(a, "fill", fill)
         return self.run("warp_epipolar", *(a + [im, H, out]))
 
-    def compose_pair(self, left, right, out, lines=None, gap=None):
+    def compose_pair(self, left, right, out, lines=None, gap=None, max_pixels=None):
         a = []
+        self._opt(a, "max-pixels", max_pixels)
         self._opt(a, "lines", lines)
         self._opt(a, "gap", gap)
         return self.run("compose_pair", *(a + [left, right, out]))

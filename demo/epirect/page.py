@@ -1,0 +1,93 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
+"""epirect.page - the demo's self-contained results page (relative links to
+the images), filled into the template page.html."""
+import html
+import os
+import string
+
+TITLES = {"hartley": "Hartley", "loop_zhang": "Loop-Zhang", "gluckman": "Gluckman-Nayar",
+          "quasi_euclidean": "Quasi-Euclidean", "calibrated": "Calibrated (Fusiello-Trucco-Verri)"}
+
+# The comparison table: (title, value of a method, printf format); lower is better.
+COLUMNS = [
+    ("rect. error RMS (px)", lambda m: m["rect_error_px"]["rms"], "%.4f"),
+    ("rect. error max (px)", lambda m: m["rect_error_px"]["max"], "%.4f"),
+    ("|orthogonality - 90| (deg)", lambda m: max(abs(a - 90) for a in m["orthogonality_deg"]),
+     "%.4f"),
+    ("|aspect ratio - 1|", lambda m: max(abs(a - 1) for a in m["aspect_ratio"]), "%.4f"),
+    ("|area ratio - 1|", lambda m: max(abs(a - 1) for a in m["area_ratio"]), "%.4f"),
+    ("disparity range (px)", lambda m: m["disparity_range"][1] - m["disparity_range"][0], "%.2f"),
+    ("time (s)", lambda m: m["seconds"], "%.2f"),
+]
+
+_e = html.escape
+
+
+def _num(v, fmt):
+    return "-" if v is None or v != v else fmt % v
+
+
+def _best(summary, ok):
+    """Per column, the method with the lowest value among the undistorted ones."""
+    best = {}
+    for i, (_, fn, _) in enumerate(COLUMNS):
+        vals = [(fn(summary["methods"][n]), n) for n in ok
+                if not summary["methods"][n].get("warnings")]
+        vals = [(v, n) for v, n in vals if v == v]
+        if vals:
+            best[i] = min(vals)[1]
+    return best
+
+
+def _pair(d, a, b, alt):
+    return ("<div class='pair'><div><img src='%s/%s' alt='%s 0'></div>"
+            "<div><img src='%s/%s' alt='%s 1'></div></div>" % (d, a, alt, d, b, alt))
+
+
+def render(out, summary, lines):
+    """The page's HTML for the summary of a run written into out."""
+    methods = summary["methods"]
+    ok = [n for n, m in methods.items() if m["status"] == "ok"]
+    best = _best(summary, ok)
+    s = summary
+    overview = ("Image 0: %dx%d, image 1: %dx%d. %d SIFT matches, %d inliers (ORSA). "
+                "Epipole 0: %s, epipole 1: %s." % (
+                    s["image0"]["w"], s["image0"]["h"], s["image1"]["w"], s["image1"]["h"],
+                    s["matches"], s["inliers"], _e(str(s["epipole0"])), _e(str(s["epipole1"]))))
+    if s.get("matched_size0") and s["matched_size0"] != [s["image0"]["w"], s["image0"]["h"]]:
+        overview += (" SIFT ran on copies reduced to %dx%d and %dx%d (the matches are taken "
+                     "back to the full images)." % tuple(s["matched_size0"] + s["matched_size1"]))
+    b = []
+    if os.path.exists(os.path.join(out, "inputs_matches.png")):
+        b.append("<h2>Input pair and matches (inliers green, outliers red)</h2>"
+                 "<img src='inputs_matches.png' alt='input pair'>")
+    if ok:
+        b.append("<h2>Original pair with epipolar lines (%s)</h2>" % _e(TITLES[ok[0]]))
+        b.append(_pair(ok[0], "original_0.png", "original_1.png", "original"))
+    b.append("<h2>Comparison</h2><table><tr><th>method</th>%s</tr>" %
+             "".join("<th>%s</th>" % _e(c[0]) for c in COLUMNS))
+    for n, m in methods.items():
+        if m["status"] != "ok":
+            b.append("<tr><td>%s</td><td class='failed' colspan='%d' style='text-align:left'>"
+                     "failed: %s</td></tr>" % (_e(TITLES[n]), len(COLUMNS), _e(m["error"])))
+            continue
+        cells = "".join("<td%s>%s</td>" % (" class='best'" if best.get(i) == n else "",
+                                           _num(fn(m), fmt))
+                        for i, (_, fn, fmt) in enumerate(COLUMNS))
+        b.append("<tr><td>%s</td>%s</tr>" % (_e(TITLES[n]), cells))
+    b.append("</table><p>Best value of each column in bold (among the results without a "
+             "distortion warning).</p>")
+    for n, m in methods.items():
+        b.append("<h2>%s</h2>" % _e(TITLES[n]))
+        if m["status"] != "ok":
+            b.append("<p class='failed'>This method failed: %s</p>" % _e(m["error"]))
+            continue
+        for w in m.get("warnings", []):
+            b.append("<p class='warning'>Warning: %s</p>" % _e(w))
+        b.append("<p>Rectified pair (%dx%d each), %d epipolar lines, inliers as crosses:</p>"
+                 % (m["output_size"][0], m["output_size"][1], lines))
+        b.append("<img src='%s/composite.png' alt='%s composite'>" % (n, n))
+        b.append(_pair(n, "original_0.png", "original_1.png", n + " original"))
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "page.html")) as f:
+        tpl = string.Template(f.read())
+    return tpl.substitute(overview=overview, body="\n".join(b))

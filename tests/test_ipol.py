@@ -1,0 +1,199 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
+"""IPOL's run step replayed exactly, from ipol_description.json: the inputs
+named as IPOL names them (input_0.png, input_1.png, input_2.txt, ...) in a
+fresh working directory, the run line substituted with string.Template and
+split without a shell (the classic demo runner), or given to bash -c with the
+parameters in the environment (the Docker demo runner), the DDL's timeout;
+then every file that a visible result names must exist, the page must link
+no missing file, and a failure must be demo_failure.txt with exit status 0."""
+import json
+import os
+import re
+import shlex
+import shutil
+import string
+import subprocess
+
+from testlib import BIN, DEMO_DATA, ROOT, shared, tmpdir
+
+DDL = json.load(open(os.path.join(ROOT, "ipol_description.json")))
+BOOKS = [os.path.join(DEMO_DATA, "books", n) for n in ("left.png", "right.png")]
+CHESS = os.path.join(DEMO_DATA, "chessboard")
+
+
+def js_eval(expr, info, params):
+    """The few JavaScript forms the DDL's visibility conditions use (info.k,
+    params.k, .length, ==, >, &&, ||), with JavaScript's loose comparison of
+    the strings of algo_info.txt to numbers."""
+    def value(d, k):
+        v = d.get(k)
+        if isinstance(v, str):
+            try:
+                return float(v)
+            except ValueError:
+                return v
+        return v
+    py = re.sub(r"\b(info|params)\.(\w+)\.length", r"len(str(value(\1, '\2') or ''))", expr)
+    py = re.sub(r"(?<!')\b(info|params)\.(\w+)", r"value(\1, '\2')", py)
+    py = py.replace("&&", " and ").replace("||", " or ")
+    return bool(eval(py, {"value": value, "len": len, "str": str},
+                     {"info": info, "params": params}))
+
+
+def read_info(work):
+    p = os.path.join(work, "algo_info.txt")
+    if not os.path.exists(p):
+        return {}
+    return dict(line.split("=", 1) for line in open(p).read().splitlines() if "=" in line)
+
+
+def replay(inputs, overrides=None, docker=False):
+    """Run the DDL's run line as IPOL does; returns (work dir, exit status, info)."""
+    work = tmpdir()
+    for k, src in enumerate(inputs):
+        if src is not None:
+            ext = DDL["inputs"][k]["ext"]
+            shutil.copyfile(src, os.path.join(work, "input_%d%s" % (k, ext)))
+    params = {}
+    for p in DDL["params"]:
+        params[p["id"]] = p["default_value"] if "default_value" in p else p["values"]["default"]
+    params.update(overrides or {})
+    env = dict(os.environ)
+    env["PATH"] = os.pathsep.join([BIN, os.path.join(ROOT, "demo"), env.get("PATH", "")])
+    timeout = DDL["general"]["timeout"]
+    if docker:  # bash -c, the parameters as environment variables
+        env.update({k: str(v) for k, v in params.items()})
+        cmd = ["/bin/bash", "-c", DDL["run"]]
+    else:       # string.Template, then split as run_demo_base does
+        line = string.Template(DDL["run"]).substitute(
+            dict({k: str(v) for k, v in params.items()}, bin=BIN + "/"))
+        cmd = shlex.split(" ".join(line.split()))
+    p = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True, timeout=timeout)
+    with open(os.path.join(work, "stdout.txt"), "w") as f:
+        f.write(p.stdout)
+    return work, p.returncode, read_info(work), params, p.stderr
+
+
+def named_files(info, params):
+    """The files named by the results that are visible for this run."""
+    out = []
+    for r in DDL["results"]:
+        if "visible" in r and not js_eval(r["visible"], info, params):
+            continue
+        c = r["contents"]
+        if r["type"] == "gallery":
+            for entry in c.values():
+                if "visible" in entry and not js_eval(entry["visible"], info, params):
+                    continue
+                out += entry["img"] if isinstance(entry["img"], list) else [entry["img"]]
+        elif r["type"] in ("html_file", "text_file"):
+            out.append(c)
+        elif r["type"] == "file_download":
+            out += list(c.values()) if isinstance(c, dict) else [c]
+    return out
+
+
+def check_success(work, code, info, params, stderr):
+    assert code == 0, stderr
+    assert not os.path.exists(os.path.join(work, "demo_failure.txt")), \
+        open(os.path.join(work, "demo_failure.txt")).read()
+    for f in named_files(info, params):
+        assert os.path.isfile(os.path.join(work, f)), "%s: named by a visible result, absent" % f
+    page = open(os.path.join(work, "index.html")).read()
+    links = re.findall(r"(?:src|href)='([^']+)'", page)
+    assert links, "no image on the page"
+    for f in links:
+        assert os.path.isfile(os.path.join(work, f)), "the page links a missing file: " + f
+
+
+def test_ddl_is_ipol_shaped():
+    g = DDL["general"]
+    assert g["requirements"] == "docker" and 60 <= g["timeout"] <= 600
+    b = DDL["build"]
+    assert set(b) == {"url", "rev", "dockerfile"}
+    assert os.path.isfile(os.path.join(ROOT, b["dockerfile"]))
+    assert "PLACEHOLDER" in b["url"]   # documented in README.txt until the repository is public
+    for i in DDL["inputs"]:
+        assert i["type"] in ("image", "data") and i["ext"]
+        if i["type"] == "image":
+            assert eval(i["max_pixels"]) == 6000 * 4000 and i["dtype"] == "3x8i"
+    ids = [p["id"] for p in DDL["params"]]
+    for i in ids:
+        assert "$" + i in DDL["run"], i
+    methods = next(p for p in DDL["params"] if p["id"] == "method")["values"].values()
+    assert set(methods) == {"all", "hartley", "loop_zhang", "gluckman", "quasi_euclidean",
+                            "calibrated"}
+    for r in DDL["results"]:
+        assert r["type"] in ("gallery", "html_file", "text_file", "file_download", "message")
+    assert any(r["type"] == "message" for r in DDL["results"])
+
+
+def test_replay_default_pair_every_method():
+    for method in ("all", "hartley", "loop_zhang", "gluckman", "quasi_euclidean"):
+        work, code, info, params, err = replay(BOOKS, {"method": method})
+        check_success(work, code, info, params, err)
+        for m in ("hartley", "loop_zhang", "gluckman", "quasi_euclidean"):
+            want = "1" if method in ("all", m) else "0"
+            assert info[m + "_ok"] == want, (method, m, info)
+        assert info["calibrated_ok"] == "0"
+        shutil.rmtree(work)
+
+
+def test_replay_docker_runner():
+    work, code, info, params, err = replay(BOOKS, {"method": "loop_zhang", "frame": "valid"},
+                                           docker=True)
+    check_success(work, code, info, params, err)
+    assert info["loop_zhang_ok"] == "1"
+    s = json.load(open(os.path.join(work, "summary.json")))
+    assert s["methods"]["loop_zhang"]["status"] == "ok"
+    shutil.rmtree(work)
+
+
+def test_replay_calibrated_with_camera_files():
+    ins = [os.path.join(CHESS, n) for n in ("left01.png", "right01.png", "P1.txt", "P2.txt")]
+    for method in ("calibrated", "all"):
+        work, code, info, params, err = replay(ins, {"method": method})
+        check_success(work, code, info, params, err)
+        assert info["calibrated_ok"] == "1", info
+        shutil.rmtree(work)
+    # the calibrated method chosen without the cameras: a message, exit 0
+    work, code, info, params, err = replay(ins[:2], {"method": "calibrated"})
+    assert code == 0, err
+    msg = open(os.path.join(work, "demo_failure.txt")).read()
+    assert "camera matrices" in msg, msg
+    shutil.rmtree(work)
+
+
+def test_replay_failing_pair():
+    work, code, info, params, err = replay([BOOKS[0], os.path.join(CHESS, "left01.png")])
+    assert code == 0, err
+    msg = open(os.path.join(work, "demo_failure.txt")).read().strip()
+    assert len(msg) > 40 and "\n" not in msg, msg
+    shutil.rmtree(work)
+
+
+def test_replay_epipole_inside():
+    pair = [shared("polarect", "corridor0.jpg"), shared("polarect", "corridor1.jpg")]
+    work = tmpdir()
+    ins = []
+    for k, src in enumerate(pair):   # IPOL converts uploads to the DDL's PNG
+        dst = os.path.join(work, "in%d.png" % k)
+        subprocess.run([os.path.join(BIN, "to_png"), src, dst], check=True, capture_output=True)
+        ins.append(dst)
+    w, code, info, params, err = replay(ins)
+    assert code == 0, err
+    assert not os.path.exists(os.path.join(w, "demo_failure.txt"))
+    for m in ("hartley", "loop_zhang", "gluckman", "quasi_euclidean"):
+        assert info[m + "_ok"] == "0", info
+    assert "epipole inside image" in info["message"], info["message"]
+    for f in named_files(info, params):
+        assert os.path.isfile(os.path.join(w, f)), f
+    shutil.rmtree(w)
+    shutil.rmtree(work)
+
+
+def test_js_eval():
+    info = {"a_ok": "1", "n": "0", "message": ""}
+    assert js_eval("info.a_ok == 1", info, {}) and not js_eval("info.n > 0", info, {})
+    assert not js_eval("info.message && info.message.length > 0", info, {})
+    assert js_eval("info.message && info.message.length > 0", {"message": "x"}, {})
