@@ -36,7 +36,7 @@ PROGS    = $(C_PROGS) sift_match $(CV_PROGS) $(CERES_PROGS)
 LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c er_linalg.c \
           er_rng.c er_fundamental.c er_homography.c er_orsa.c er_fund_estimate.c \
           er_warp.c er_draw.c er_rectify.c er_hartley.c er_loop_zhang.c \
-          er_gluckman.c er_rect_cli.c er_metrics.c \
+          er_gluckman.c er_rect_cli.c er_metrics.c er_outputs.c \
           er_quasi_euclidean.c er_calibrated.c er_reduce.c
 LIB_OBJ = $(LIB_SRC:%.c=build/%.o)
 SHIM_OBJ = build/er_opencv.o

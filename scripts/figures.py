@@ -227,19 +227,28 @@ def fig_synthetic_rigs(rep, tmp, quick):
     rep.cmd("python3 scripts/figures.py   # section seed001_fig4/5")
 
 
-def fig_chessboard(rep, tmp):
-    rep.h("Seed 001, Figs. 6 and 7 (their kind): a real calibrated pair")
+def fig_chessboard(rep, tmp, pair="01", fig_no=6):
+    """Seed 001 Fig. 6 (Sport, a nearly rectified rig) and Fig. 7 (Color, a more
+    general geometry) are INRIA-Syntim pairs that are not available: their kind
+    is shown on the two calibrated chessboard pairs of demo/data (one rig, two
+    scenes: pair 01 for Fig. 6, pair 03 for Fig. 7)."""
+    rep.h("Seed 001, Fig. %d (its kind): real calibrated pair %s" % (fig_no, pair))
+    if fig_no == 7:
+        rep.p("The paper's Fig. 7 pair (Color, INRIA-Syntim) has a more general geometry "
+              "than Fig. 6; no such calibrated real pair is available here: this is the "
+              "second chessboard pair of the same, nearly rectified, rig.  The general "
+              "geometry is shown on the synthetic rig of Fig. 4.")
     cb = os.path.join(DEMO, "chessboard")
-    l, r = os.path.join(cb, "left01.png"), os.path.join(cb, "right01.png")
+    l, r = os.path.join(cb, "left%s.png" % pair), os.path.join(cb, "right%s.png" % pair)
+    corners_file = os.path.join(cb, "corners%s.txt" % pair)
     P0, P1 = load(os.path.join(cb, "P1.txt")), load(os.path.join(cb, "P2.txt"))
-    f = lambda n: os.path.join(tmp, "cb_" + n)
+    f = lambda n: os.path.join(tmp, "cb%s_%s" % (pair, n))
     k = T.rectify_calibrated(l, r, os.path.join(cb, "P1.txt"), os.path.join(cb, "P2.txt"),
-                             f("H0.txt"), f("H1.txt"),
-                             matches=os.path.join(cb, "corners01.txt"))
+                             f("H0.txt"), f("H1.txt"), matches=corners_file)
     size = [int(v) for v in k["output_size"].split()]
     for s, im in ((0, l), (1, r)):
         T.warp_epipolar(im, f("H%d.txt" % s), f("rect%d.png" % s), size=size)
-    corners = np.array(epirect.read_matches(os.path.join(cb, "corners01.txt")))
+    corners = np.array(epirect.read_matches(corners_file))
     pts = corners[[0, 26, 53], 0:2]  # three corners marked in the left image
     F = F_of(P0, P1)
     H0, H1 = load(f("H0.txt")), load(f("H1.txt"))
@@ -258,17 +267,20 @@ def fig_chessboard(rep, tmp):
     axs[1, 0].plot(rp[:, 0], rp[:, 1], "r+", ms=14, mew=2)
     for y in rp[:, 1]:
         axs[1, 1].axhline(y, color="r", lw=1)
-    fig.suptitle("Chessboard pair (OpenCV sample data): the right images show the epipolar "
-                 "lines of the points marked in the left")
+    fig.suptitle("Chessboard pair %s (OpenCV sample data): the right images show the "
+                 "epipolar lines of the points marked in the left" % pair)
     fig.tight_layout()
-    fig.savefig(os.path.join(rep.out, "seed001_fig6_chessboard.png"), dpi=80)
+    name = "seed001_fig%d_chessboard%s.png" % (fig_no, pair)
+    fig.savefig(os.path.join(rep.out, name), dpi=80)
     plt.close(fig)
-    rep.results["chessboard_rect_error_rms_px"] = float(k["rect_error_rms_px"])
-    rep.fig("seed001_fig6_chessboard.png", "Rectified by rectify_calibrated: the 54 corners "
+    key = "chessboard_rect_error_rms_px" if pair == "01" else "chessboard%s_rect_error_rms_px" % pair
+    rep.results[key] = float(k["rect_error_rms_px"])
+    rep.fig(name, "Rectified by rectify_calibrated: the 54 corners "
             "have |y0' - y1'| RMS %s px after rectification" % k["rect_error_rms_px"])
-    rep.cmd("bin/rectify_calibrated --matches demo/data/chessboard/corners01.txt "
-            "demo/data/chessboard/left01.png demo/data/chessboard/right01.png "
-            "demo/data/chessboard/P1.txt demo/data/chessboard/P2.txt H0.txt H1.txt")
+    rep.cmd("bin/rectify_calibrated --matches demo/data/chessboard/corners%s.txt "
+            "demo/data/chessboard/left%s.png demo/data/chessboard/right%s.png "
+            "demo/data/chessboard/P1.txt demo/data/chessboard/P2.txt H0.txt H1.txt"
+            % (pair, pair, pair))
 
 
 def triangulate(P0, P1, x0, x1):
@@ -395,23 +407,33 @@ def sport_table(rep, tmp):
         rep.p("| | computed | printed | relative difference | to the size of the terms |")
         rep.p("|---|---|---|---|---|")
         worst = 0
+        same = {}
         for key in ("Pn1", "Pn2"):
+            same[key] = 0
             for i in range(3):
                 for j in range(4):
                     c, p = Pn[key][i][j], SPORT[key][i][j]
                     scale = abs(p) if j < 3 else max(abs(SPORT["Pn1"][i][j]), abs(SPORT["Pn2"][i][j]))
                     worst = max(worst, abs(c - p) / scale)
+                    same[key] += ("%.3e" % c) == ("%.3e" % p)  # the printed 4 digits
                     rep.p("| %s(%d,%d) | %.4g | %.4g | %+.2e | %.2e |" % (
                         key, i + 1, j + 1, c, p, (c - p) / abs(p), abs(c - p) / scale))
         rep.p("")
-        rep.p("Largest difference to the size of the terms: %.2e." % worst)
+        rep.p("Largest difference to the size of the terms: %.2e.  Entries equal to the "
+              "printed 4 significant digits: %d of 12 in Pn1, %d of 12 in Pn2."
+              % (worst, same["Pn1"], same["Pn2"]))
         rep.p("")
         out[label] = worst
-    rep.p("The code as printed (with its typo, A = A1) reproduces the table to the printed "
-          "precision; the corrected code (A = (A1 + A2) / 2) differs by up to 0.9%: the "
-          "table was computed with the typo.  The fourth column is -A R c, a difference of "
-          "terms of the size of 4e5, so that Pn2(1,4) = 4.069e4 is known only to about 1e-3 "
-          "of 4e5 (its own relative difference, 1.5%, is not significant).")
+        out[label + ": entries equal to the printed digits"] = [same["Pn1"], same["Pn2"]]
+    printed, corrected = out["as printed, [A2,R2,t2] = art(Po1)"], out["corrected, art(Po2)"]
+    rep.p("The code as printed (with its typo, A = A1) does not reproduce every entry to "
+          "the printed 4 digits (the counts above: the input matrices are themselves printed "
+          "to 4 digits, which moves the results in their 4th digit), but it comes within "
+          "%.1e of the size of the terms, %.0fx closer than the corrected code "
+          "(A = (A1 + A2) / 2, %.1e): the table was computed with the printed code, typo "
+          "included.  The fourth column is -A R c, a difference of terms of the size of 4e5, "
+          "so that Pn2(1,4) = 4.069e4 is known only to about 1e-3 of 4e5."
+          % (printed, corrected / printed, corrected))
     rep.results["sport"] = out
     rep.cmd("bin/rectify_calibrated --raw --paper-typo --shift-u0 160 sport.png sport.png "
             "Po1.txt Po2.txt T1.txt T2.txt Pn1.txt Pn2.txt")
@@ -510,7 +532,7 @@ def fig6_and_comparison(rep, tmp, quick):
                 fig.savefig(os.path.join(rep.out, fn), dpi=70)
                 plt.close(fig)
                 rep.fig(fn, "%s pair, %s" % (name, TITLES[meth]))
-    rep.h("Seed 000: the methods compared")
+    rep.h("Extension (not a figure of seed 000): the methods compared")
     if not have_cv2:
         rep.p("OpenCV's stereoRectifyUncalibrated column is skipped: cv2 is not importable "
               "from this Python (run with a Python that has opencv-python and matplotlib to "
@@ -599,7 +621,7 @@ def epi_rms(F, m):
 
 
 def fig_fundamental(rep, tmp, quick):
-    rep.h("Seed 000 §4.2.2: the 8-point algorithm with and without normalization")
+    rep.h("Extension (not a figure of seed 000; its §4.2.2 claim): the 8-point algorithm with and without normalization")
     rng = np.random.default_rng(3)
     sigmas = [0.25, 0.5, 1, 2, 3] if not quick else [0.5, 2]
     trials = 3 if quick else 20
@@ -639,7 +661,7 @@ def fig_fundamental(rep, tmp, quick):
     rep.results["normalization"] = {"sigma": sigmas, "normalized": norm, "unnormalized": raw}
     rep.cmd("bin/fit_fundamental [--no-normalization] matches.txt F.txt")
 
-    rep.h("ORSA: recall of the inliers against the outlier ratio")
+    rep.h("Extension (not a figure of seed 000): ORSA, recall of the inliers against the outlier ratio")
     ratios = [0, 0.2, 0.4, 0.6, 0.7, 0.8] if not quick else [0, 0.5]
     recall, fpr = [], []
     im = tmp_png(tmp)
@@ -701,7 +723,8 @@ def main():
                   "pairs*."]
     tmp = tempfile.mkdtemp(prefix="er_fig_")
     steps = [("seed 001 Figs. 4-5", lambda: fig_synthetic_rigs(rep, tmp, a.quick)),
-             ("seed 001 Figs. 6-7", lambda: fig_chessboard(rep, tmp)),
+             ("seed 001 Fig. 6", lambda: fig_chessboard(rep, tmp, "01", 6)),
+             ("seed 001 Fig. 7", lambda: fig_chessboard(rep, tmp, "03", 7)),
              ("seed 001 Figs. 8-9", lambda: fig_reconstruction(rep, tmp, a.quick)),
              ("seed 001 Sport table", lambda: sport_table(rep, tmp)),
              ("seed 000 Fig. 6 and comparison", lambda: fig6_and_comparison(rep, tmp, a.quick)),

@@ -87,20 +87,20 @@ int main(int argc, char **argv)
     opts_t o;
     const er_opt opts[] = {
         {"lines", ER_OPT_INT, &o.lines, "0", 0, 10000, NULL, "N",
-         "draw N evenly spaced horizontal lines across both images"},
+         "draw N evenly spaced horizontal lines across both images", 0},
         {"gap", ER_OPT_INT, &o.gap, "4", 0, 10000, NULL, "G",
-         "black columns between the images"},
+         "black columns between the images", 0},
         {"compression", ER_OPT_INT, &o.level, "1", 0, 9, NULL, "L",
-         "PNG (zlib) compression level"},
+         "PNG (zlib) compression level", 0},
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
          "reduce both images by one factor (Gaussian prefilter) so that the composite "
-         "has at most P pixels (0 = full size)"},
+         "has at most P pixels (0 = full size)", 0},
     };
     const er_cli cli = {
         PROG, "left.png right.png out.png",
         "Side-by-side composite of a pair, with horizontal lines across both.",
         "  left.png, right.png  the pair (rows aligned at the top)\n"
         "  out.png              output RGB composite\n",
-        opts, (int)(sizeof opts / sizeof *opts), 3, 3};
+        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_cli.c - see er_cli.h */
 #include "er_cli.h"
+#include "er_outputs.h"
 
 #include <errno.h>
 #include <math.h>
@@ -189,11 +190,39 @@ static int cli_main(const er_cli *cli, int argc, char **argv, char **pos, int *n
     return 0;
 }
 
+/* The file arguments of a parsed command line: inputs and outputs (their
+ * addresses, so that outputs can be redirected to temporary names). */
+static void file_args(const er_cli *cli, char **pos, int npos, const char **in, int *ni,
+                      char ***out, int *no)
+{
+    int k;
+    *ni = *no = 0;
+    for (k = 0; cli->roles && k < npos && cli->roles[k]; k++) {
+        if (cli->roles[k] == 'i')
+            in[(*ni)++] = pos[k];
+        else if (cli->roles[k] == 'o')
+            out[(*no)++] = &pos[k];
+    }
+    for (k = 0; k < cli->nopts; k++) {
+        const er_opt *o = &cli->opts[k];
+        char **v = (char **)o->value;
+        if (o->type != ER_OPT_STRING || !*v)
+            continue;
+        if (o->file == 'i')
+            in[(*ni)++] = *v;
+        else if (o->file == 'o')
+            out[(*no)++] = v;
+    }
+}
+
 int er_cli_run(const er_cli *cli, int argc, char **argv, er_cli_body body, void *ctx)
 {
     er_error err;
-    int npos, code;
+    er_outputs outs;
+    int npos, code, ni, no, k;
     char **pos = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *pos);
+    const char *in[ER_OUTPUTS_MAX], *outname[ER_OUTPUTS_MAX];
+    char **out[ER_OUTPUTS_MAX], *tmp[ER_OUTPUTS_MAX];
     if (!pos) {
         fprintf(stderr, "%s: out of memory\n", cli->prog);
         return 1;
@@ -203,7 +232,24 @@ int er_cli_run(const er_cli *cli, int argc, char **argv, er_cli_body body, void 
         return code;
     }
     er_error_clear(&err);
-    code = body(pos, npos, ctx, &err);
+    er_cleanup_install();
+    file_args(cli, pos, npos, in, &ni, out, &no);
+    for (k = 0; k < no; k++)
+        outname[k] = tmp[k] = *out[k];
+    code = er_outputs_check(in, ni, outname, no, &err);
+    if (code == ER_OK)
+        code = er_outputs_begin(&outs, tmp, no, &err);
+    if (code == ER_OK) {
+        for (k = 0; k < no; k++)
+            *out[k] = tmp[k];
+        code = body(pos, npos, ctx, &err);
+        if (code == ER_OK)
+            code = er_outputs_commit(&outs, &err);
+        else {
+            er_outputs_explain(&outs, err.msg, sizeof err.msg);
+            er_outputs_abort(&outs);
+        }
+    }
     free(pos);
     if (code == ER_OK)
         return 0;

@@ -31,6 +31,7 @@ typedef struct {
     const char *choices; /* for CHOICE */
     const char *metavar; /* name of the value in the usage */
     const char *help;    /* one line */
+    char file;           /* STRING naming a file: 'i' input, 'o' output (see roles) */
 } er_opt;
 
 typedef struct {
@@ -41,6 +42,11 @@ typedef struct {
     const er_opt *opts;
     int nopts;
     int npos_min, npos_max;
+    /* One letter per positional argument: 'i' an input file, 'o' an output
+     * file, '-' anything else; NULL: none are files.  er_cli_run checks the
+     * outputs against the inputs and each other and writes them all together
+     * or not at all (er_outputs.h); the body sees temporary names. */
+    const char *roles;
 } er_cli;
 
 /* Parse argv.  Positional arguments are moved to the front of pos (size

@@ -2,6 +2,7 @@
 /* er_io.c - see er_io.h */
 #define _POSIX_C_SOURCE 200809L
 #include "er_io.h"
+#include "er_outputs.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -33,12 +34,14 @@ FILE *er_atomic_open(er_atomic *a, const char *path, er_error *err)
         free(a->path);
         return NULL;
     }
+    er_cleanup_add(a->tmp);
     fchmod(fd, 0644);
     a->f = fdopen(fd, "wb");
     if (!a->f) {
         er_fail(err, ER_ERR_IO, "cannot write %s: %s", path, strerror(errno));
         close(fd);
         unlink(a->tmp);
+        er_cleanup_remove(a->tmp);
         free(a->tmp);
         free(a->path);
         return NULL;
@@ -48,6 +51,8 @@ FILE *er_atomic_open(er_atomic *a, const char *path, er_error *err)
 
 static void atomic_free(er_atomic *a)
 {
+    if (a->tmp)
+        er_cleanup_remove(a->tmp);
     free(a->tmp);
     free(a->path);
     a->tmp = a->path = NULL;

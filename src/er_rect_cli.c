@@ -78,10 +78,8 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
     er_mat3_normalize(H1);
     if (er_matrix_write(pos[4], H0, 3, 3, err) != ER_OK)
         goto done;
-    if (er_matrix_write(pos[5], H1, 3, 3, err) != ER_OK) {
-        remove(pos[4]);
+    if (er_matrix_write(pos[5], H1, 3, 3, err) != ER_OK)
         goto done;
-    }
     er_rect_errors_compute(&e, H0, H1, m, in.n);
     printf("output_size=%d %d\n", W, Hh);
     printf("rect_error_mean_px=%.6g\nrect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n",
@@ -117,15 +115,16 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
     opts_t o;
     const er_opt opts[] = {
         {"frame", ER_OPT_CHOICE, &o.frame, "full", 0, 0, "full|valid|input", NULL,
-         "output framing: both images whole, largest common valid region, input size"},
+         "output framing: both images whole, largest common valid region, input size", 0},
         {"margin", ER_OPT_DOUBLE, &o.margin, "0.02", 0, 10, NULL, "M",
-         "refuse epipoles within M image diagonals of an image"},
+         "refuse epipoles within M image diagonals of an image", 0},
     };
     er_cli cli;
     o.method = method;
     o.exact = exact;
     cli.prog = prog;
     cli.synopsis = "im0.png im1.png F.txt inliers.txt H0.txt H1.txt";
+    cli.roles = "iiiioo";
     cli.purpose = purpose;
     cli.files =
         "  im0.png, im1.png  the images (only their sizes are read)\n"

@@ -41,7 +41,7 @@ int main(int argc, char **argv)
     int nonorm;
     const er_opt opts[] = {
         {"no-normalization", ER_OPT_FLAG, &nonorm, NULL, 0, 0, NULL, NULL,
-         "skip Hartley's normalization (step 1 of Algorithm 1)"},
+         "skip Hartley's normalization (step 1 of Algorithm 1)", 0},
     };
     const er_cli cli = {
         PROG, "matches.txt F.txt",
@@ -49,6 +49,6 @@ int main(int argc, char **argv)
         "  matches.txt  at least 8 matches, x0 y0 x1 y1\n"
         "  F.txt        output, rank 2, unit Frobenius norm\n"
         "stdout: matches=, rms_error_px= (larger of the two epipolar distances)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 2, 2};
+        opts, (int)(sizeof opts / sizeof *opts), 2, 2, "io"};
     return er_cli_run(&cli, argc, argv, run, &nonorm);
 }

@@ -83,10 +83,8 @@ static int run(char **pos, const er_fund_params *p, er_error *err)
         goto done;
     if (er_matrix_write(pos[3], res.F, 3, 3, err) != ER_OK)
         goto done;
-    if (write_kept_lines(pos[4], pos[2], lines, inl, n, err) != ER_OK) {
-        remove(pos[3]);
+    if (write_kept_lines(pos[4], pos[2], lines, inl, n, err) != ER_OK)
         goto done;
-    }
     printf("matches=%d\ndistinct_matches=%d\nambiguous_matches=%d\ninliers=%d\n", n,
            res.n_distinct, res.n_ambiguous, res.ninliers);
     printf("log10_nfa=%.4g\nprecision_px=%.6g\nrms_error_px=%.6g\nmax_error_px=%.6g\n",
@@ -128,17 +126,17 @@ int main(int argc, char **argv)
     opts_t o;
     const er_opt opts[] = {
         {"precision", ER_OPT_DOUBLE, &o.precision, "0", 0, 1e6, NULL, "P",
-         "cap on the inlier threshold, pixels (0 = automatic, the ORSA way)"},
+         "cap on the inlier threshold, pixels (0 = automatic, the ORSA way)", 0},
         {"ransac", ER_OPT_DOUBLE, &o.ransac, "0", 0, 1e6, NULL, "T",
-         "plain RANSAC with fixed threshold T pixels instead of ORSA (0 = off)"},
+         "plain RANSAC with fixed threshold T pixels instead of ORSA (0 = off)", 0},
         {"iterations", ER_OPT_INT, &o.iterations, "10000", 1, 1e8, NULL, "N",
-         "number of random samples"},
+         "number of random samples", 0},
         {"seed", ER_OPT_INT, &o.seed, "42", 0, 2147483647, NULL, "S",
-         "random seed (0 = from the clock)"},
+         "random seed (0 = from the clock)", 0},
         {"refine", ER_OPT_FLAG, &o.refine, NULL, 0, 0, NULL, NULL,
-         "refine F by the Sampson error (Ceres) after the 8-point refit"},
+         "refine F by the Sampson error (Ceres) after the 8-point refit", 0},
         {"allow-degenerate", ER_OPT_FLAG, &o.allowdeg, NULL, 0, 0, NULL, NULL,
-         "output F even when one homography explains the inliers"},
+         "output F even when one homography explains the inliers", 0},
     };
     const er_cli cli = {
         PROG, "im0.png im1.png matches.txt F.txt inliers.txt",
@@ -149,6 +147,6 @@ int main(int argc, char **argv)
         "  inliers.txt       output, the kept lines of matches.txt, in order\n"
         "stdout: matches=, inliers=, log10_nfa=, precision_px=, rms_error_px=,\n"
         "  max_error_px=, iterations=, epipole0=, epipole1= (x y, or at_infinity dx dy)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 5, 5};
+        opts, (int)(sizeof opts / sizeof *opts), 5, 5, "iiioo"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

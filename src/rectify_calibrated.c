@@ -87,11 +87,8 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
         goto done;
     if (er_matrix_write(pos[5], T[1], 3, 3, err) != ER_OK ||
         (npos == 8 && (er_matrix_write(pos[6], Pn[0], 3, 4, err) != ER_OK ||
-                       er_matrix_write(pos[7], Pn[1], 3, 4, err) != ER_OK))) {
-        for (k = 4; k < npos; k++)
-            remove(pos[k]);
+                       er_matrix_write(pos[7], Pn[1], 3, 4, err) != ER_OK)))
         goto done;
-    }
     printf("output_size=%d %d\n", W, Hh);
     if (m) {
         er_rect_errors e;
@@ -132,15 +129,15 @@ int main(int argc, char **argv)
     opts_t o;
     const er_opt opts[] = {
         {"frame", ER_OPT_CHOICE, &o.frame, "full", 0, 0, "full|valid|input", NULL,
-         "output framing (as the uncalibrated rectifiers, one offset for both)"},
+         "output framing (as the uncalibrated rectifiers, one offset for both)", 0},
         {"matches", ER_OPT_STRING, &o.matches, NULL, 0, 0, NULL, "FILE",
-         "report the rectification error of these matches (x0 y0 x1 y1)"},
+         "report the rectification error of these matches (x0 y0 x1 y1)", 'i'},
         {"raw", ER_OPT_FLAG, &o.raw, NULL, 0, 0, NULL, NULL,
-         "write T1, T2, Pn1, Pn2 exactly as the paper's rectify (no orientation, framing)"},
+         "write T1, T2, Pn1, Pn2 exactly as the paper's rectify (no orientation, framing)", 0},
         {"paper-typo", ER_OPT_FLAG, &o.typo, NULL, 0, 0, NULL, NULL,
-         "as the printed code: [A2,R2,t2] = art(Po1), i.e. A = A1"},
+         "as the printed code: [A2,R2,t2] = art(Po1), i.e. A = A1", 0},
         {"shift-u0", ER_OPT_DOUBLE, &o.du0, "0", -1e6, 1e6, NULL, "D",
-         "add D to A(1,3) (the paper adds 160 for the Sport pair)"},
+         "add D to A(1,3) (the paper adds 160 for the Sport pair)", 0},
     };
     const er_cli cli = {
         PROG, "im0.png im1.png P0.txt P1.txt H0.txt H1.txt [Pn0.txt Pn1.txt]",
@@ -153,6 +150,6 @@ int main(int argc, char **argv)
         "stdout: output_size=W H, with --matches rect_error_{mean,rms,max}_px=,\n"
         "  disparity_min=, disparity_max=; condition_residual= (against the F of\n"
         "  the cameras), epipole0=, epipole1=\n",
-        opts, (int)(sizeof opts / sizeof *opts), 6, 8};
+        opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

@@ -63,6 +63,6 @@ int main(int argc, char **argv)
         "stdout: rect_error_{mean,rms,max}_px=, disparity_min=, disparity_max=, and\n"
         "  for image 0 then image 1: orthogonality_deg=, aspect_ratio=, area_ratio=,\n"
         "  projective_distortion=, area_term=\n",
-        NULL, 0, 5, 5};
+        NULL, 0, 5, 5, "iiiii"};
     return er_cli_run(&cli, argc, argv, run, NULL);
 }

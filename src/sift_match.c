@@ -96,14 +96,14 @@ int main(int argc, char **argv)
     opts_t o;
     const er_opt opts[] = {
         {"ratio", ER_OPT_DOUBLE, &o.ratio, "0.6", 1e-6, 1.0, NULL, "R",
-         "Lowe's ratio: keep a match when d1 < R d2"},
+         "Lowe's ratio: keep a match when d1 < R d2", 0},
         {"mutual", ER_OPT_FLAG, &o.mutual, NULL, 0, 0, NULL, NULL,
-         "keep only mutual nearest neighbours"},
+         "keep only mutual nearest neighbours", 0},
         {"max-features", ER_OPT_INT, &o.max_features, "0", 0, 1e9, NULL, "N",
-         "keep the N strongest keypoints per image (0 = all)"},
+         "keep the N strongest keypoints per image (0 = all)", 0},
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
          "match on copies reduced to at most P pixels (Gaussian prefilter), the match "
-         "coordinates taken back to the full images (0 = full size)"},
+         "coordinates taken back to the full images (0 = full size)", 0},
     };
     const er_cli cli = {
         PROG, "im0.png im1.png matches.txt",
@@ -112,6 +112,6 @@ int main(int argc, char **argv)
         "  matches.txt       output, one match per line: x0 y0 x1 y1\n"
         "stdout: keypoints0=, keypoints1=, matches=, matched_size0=, matched_size1= lines\n"
         "(matched_size: the size SIFT ran at, the image's own unless --max-pixels)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 3, 3};
+        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

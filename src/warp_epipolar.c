@@ -130,12 +130,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     if (r == ER_OK && orig &&
         er_png_write8(o->original, orig->rgb, orig->w, orig->h, 3, o->level, err) != ER_OK)
         r = ER_ERR;
-    if (r != ER_OK) { /* no partial set of outputs */
-        remove(pos[2]);
-        if (o->mask)
-            remove(o->mask);
+    if (r != ER_OK) /* er_cli_run removes the whole set */
         goto done;
-    }
     printf("output_size=%d %d\nvalid_fraction=%.6g\nantialias_samples=%d\n", W, Hh,
            (double)valid / ((double)W * Hh), nsamples);
 done:
@@ -154,30 +150,30 @@ int main(int argc, char **argv)
     opts_t o;
     const er_opt opts[] = {
         {"size", ER_OPT_INT2, o.size, "0 0", 0, 1e6, NULL, "W H",
-         "output size (0 0 = the input size)"},
+         "output size (0 0 = the input size)", 0},
         {"interp", ER_OPT_CHOICE, &o.interp, "bicubic", 0, 0,
          "bilinear|bicubic|spline", NULL,
-         "interpolation: bilinear, Keys bicubic (a=-0.5), quintic B-spline"},
+         "interpolation: bilinear, Keys bicubic (a=-0.5), quintic B-spline", 0},
         {"fill", ER_OPT_DOUBLE, &o.fill, "0", 0, 255, NULL, "V",
-         "value of the pixels that map outside the input"},
+         "value of the pixels that map outside the input", 0},
         {"mask", ER_OPT_STRING, &o.mask, NULL, 0, 0, NULL, "FILE",
-         "also write the validity mask (255 inside the input, 0 outside)"},
+         "also write the validity mask (255 inside the input, 0 outside)", 'o'},
         {"no-antialias", ER_OPT_FLAG, &o.noaa, NULL, 0, 0, NULL, NULL,
-         "no anti-aliasing where H shrinks the image (one sample per pixel)"},
+         "no anti-aliasing where H shrinks the image (one sample per pixel)", 0},
         {"lines", ER_OPT_INT, &o.lines, "0", 0, 10000, NULL, "N",
-         "draw N evenly spaced horizontal epipolar lines"},
+         "draw N evenly spaced horizontal epipolar lines", 0},
         {"matches", ER_OPT_STRING, &o.matches, NULL, 0, 0, NULL, "FILE",
-         "draw these matches as crosses (x0 y0 x1 y1 per line)"},
+         "draw these matches as crosses (x0 y0 x1 y1 per line)", 'i'},
         {"inliers", ER_OPT_STRING, &o.inliers, NULL, 0, 0, NULL, "FILE",
-         "inliers: green crosses; with --matches the others are red"},
+         "inliers: green crosses; with --matches the others are red", 'i'},
         {"side", ER_OPT_INT, &o.side, "0", 0, 1, NULL, "0|1",
-         "which point of each match this image shows (x0 y0 or x1 y1)"},
+         "which point of each match this image shows (x0 y0 or x1 y1)", 0},
         {"original", ER_OPT_STRING, &o.original, NULL, 0, 0, NULL, "FILE",
-         "also write the original image with the lines mapped back and the crosses"},
+         "also write the original image with the lines mapped back and the crosses", 'o'},
         {"compression", ER_OPT_INT, &o.level, "1", 0, 9, NULL, "L",
-         "PNG (zlib) compression level"},
+         "PNG (zlib) compression level", 0},
         {"threads", ER_OPT_INT, &o.threads, "2", 1, 16, NULL, "T",
-         "number of threads of the resampling"},
+         "number of threads of the resampling", 0},
     };
     const er_cli cli = {
         PROG, "im.png H.txt out.png",
@@ -187,6 +183,6 @@ int main(int argc, char **argv)
         "  out.png  output image (8-bit; RGB when overlays are drawn)\n"
         "stdout: output_size=W H, valid_fraction=, antialias_samples= (largest n of\n"
         "  the n x n anti-aliasing samples; 1: the image is nowhere shrunk)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 3, 3};
+        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

@@ -10,14 +10,14 @@ static double d;
 static int i, f, sz[2];
 static const char *ch, *st;
 static const er_opt opts[] = {
-    {"num", ER_OPT_DOUBLE, &d, "0.5", 0, 1, NULL, "X", "a number in [0, 1]"},
-    {"count", ER_OPT_INT, &i, "3", 1, 10, NULL, "N", "an integer in [1, 10]"},
-    {"flag", ER_OPT_FLAG, &f, NULL, 0, 0, NULL, NULL, "a flag"},
-    {"mode", ER_OPT_CHOICE, &ch, "a", 0, 0, "a|bb|c", NULL, "a choice"},
-    {"size", ER_OPT_INT2, sz, "0 0", 0, 100, NULL, "W H", "two integers"},
-    {"name", ER_OPT_STRING, &st, NULL, 0, 0, NULL, "S", "a string"},
+    {"num", ER_OPT_DOUBLE, &d, "0.5", 0, 1, NULL, "X", "a number in [0, 1]", 0},
+    {"count", ER_OPT_INT, &i, "3", 1, 10, NULL, "N", "an integer in [1, 10]", 0},
+    {"flag", ER_OPT_FLAG, &f, NULL, 0, 0, NULL, NULL, "a flag", 0},
+    {"mode", ER_OPT_CHOICE, &ch, "a", 0, 0, "a|bb|c", NULL, "a choice", 0},
+    {"size", ER_OPT_INT2, sz, "0 0", 0, 100, NULL, "W H", "two integers", 0},
+    {"name", ER_OPT_STRING, &st, NULL, 0, 0, NULL, "S", "a string", 0},
 };
-static const er_cli cli = {"prog", "in out", "test", NULL, opts, 6, 2, 2};
+static const er_cli cli = {"prog", "in out", "test", NULL, opts, 6, 2, 2, NULL};
 
 static int parse(const char *line, char **pos, int *npos, er_error *err)
 {

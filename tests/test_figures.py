@@ -32,8 +32,10 @@ def test_figures_quick():
                 if lev > 0:
                     assert abs(b - a) <= 0.1 * a, (name, kind, lev, a, b)
     # the Sport table, with the printed code, to the printed precision
-    printed = [k for k in r["sport"] if "printed" in k][0]
+    printed = "as printed, [A2,R2,t2] = art(Po1)"
     assert r["sport"][printed] < 2e-3, r["sport"]
+    assert r["sport"]["corrected, art(Po2)"] > 2 * r["sport"][printed], r["sport"]
+    assert r["chessboard03_rect_error_rms_px"] < 0.3
     # seed 000 §4.2.2: normalization lowers the 8-point error
     n = r["normalization"]
     for a, b in zip(n["normalized"], n["unnormalized"]):
@@ -44,7 +46,8 @@ def test_figures_quick():
     assert any(x["method"] == "loop_zhang" and x["rect_error_rms_px"] < 1
                for x in r["comparison"])
     for f in ("REPORT.md", "seed001_fig4_general.png", "seed001_fig5_nearly_rectified.png",
-              "seed001_fig6_chessboard.png", "seed001_fig8_9_reconstruction.png",
+              "seed001_fig6_chessboard01.png",
+              "seed001_fig7_chessboard03.png", "seed001_fig8_9_reconstruction.png",
               "seed000_fig6_books_loop_zhang.png", "seed000_methods_compared.png",
               "seed000_8point_normalization.png", "seed000_orsa_recall.png"):
         assert os.path.getsize(os.path.join(out, f)) > 1000, f

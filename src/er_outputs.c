@@ -1,0 +1,226 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* er_outputs.c - see er_outputs.h */
+#define _XOPEN_SOURCE 700
+#include "er_outputs.h"
+
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* ---- the signal-time registry: fixed storage, async-signal-safe reads */
+
+#define CLEANUP_MAX 64
+#define CLEANUP_LEN 4096
+static char cleanup_path[CLEANUP_MAX][CLEANUP_LEN];
+static volatile sig_atomic_t cleanup_used[CLEANUP_MAX];
+
+static void on_signal(int sig)
+{
+    int i;
+    for (i = 0; i < CLEANUP_MAX; i++)
+        if (cleanup_used[i])
+            unlink(cleanup_path[i]);
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+void er_cleanup_install(void)
+{
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+    size_t i;
+    for (i = 0; i < sizeof sigs / sizeof *sigs; i++) {
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_signal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(sigs[i], &sa, NULL);
+    }
+}
+
+void er_cleanup_add(const char *path)
+{
+    int i;
+    if (strlen(path) >= CLEANUP_LEN)
+        return;
+    for (i = 0; i < CLEANUP_MAX; i++)
+        if (!cleanup_used[i]) {
+            strcpy(cleanup_path[i], path);
+            cleanup_used[i] = 1;
+            return;
+        }
+}
+
+void er_cleanup_remove(const char *path)
+{
+    int i;
+    for (i = 0; i < CLEANUP_MAX; i++)
+        if (cleanup_used[i] && strcmp(cleanup_path[i], path) == 0) {
+            cleanup_used[i] = 0;
+            return;
+        }
+}
+
+/* ---- checks */
+
+/* Whether a and b name the same file: the same inode when both exist, else
+ * the same directory and name. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    char *ra, *rb;
+    int same;
+    if (strcmp(a, b) == 0)
+        return 1;
+    if (stat(a, &sa) == 0 && stat(b, &sb) == 0)
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    ra = realpath(a, NULL);
+    rb = realpath(b, NULL);
+    same = ra && rb && strcmp(ra, rb) == 0;
+    free(ra);
+    free(rb);
+    return same;
+}
+
+int er_outputs_check(const char *const *inputs, int ni, const char *const *outputs, int no,
+                     er_error *err)
+{
+    int i, j;
+    for (i = 0; i < no; i++) {
+        struct stat st;
+        if (!outputs[i])
+            continue;
+        if (!*outputs[i])
+            return er_fail(err, ER_ERR, "empty output file name");
+        for (j = 0; j < ni; j++)
+            if (inputs[j] && same_file(outputs[i], inputs[j]))
+                return er_fail(err, ER_ERR, "refusing to overwrite the input %s with an output",
+                               inputs[j]);
+        for (j = 0; j < i; j++)
+            if (outputs[j] && same_file(outputs[i], outputs[j]))
+                return er_fail(err, ER_ERR, "%s is named for two outputs", outputs[i]);
+        if (lstat(outputs[i], &st) == 0) {
+            if (S_ISLNK(st.st_mode))
+                return er_fail(err, ER_ERR, "refusing to replace %s: a symbolic link",
+                               outputs[i]);
+            if (!S_ISREG(st.st_mode))
+                return er_fail(err, ER_ERR, "refusing to replace %s: not a regular file",
+                               outputs[i]);
+            if (!(st.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) || access(outputs[i], W_OK) != 0)
+                return er_fail(err, ER_ERR, "refusing to replace %s: the file is read-only",
+                               outputs[i]);
+        }
+    }
+    return ER_OK;
+}
+
+/* ---- the set */
+
+int er_outputs_begin(er_outputs *o, char **paths, int n, er_error *err)
+{
+    int k;
+    o->n = 0;
+    if (n > ER_OUTPUTS_MAX)
+        return er_fail(err, ER_ERR, "too many output files (%d)", n);
+    for (k = 0; k < n; k++) {
+        size_t len;
+        struct stat st;
+        int fd;
+        o->target[k] = o->tmp[k] = NULL;
+        o->n = k + 1;
+        if (!paths[k])
+            continue;
+        len = strlen(paths[k]);
+        o->target[k] = malloc(len + 1);
+        o->tmp[k] = malloc(len + 16);
+        if (!o->target[k] || !o->tmp[k]) {
+            er_outputs_abort(o);
+            return er_fail(err, ER_ERR_ALLOC, "out of memory");
+        }
+        memcpy(o->target[k], paths[k], len + 1);
+        sprintf(o->tmp[k], "%s.tmpXXXXXX", paths[k]);
+        fd = mkstemp(o->tmp[k]);
+        if (fd < 0) {
+            int e = errno;
+            free(o->tmp[k]);
+            o->tmp[k] = NULL;
+            er_outputs_abort(o);
+            return er_fail(err, ER_ERR_IO, "cannot write %s: %s", paths[k], strerror(e));
+        }
+        er_cleanup_add(o->tmp[k]);
+        fstat(fd, &st);
+        o->ino[k] = (unsigned long)st.st_ino;
+        o->dev[k] = (unsigned long)st.st_dev;
+        close(fd);
+        paths[k] = o->tmp[k];
+    }
+    return ER_OK;
+}
+
+static void release(er_outputs *o, int k)
+{
+    er_cleanup_remove(o->tmp[k]);
+    free(o->tmp[k]);
+    free(o->target[k]);
+    o->tmp[k] = o->target[k] = NULL;
+}
+
+int er_outputs_commit(er_outputs *o, er_error *err)
+{
+    sigset_t all, old;
+    int k, r = ER_OK;
+    sigfillset(&all);
+    sigprocmask(SIG_BLOCK, &all, &old);
+    for (k = 0; k < o->n; k++) {
+        struct stat st;
+        if (!o->tmp[k])
+            continue;
+        if (stat(o->tmp[k], &st) != 0 || ((unsigned long)st.st_ino == o->ino[k] &&
+                                          (unsigned long)st.st_dev == o->dev[k])) {
+            unlink(o->tmp[k]);  /* never written: the target stays as it was */
+        } else if (r == ER_OK && rename(o->tmp[k], o->target[k]) != 0) {
+            r = er_fail(err, ER_ERR_IO, "cannot write %s: %s", o->target[k], strerror(errno));
+            unlink(o->tmp[k]);
+        } else if (r != ER_OK) {
+            unlink(o->tmp[k]);
+        }
+        release(o, k);
+    }
+    o->n = 0;
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    return r;
+}
+
+void er_outputs_abort(er_outputs *o)
+{
+    int k;
+    for (k = 0; k < o->n; k++)
+        if (o->tmp[k]) {
+            unlink(o->tmp[k]);
+            release(o, k);
+        } else {
+            free(o->target[k]);
+            o->target[k] = NULL;
+        }
+    o->n = 0;
+}
+
+void er_outputs_explain(const er_outputs *o, char *msg, size_t size)
+{
+    int k;
+    for (k = 0; k < o->n; k++) {
+        char *p;
+        if (!o->tmp[k])
+            continue;
+        while ((p = strstr(msg, o->tmp[k])) != NULL) {
+            size_t lt = strlen(o->tmp[k]), lg = strlen(o->target[k]), rest = strlen(p + lt);
+            if ((size_t)(p - msg) + lg + rest + 1 > size)
+                break;
+            memmove(p + lg, p + lt, rest + 1);
+            memcpy(p, o->target[k], lg);
+        }
+    }
+}

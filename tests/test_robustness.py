@@ -1,0 +1,138 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
+"""A failed run leaves every existing file as it was: outputs equal to an
+input or to each other, and non-regular or read-only targets, are refused up
+front; a write that fails late removes only the run's own temporary files;
+SIGINT / SIGTERM remove them too.  Bad data is refused, not turned into
+garbage."""
+import os
+import resource
+import signal
+import stat
+import subprocess
+import time
+
+from testlib import BIN, DEMO_DATA, assert_error, kv, run, tmpdir
+
+LEFT = os.path.join(DEMO_DATA, "books", "left.png")
+RIGHT = os.path.join(DEMO_DATA, "books", "right.png")
+
+
+def setup():
+    d = tmpdir()
+    a, b, m = (os.path.join(d, n) for n in ("a.png", "b.png", "m.txt"))
+    for src, dst in ((LEFT, a), (RIGHT, b)):
+        with open(src, "rb") as f, open(dst, "wb") as g:
+            g.write(f.read())
+    run("sift_match", "--ratio", 0.8, a, b, m, check=0)
+    I = os.path.join(d, "I.txt")
+    open(I, "w").write("1 0 0\n0 1 0\n0 0 1\n")
+    return d, a, b, m, I
+
+
+def snapshot(d):
+    """Every file of d with its content."""
+    out = {}
+    for n in sorted(os.listdir(d)):
+        p = os.path.join(d, n)
+        if os.path.islink(p):
+            out[n] = "link:" + os.readlink(p)
+        elif os.path.isfile(p):
+            out[n] = open(p, "rb").read()
+        else:
+            out[n] = "dir"
+    return out
+
+
+def test_outputs_equal_to_inputs_refused():
+    d, a, b, m, I = setup()
+    before = snapshot(d)
+    assert_error(run("sift_match", a, b, a), "sift_match", part="refusing to overwrite the input")
+    F, inl = os.path.join(d, "F.txt"), os.path.join(d, "i.txt")
+    assert_error(run("orsa_fundamental", a, b, m, m, inl), "orsa_fundamental",
+                 part="refusing to overwrite the input")
+    assert_error(run("orsa_fundamental", a, b, m, F, F), "orsa_fundamental",
+                 part="named for two outputs")
+    # the same file through another spelling
+    assert_error(run("warp_epipolar", a, I, os.path.join(d, ".", "a.png")), "warp_epipolar",
+                 part="refusing to overwrite the input")
+    assert_error(run("rectify_hartley", a, b, m, m, os.path.join(d, "H.txt"),
+                     os.path.join(d, "H.txt")), "rectify_hartley", part="named for two outputs")
+    assert snapshot(d) == before
+
+
+def test_special_targets_refused():
+    d, a, b, m, I = setup()
+    os.mkdir(os.path.join(d, "adir"))
+    ro = os.path.join(d, "ro.png")
+    open(ro, "w").write("read-only\n")
+    os.chmod(ro, stat.S_IRUSR | stat.S_IRGRP)
+    os.symlink(ro, os.path.join(d, "link.png"))
+    before = snapshot(d)
+    for target, part in (("adir", "not a regular file"), ("ro.png", "read-only"),
+                         ("link.png", "symbolic link")):
+        p = run("warp_epipolar", a, I, os.path.join(d, target))
+        assert_error(p, "warp_epipolar", part=part)
+    assert_error(run("warp_epipolar", a, I, "/dev/null"), "warp_epipolar",
+                 part="not a regular file")
+    assert snapshot(d) == before
+    os.chmod(ro, stat.S_IRUSR | stat.S_IWUSR)
+
+
+def test_late_failure_keeps_existing_files():
+    """The third output cannot be written (a file-size limit: EFBIG) after the
+    first two were: the existing out.png and mask stay as they were, and no
+    temporary file is left."""
+    d, a, b, m, I = setup()
+    out, mask, orig = (os.path.join(d, n) for n in ("out.png", "mask.png", "orig.png"))
+    open(out, "w").write("the user's out.png\n")
+    open(mask, "w").write("the user's mask\n")
+    before = snapshot(d)
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (100000, 100000))
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    p = subprocess.run([os.path.join(BIN, "warp_epipolar"), "--size", "10", "10", "--mask", mask,
+                        "--lines", "3", "--original", orig, a, I, out], capture_output=True,
+                       text=True, preexec_fn=limit)
+    assert_error(p, "warp_epipolar", part="orig.png")
+    assert ".tmp" not in p.stderr, p.stderr   # the message names the user's file
+    assert snapshot(d) == before, sorted(snapshot(d))
+    # a run that fails in its body (a singular homography): the targets stay
+    bad = os.path.join(d, "bad.txt")
+    open(bad, "w").write("0 0 0\n0 0 0\n0 0 0\n")
+    p = run("warp_epipolar", "--mask", mask, a, bad, out)
+    assert p.returncode == 1
+    assert open(out).read() == "the user's out.png\n"
+    assert open(mask).read() == "the user's mask\n"
+    assert not [n for n in os.listdir(d) if ".tmp" in n], os.listdir(d)
+
+
+def test_signals_remove_temporaries():
+    d, a, b, m, I = setup()
+    big = os.path.join(d, "zoom.txt")
+    open(big, "w").write("8 0 3.5\n0 8 3.5\n0 0 1\n")
+    out = os.path.join(d, "out.png")
+    open(out, "w").write("before\n")
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        p = subprocess.Popen([os.path.join(BIN, "warp_epipolar"), "--size", "4896", "3672",
+                              "--interp", "spline", "--mask", os.path.join(d, "mask.png"),
+                              a, big, out], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        time.sleep(0.4)
+        p.send_signal(sig)
+        p.communicate(timeout=60)
+        assert p.returncode == -sig, (sig, p.returncode)
+        left = [n for n in os.listdir(d) if ".tmp" in n]
+        assert not left, (sig, left)
+        assert open(out).read() == "before\n"
+        assert not os.path.exists(os.path.join(d, "mask.png"))
+
+
+def test_success_replaces_all_outputs_together():
+    d, a, b, m, I = setup()
+    out, mask = os.path.join(d, "out.png"), os.path.join(d, "mask.png")
+    open(out, "w").write("old\n")
+    p = run("warp_epipolar", "--mask", mask, a, I, out, check=0)
+    assert kv(p.stdout)["output_size"] == "612 459"
+    with open(out, "rb") as f, open(mask, "rb") as g:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n" and g.read(8) == b"\x89PNG\r\n\x1a\n"
+    assert sorted(os.listdir(d)) == ["I.txt", "a.png", "b.png", "m.txt", "mask.png", "out.png"]
