@@ -185,6 +185,7 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
         "orthogonality_deg": epirect.floats(km.get("orthogonality_deg", "nan nan")),
         "aspect_ratio": epirect.floats(km.get("aspect_ratio", "nan nan")),
         "area_ratio": epirect.floats(km.get("area_ratio", "nan nan")),
+        "midline_length_ratio": epirect.floats(km.get("midline_length_ratio", "nan nan")),
         "disparity_range": [float(km.get("disparity_min", "nan")),
                             float(km.get("disparity_max", "nan"))],
         "seconds": round(seconds, 4),
@@ -193,6 +194,11 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
     for key in ("focal_px", "final_error_px", "iterations"):
         if key in k:
             entry[key] = float(k[key])
+    for key in ("model", "solver_stop"):
+        if key in k:
+            entry[key] = k[key]
+    if "focals_px" in k:
+        entry["focals_px"] = epirect.floats(k["focals_px"])
 
 
 def match_and_fit(t, prog, a, out, summary, need_f):

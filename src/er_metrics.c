@@ -3,6 +3,7 @@
 #include "er_metrics.h"
 
 #include <math.h>
+#include <stdio.h>
 
 #include "er_linalg.h"
 #include "er_rectifiers.h"
@@ -26,6 +27,7 @@ int er_metrics_compute(er_metrics *m, const double *H, int w, int h)
     d1 = hypot(P[6][0] - P[4][0], P[6][1] - P[4][1]);
     d2 = hypot(P[7][0] - P[5][0], P[7][1] - P[5][1]);
     m->aspect_ratio = d1 / d2;
+    m->midline_length_ratio = (hypot(xu, xv) / hypot(yu, yv)) / (W / Hh);
     for (i = 4; i < 8; i++) {
         int j = i == 7 ? 4 : i + 1;
         area += P[i][0] * P[j][1] - P[j][0] * P[i][1];
@@ -39,4 +41,25 @@ int er_metrics_compute(er_metrics *m, const double *H, int w, int h)
     }
     m->area_term = er_rect_area_term(H, w, h);
     return 1;
+}
+
+int er_metrics_distortion(char *msg, size_t n, const er_metrics *m, int image)
+{
+    int k = 0;
+    size_t used = 0;
+    double skew = fabs(m->orthogonality_deg - 90), sq = m->midline_length_ratio;
+    msg[0] = 0;
+    if (skew > ER_DISTORTION_MAX_SKEW_DEG) {
+        used += (size_t)snprintf(msg + used, n - used,
+                                 "image %d sheared: its midlines meet at %.1f degrees", image,
+                                 m->orthogonality_deg);
+        k++;
+    }
+    if (used < n && fabs(sq - 1) > ER_DISTORTION_MAX_SQUASH) {
+        snprintf(msg + used, n - used, "%simage %d %s: midline length ratio %.3f of the "
+                 "input's", k ? "; " : "", image, sq < 1 ? "stretched vertically" :
+                 "squashed vertically", sq);
+        k++;
+    }
+    return k;
 }

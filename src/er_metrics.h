@@ -17,15 +17,31 @@
  *                  homogeneous coordinate of H p_i (seed 000, eq. 68); 0 for
  *                  an affine H.
  *   area term      Gluckman & Nayar's mean of (det J - 1)^2 (eq. 57).
+ *   midline length ratio  |H(b) - H(d)| / |H(c) - H(a)| (the images of the
+ *                  horizontal and vertical midlines) divided by the same
+ *                  ratio in the input, (w - 1) / (h - 1); ideal 1.  It catches
+ *                  a uniform squash, which keeps the diagonals equal (aspect
+ *                  ratio 1) and the midlines orthogonal.
  */
 #ifndef ER_METRICS_H
 #define ER_METRICS_H
 
+#include <stddef.h>
+
 typedef struct {
     double orthogonality_deg, aspect_ratio, area_ratio, projective, area_term;
+    double midline_length_ratio;
 } er_metrics;
 
 /* Returns 0 when H sends a corner of the image to infinity. */
 int er_metrics_compute(er_metrics *m, const double *H, int w, int h);
+
+/* Limits beyond which a rectified image is reported as distorted. */
+#define ER_DISTORTION_MAX_SKEW_DEG 5.0     /* |orthogonality - 90| */
+#define ER_DISTORTION_MAX_SQUASH 0.05      /* |midline length ratio - 1| */
+
+/* A sentence naming the distortions of m beyond the limits (into msg of
+ * size n), or "" when there is none; returns the number found. */
+int er_metrics_distortion(char *msg, size_t n, const er_metrics *m, int image);
 
 #endif

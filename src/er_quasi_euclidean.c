@@ -56,18 +56,23 @@ static void compose(double *F, const double *K0i, const double *R0, const double
     er_mat3_mul(F, T, K0i);
 }
 
+double er_qe_focal(double beta, const er_qe_sizes *s)
+{
+    return (s->w0 + s->h0) * pow(3.0, beta); /* beta = log3(alpha / (w + h)), §6.2 */
+}
+
 void er_qe_model(double *F, double *dF, const double *p, const er_qe_sizes *s)
 {
-    double alpha = (s->w0 + s->h0) * pow(3.0, p[5]);
+    double alpha0 = er_qe_focal(p[5], s), alpha1 = er_qe_focal(p[6], s);
     double Ry0[9], dRy0[9], Rz0[9], dRz0[9], Rx1[9], dRx1[9], Ry1[9], dRy1[9], Rz1[9], dRz1[9];
-    double K0i[9], dK0i[9], K1i[9], dK1i[9], R0[9], R1[9], D[9], G[9];
+    double K0i[9], dK0i[9], K1i[9], dK1i[9], R0[9], R1[9], D[9];
     rot_y(Ry0, dRy0, p[0]);
     rot_z(Rz0, dRz0, p[1]);
     rot_x(Rx1, dRx1, p[2]);
     rot_y(Ry1, dRy1, p[3]);
     rot_z(Rz1, dRz1, p[4]);
-    kinv(K0i, dK0i, alpha, 0.5 * (s->w0 - 1), 0.5 * (s->h0 - 1));
-    kinv(K1i, dK1i, alpha, 0.5 * (s->w1 - 1), 0.5 * (s->h1 - 1));
+    kinv(K0i, dK0i, alpha0, 0.5 * (s->w0 - 1), 0.5 * (s->h0 - 1));
+    kinv(K1i, dK1i, alpha1, 0.5 * (s->w1 - 1), 0.5 * (s->h1 - 1));
     er_mat3_mul(R0, Rz0, Ry0);          /* R0 = Rz Ry */
     er_mat3_mul(R1, Rz1, Ry1);
     er_mat3_mul(R1, R1, Rx1);           /* R1 = Rz Ry Rx */
@@ -87,18 +92,14 @@ void er_qe_model(double *F, double *dF, const double *p, const er_qe_sizes *s)
     er_mat3_mul(D, dRz1, Ry1);          /* d/dz1 */
     er_mat3_mul(D, D, Rx1);
     compose(dF + 36, K0i, R0, D, K1i);
-    compose(D, dK0i, R0, R1, K1i);      /* d/dbeta (eq. 41): both K^-1 */
-    compose(G, K0i, R0, R1, dK1i);
-    {
-        int i;
-        for (i = 0; i < 9; i++)
-            dF[45 + i] = D[i] + G[i];
-    }
+    /* d/dbeta0, d/dbeta1: eq. 41 is their sum (one focal: beta0 = beta1) */
+    compose(dF + 45, dK0i, R0, R1, K1i);
+    compose(dF + 54, K0i, R0, R1, dK1i);
 }
 
 double er_qe_residual(double *J, const double *p, const er_qe_sizes *s, const er_match *m)
 {
-    double F[9], dF[54], x0[3] = {m->x0, m->y0, 1}, x1[3] = {m->x1, m->y1, 1};
+    double F[9], dF[9 * ER_QE_NPARAM], x0[3] = {m->x0, m->y0, 1}, x1[3] = {m->x1, m->y1, 1};
     double l1[3], l0[3], Ft[9], N, D2, D;
     int j;
     er_qe_model(F, J ? dF : NULL, p, s);
@@ -110,12 +111,12 @@ double er_qe_residual(double *J, const double *p, const er_qe_sizes *s, const er
     D = sqrt(D2);
     if (!(D > 0)) {
         if (J)
-            for (j = 0; j < 6; j++)
+            for (j = 0; j < ER_QE_NPARAM; j++)
                 J[j] = 0;
         return 0;
     }
     if (J)
-        for (j = 0; j < 6; j++) { /* eq. 37 */
+        for (j = 0; j < ER_QE_NPARAM; j++) { /* eq. 37 */
             const double *Fp = dF + 9 * j;
             double a[3], b[3], Fpt[9], Np;
             er_mat3_apply(a, Fp, x0);
@@ -132,7 +133,8 @@ void er_qe_homographies(double *H0, double *H1, double *alpha, const double *p,
                         const er_qe_sizes *s)
 {
     double d[9], R0[9], R1[9], A[9], B[9], C[9], K[9], Ki[9];
-    double a = (s->w0 + s->h0) * pow(3.0, p[5]);
+    double al[2] = {er_qe_focal(p[5], s), er_qe_focal(p[6], s)};
+    double a = sqrt(al[0] * al[1]); /* the new focal: alpha when both are equal */
     int k;
     rot_y(A, d, p[0]);
     rot_z(B, d, p[1]);
@@ -151,12 +153,13 @@ void er_qe_homographies(double *H0, double *H1, double *alpha, const double *p,
     }
     for (k = 0; k < 2; k++) {
         double cx = 0.5 * ((k ? s->w1 : s->w0) - 1), cy = 0.5 * ((k ? s->h1 : s->h0) - 1);
-        double Kk[9] = {a, 0, cx, 0, a, cy, 0, 0, 1};
+        double Kk[9] = {al[k], 0, cx, 0, al[k], cy, 0, 0, 1};
         er_mat3_inverse(Ki, Kk);
         er_mat3_mul(k ? H1 : H0, K, k ? R1 : R0);   /* eq. 31-32 */
         er_mat3_mul(k ? H1 : H0, k ? H1 : H0, Ki);
     }
-    *alpha = a;
+    alpha[0] = al[0];
+    alpha[1] = al[1];
 }
 
 int er_rectify_quasi_euclidean(double *H0, double *H1, const er_rect_input *in,
@@ -164,16 +167,27 @@ int er_rectify_quasi_euclidean(double *H0, double *H1, const er_rect_input *in,
 {
     er_qe_result r;
     er_qe_sizes s;
+    double alpha[2];
     s.w0 = in->w0;
     s.h0 = in->h0;
     s.w1 = in->w1;
     s.h1 = in->h1;
     if (er_qe_solve(&r, in->m, in->n, &s, err) != ER_OK)
         return ER_ERR;
-    er_qe_homographies(H0, H1, &r.alpha, r.p, &s);
+    er_qe_homographies(H0, H1, alpha, r.p, &s);
     if (in->report)
         snprintf(in->report, ER_REPORT_SIZE,
-                 "initial_error_px=%.6g\nfinal_error_px=%.6g\niterations=%d\nfocal_px=%.6g\n",
-                 r.initial_rms, r.final_rms, r.iterations, r.alpha);
+                 "initial_error_px=%.6g\nfinal_error_px=%.6g\niterations=%d\n"
+                 "solver_stop=%s\nmodel=%s\nfocal_px=%.6g\nfocals_px=%.6g %.6g\n"
+                 "one_focal_error_px=%.6g\ntwo_focals_error_px=%.6g\n"
+                 "model_test_F=%.4g\nmodel_test_threshold=%.4g\nbeta_sigma=%.3g\n"
+                 "focal_prior=%s\n%s",
+                 r.initial_rms, r.final_rms, r.iterations, r.stop,
+                 r.two_focals ? "two_focals" : "one_focal", sqrt(alpha[0] * alpha[1]),
+                 alpha[0], alpha[1], r.rms_one, r.rms_two, r.f_stat, r.f_threshold,
+                 r.beta_sigma, r.prior_used ? "on" : "off",
+                 strcmp(r.stop, "iteration_limit") == 0
+                     ? "warning=the quasi-Euclidean solver stopped at its iteration limit\n"
+                     : "");
     return ER_OK;
 }

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "er_cli.h"
+#include "er_metrics.h"
 #include "er_fundamental.h"
 #include "er_io.h"
 #include "er_linalg.h"
@@ -89,6 +90,19 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
     print_epipole("epipole0", e0);
     print_epipole("epipole1", e1);
     fputs(report, stdout);
+    {
+        /* the check of the result: strong distortions are said, not hidden */
+        er_metrics mt;
+        char w[2][256];
+        int k, nw = 0;
+        for (k = 0; k < 2; k++) {
+            w[k][0] = 0;
+            if (er_metrics_compute(&mt, k ? H1 : H0, k ? in.w1 : in.w0, k ? in.h1 : in.h0))
+                nw += er_metrics_distortion(w[k], sizeof w[k], &mt, k) > 0;
+        }
+        if (nw)
+            printf("warning=%s%s%s\n", w[0], w[0][0] && w[1][0] ? "; " : "", w[1]);
+    }
     r = ER_OK;
 done:
     free(m);

@@ -49,6 +49,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     printf("area_ratio=%.6g %.6g\n", mt[0].area_ratio, mt[1].area_ratio);
     printf("projective_distortion=%.6g %.6g\n", mt[0].projective, mt[1].projective);
     printf("area_term=%.6g %.6g\n", mt[0].area_term, mt[1].area_term);
+    printf("midline_length_ratio=%.6g %.6g\n", mt[0].midline_length_ratio,
+           mt[1].midline_length_ratio);
     return ER_OK;
 }
 

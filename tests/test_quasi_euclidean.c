@@ -19,17 +19,17 @@ int main(void)
     er_rng_seed(&rng, 99);
     for (t = 0; t < 20; t++) {
         er_qe_sizes s = {640, 480, t % 2 ? 600 : 640, t % 2 ? 500 : 480};
-        double p[6], J[6], H0[9], H1[9], F[9], a;
+        double p[ER_QE_NPARAM], J[ER_QE_NPARAM], H0[9], H1[9], F[9], a[2];
         er_match m;
-        for (j = 0; j < 6; j++)
+        for (j = 0; j < ER_QE_NPARAM; j++)  /* two focals: beta0 != beta1 */
             p[j] = 0.4 * (er_rng_uniform(&rng) - 0.5);
         m.x0 = 600 * er_rng_uniform(&rng);
         m.y0 = 450 * er_rng_uniform(&rng);
         m.x1 = 600 * er_rng_uniform(&rng);
         m.y1 = 450 * er_rng_uniform(&rng);
         er_qe_residual(J, p, &s, &m);
-        for (j = 0; j < 6; j++) {
-            double q[6], h = 1e-6, fd;
+        for (j = 0; j < ER_QE_NPARAM; j++) {
+            double q[ER_QE_NPARAM], h = 1e-6, fd;
             memcpy(q, p, sizeof q);
             q[j] += h;
             fd = er_qe_residual(NULL, q, &s, &m);
@@ -40,10 +40,11 @@ int main(void)
         }
         /* the homographies rectify the model's F */
         er_qe_model(F, NULL, p, &s);
-        er_qe_homographies(H0, H1, &a, p, &s);
+        er_qe_homographies(H0, H1, a, p, &s);
         check(er_rect_condition(F, H0, H1) < 1e-12, "F(p) ~ H1^T [i]x H0: %g",
               er_rect_condition(F, H0, H1));
-        check(fabs(a - (s.w0 + s.h0) * pow(3, p[5])) < 1e-9, "alpha");
+        check(fabs(a[0] - (s.w0 + s.h0) * pow(3, p[5])) < 1e-9 &&
+              fabs(a[1] - (s.w0 + s.h0) * pow(3, p[6])) < 1e-9, "alpha");
     }
     /* a rig of the model: K0 = K1 centred, square pixels */
     {

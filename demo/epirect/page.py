@@ -16,6 +16,8 @@ COLUMNS = [
      "%.4f"),
     ("|aspect ratio - 1|", lambda m: max(abs(a - 1) for a in m["aspect_ratio"]), "%.4f"),
     ("|area ratio - 1|", lambda m: max(abs(a - 1) for a in m["area_ratio"]), "%.4f"),
+    ("|midline length ratio - 1|",
+     lambda m: max(abs(a - 1) for a in m.get("midline_length_ratio", [float("nan")])), "%.4f"),
     ("disparity range (px)", lambda m: m["disparity_range"][1] - m["disparity_range"][0], "%.2f"),
     ("time (s)", lambda m: m["seconds"], "%.2f"),
 ]
