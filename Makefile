@@ -8,12 +8,17 @@
 #
 # Missing Debian packages are installed first by scripts/install_deps.sh.
 
+# Where objects and executables go (the sanitizer build uses its own).
+B      ?= build
+BINDIR ?= bin
+
 CC      ?= cc
 CXX     ?= c++
 # Debian's own Python (its apt packages: matplotlib for the figures), else any
 PYTHON  ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
-CFLAGS   = -std=c99 -Wall -Wextra -pedantic -O2
-CXXFLAGS = -std=c++17 -Wall -Wextra -O2
+CFLAGS   = -std=c99 -Wall -Wextra -pedantic -O2 $(SAN_FLAGS)
+CXXFLAGS = -std=c++17 -Wall -Wextra -O2 $(SAN_FLAGS)
+LDFLAGS  = $(SAN_FLAGS)
 
 # Libraries, found with pkg-config.  Debian ships opencv4.pc only in the big
 # libopencv-dev (Qt, VTK...), and Ceres has no .pc file: both fall back to
@@ -38,9 +43,9 @@ LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c er_linalg.c \
           er_warp.c er_draw.c er_rectify.c er_hartley.c er_loop_zhang.c \
           er_gluckman.c er_rect_cli.c er_metrics.c er_outputs.c \
           er_quasi_euclidean.c er_calibrated.c er_reduce.c
-LIB_OBJ = $(LIB_SRC:%.c=build/%.o)
-SHIM_OBJ = build/er_opencv.o
-CERES_OBJ = build/er_ceres.o
+LIB_OBJ = $(LIB_SRC:%.c=$(B)/%.o)
+SHIM_OBJ = $(B)/er_opencv.o
+CERES_OBJ = $(B)/er_ceres.o
 
 TESTS = test_png test_io test_cli test_linalg test_reduce test_fundamental test_orsa test_rectify test_quasi_euclidean test_calibrated tool_warp
 
@@ -53,9 +58,9 @@ HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 HAVE_TEST_DEPS := $(shell command -v chromium >/dev/null && \
 	$(PYTHON) -c 'import matplotlib' 2>/dev/null && echo yes)
 
-.PHONY: all deps test-deps demo test figures clean $(PROGS)
+.PHONY: all deps test-deps fuzz-deps demo test figures clean sanitize fuzz $(PROGS)
 
-all: $(PROGS:%=bin/%)
+all: $(PROGS:%=$(BINDIR)/%)
 
 deps:
 ifneq ($(HAVE_DEPS),yes)
@@ -67,48 +72,48 @@ ifneq ($(HAVE_TEST_DEPS),yes)
 	sh scripts/install_deps.sh --test
 endif
 
-$(PROGS): %: bin/%
+$(PROGS): %: $(BINDIR)/%
 
-build/%.o: src/%.c src/*.h | deps build
+$(B)/%.o: src/%.c src/*.h | deps $(B)
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -c $< -o $@
 
-build/er_opencv.o: src/er_opencv.cpp src/er_sift.h src/er_decode.h src/er_error.h src/er_image.h | deps build
+$(B)/er_opencv.o: src/er_opencv.cpp src/er_sift.h src/er_decode.h src/er_error.h src/er_image.h | deps $(B)
 	$(CXX) $(CXXFLAGS) -pthread $(CV_CFLAGS) -Isrc -c $< -o $@
 
 # the same shim without image decoding: sift_match does not load imgcodecs
-build/er_opencv_sift.o: src/er_opencv.cpp src/er_sift.h src/er_error.h src/er_image.h | deps build
+$(B)/er_opencv_sift.o: src/er_opencv.cpp src/er_sift.h src/er_error.h src/er_image.h | deps $(B)
 	$(CXX) $(CXXFLAGS) -pthread -DER_OPENCV_SIFT_ONLY $(CV_CFLAGS) -Isrc -c $< -o $@
 
-bin/sift_match: build/sift_match.o build/er_opencv_sift.o build/liber.a | bin
-	$(CXX) $^ $(PNG_LIBS) -lopencv_features2d -lopencv_core -pthread -o $@
+$(BINDIR)/sift_match: $(B)/sift_match.o $(B)/er_opencv_sift.o $(B)/liber.a | $(BINDIR)
+	$(CXX) $(LDFLAGS) $^ $(PNG_LIBS) -lopencv_features2d -lopencv_core -pthread -o $@
 
-build/liber.a: $(LIB_OBJ)
+$(B)/liber.a: $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(C_PROGS:%=bin/%): bin/%: build/%.o build/liber.a | bin
+$(C_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/%.o $(B)/liber.a | $(BINDIR)
 	$(CC) $(CFLAGS) $^ $(PNG_LIBS) -pthread -o $@
 
-build/er_ceres.o: src/er_ceres.cpp src/*.h | deps build
+$(B)/er_ceres.o: src/er_ceres.cpp src/*.h | deps $(B)
 	$(CXX) $(CXXFLAGS) $(CERES_CFLAGS) -Isrc -c $< -o $@
 
-$(CERES_PROGS:%=bin/%): bin/%: build/%.o $(CERES_OBJ) build/liber.a | bin
-	$(CXX) $^ $(PNG_LIBS) $(CERES_LIBS) -o $@
+$(CERES_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/%.o $(CERES_OBJ) $(B)/liber.a | $(BINDIR)
+	$(CXX) $(LDFLAGS) $^ $(PNG_LIBS) $(CERES_LIBS) -o $@
 
-$(CV_PROGS:%=bin/%): bin/%: build/%.o $(SHIM_OBJ) build/liber.a | bin
-	$(CXX) $^ $(PNG_LIBS) $(CV_LIBS) -pthread -o $@
+$(CV_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/%.o $(SHIM_OBJ) $(B)/liber.a | $(BINDIR)
+	$(CXX) $(LDFLAGS) $^ $(PNG_LIBS) $(CV_LIBS) -pthread -o $@
 
-build/test_%: tests/test_%.c tests/*.h $(CERES_OBJ) build/liber.a | build
+$(B)/test_%: tests/test_%.c tests/*.h $(CERES_OBJ) $(B)/liber.a | $(B)
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -Itests -c $< -o $@.o
-	$(CXX) $@.o $(CERES_OBJ) build/liber.a $(PNG_LIBS) $(CERES_LIBS) -lz -pthread -o $@
+	$(CXX) $(LDFLAGS) $@.o $(CERES_OBJ) $(B)/liber.a $(PNG_LIBS) $(CERES_LIBS) -lz -pthread -o $@
 
-build/tool_%: tests/tool_%.c build/liber.a | build
-	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc $< build/liber.a $(PNG_LIBS) -pthread -o $@
+$(B)/tool_%: tests/tool_%.c $(B)/liber.a | $(B)
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc $< $(B)/liber.a $(PNG_LIBS) -pthread -o $@
 
-build bin:
+$(B) $(BINDIR):
 	mkdir -p $@
 
-test: all $(TESTS:%=build/%) | test-deps
+test: all $(TESTS:%=$(B)/%) | test-deps
 	$(PYTHON) tests/run_tests.py
 
 demo: all
@@ -122,6 +127,46 @@ demo: all
 figures: all | test-deps
 	$(PYTHON) scripts/figures.py --out figures
 	@echo "figures: $(CURDIR)/figures/REPORT.md"
+
+# The whole suite again on executables and C tests built with AddressSanitizer
+# and UndefinedBehaviorSanitizer (any report fails the test that triggered it).
+SAN = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g
+ASAN_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:exitcode=99 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=99
+sanitize: | test-deps
+	$(MAKE) B=build/asan BINDIR=build/asan/bin SAN_FLAGS="$(SAN)" all \
+	    $(TESTS:%=build/asan/%)
+	$(ASAN_ENV) ER_BIN=$(CURDIR)/build/asan/bin ER_BUILD=$(CURDIR)/build/asan \
+	    $(PYTHON) tests/run_tests.py
+
+# libFuzzer harnesses (tests/fuzz/, clang) over the PNG reader, the text
+# readers and the option parser, each for FUZZ_SECONDS from its seed corpus.
+FUZZ_SECONDS ?= 20
+FUZZ_CC ?= clang-14
+FUZZ_LIB_SRC = src/er_error.c src/er_image.c src/er_io.c src/er_png.c src/er_cli.c src/er_outputs.c
+FUZZERS = fuzz_png fuzz_text fuzz_cli
+HAVE_FUZZ_DEPS := $(shell test -f /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a && command -v $(FUZZ_CC) >/dev/null && echo yes)
+fuzz-deps:
+ifneq ($(HAVE_FUZZ_DEPS),yes)
+	sh scripts/install_deps.sh --fuzz
+endif
+
+fuzz: $(FUZZERS:%=build/fuzz/%)
+	@for f in $(FUZZERS); do \
+	    mkdir -p build/fuzz/corpus_$$f; \
+	    echo "fuzz: $$f for $(FUZZ_SECONDS) s"; \
+	    if ! build/fuzz/$$f -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	        -print_final_stats=1 -artifact_prefix=build/fuzz/$$f- \
+	        build/fuzz/corpus_$$f tests/fuzz/corpus_$$f > build/fuzz/$$f.log 2>&1; then \
+	        tail -40 build/fuzz/$$f.log; echo "fuzz: $$f FAILED"; exit 1; fi; \
+	    grep -E "stat::(number_of_executed_units|new_units_added)" build/fuzz/$$f.log; \
+	done
+
+build/fuzz/%: tests/fuzz/%.c tests/fuzz/fuzz_common.h $(FUZZ_LIB_SRC) src/*.h | fuzz-deps
+	@mkdir -p build/fuzz
+	$(FUZZ_CC) -g -O1 -fsanitize=fuzzer,address,undefined $(PNG_CFLAGS) -Isrc $< \
+	    $(FUZZ_LIB_SRC) $(PNG_LIBS) -o $@
 
 clean:
 	rm -rf build bin

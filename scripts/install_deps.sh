@@ -3,10 +3,11 @@
 # install_deps.sh - install the Debian 12 packages this project needs, and only the missing ones.
 #
 # Idempotent: a package already installed is not touched.  Prints what it installs.
-# Usage: scripts/install_deps.sh [--test]
+# Usage: scripts/install_deps.sh [--test] [--fuzz]
 #   --test  also what the full test suite and the figures need: chromium (the
 #           results page is checked in a real headless browser) and
 #           python3-matplotlib (plots of make figures)
+#   --fuzz  also clang-14 and libclang-rt-14-dev (libFuzzer, make fuzz)
 #
 # The set is the smallest that works on Debian 12 (bookworm):
 #   build:  gcc g++ make pkg-config
@@ -21,7 +22,8 @@ PKGS="gcc g++ make pkg-config libpng-dev libopencv-features2d-dev libopencv-imgc
 for a in "$@"; do
     case "$a" in
         --test) PKGS="$PKGS chromium python3-matplotlib" ;;
-        *) echo "usage: scripts/install_deps.sh [--test]" >&2; exit 2 ;;
+        --fuzz) PKGS="$PKGS clang-14 libclang-rt-14-dev" ;;
+        *) echo "usage: scripts/install_deps.sh [--test] [--fuzz]" >&2; exit 2 ;;
     esac
 done
 

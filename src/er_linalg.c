@@ -80,11 +80,17 @@ void er_mat3_cross(double *C, const double *a)
 
 double er_mat3_norm(const double *A)
 {
-    double s = 0;
+    /* scaled by the largest entry: no overflow for entries near 1e300, no
+     * underflow near 1e-300 */
+    double s = 0, big = 0;
     int i;
     for (i = 0; i < 9; i++)
-        s += A[i] * A[i];
-    return sqrt(s);
+        big = fmax(big, fabs(A[i]));
+    if (!(big > 0) || !isfinite(big))
+        return big;
+    for (i = 0; i < 9; i++)
+        s += (A[i] / big) * (A[i] / big);
+    return big * sqrt(s);
 }
 
 void er_mat3_normalize(double *A)
@@ -98,10 +104,12 @@ void er_mat3_normalize(double *A)
             big = fabs(A[i]);
             k = i;
         }
+    if (!isfinite(n))
+        return;
     if (A[k] < 0)
         n = -n;
     for (i = 0; i < 9; i++)
-        A[i] /= n;
+        A[i] = (A[i] / big) / (n / big); /* n / big in [1, 3]: no overflow */
 }
 
 void er_vec3_cross(double *c, const double *a, const double *b)

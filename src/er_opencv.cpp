@@ -7,6 +7,7 @@
 #include "er_sift.h"
 
 #include <algorithm>
+#include <string>
 #include <cstdlib>
 #include <cstring>
 #include <numeric>
@@ -20,6 +21,8 @@
 #include <opencv2/imgcodecs.hpp>
 #endif
 #include <cerrno>
+#include <fcntl.h>
+#include <unistd.h>
 #include <cstdio>
 
 extern "C" void er_features_delete(er_features *f)
@@ -140,9 +143,50 @@ extern "C" int er_decode_image(er_image **out, const char *path, er_error *err)
         return er_fail(err, ER_ERR_IO, "cannot open %s: %s", path, std::strerror(errno));
     std::fclose(f);
     try {
-        // OpenCV would print its own warnings on stderr: our message is enough
+        // OpenCV would print its own warnings on stderr, and so would the
+        // libraries it decodes with (libpng's, libjpeg's): they are caught in
+        // a temporary file while it decodes, so that the program prints one
+        // line; a warning that the data are truncated or corrupt (libjpeg
+        // then fills the rest with grey) makes the decoding fail.  The
+        // decoders refuse images above our limit before allocating them.
         cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-        cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+        char limit[32], said[512] = "";
+        std::snprintf(limit, sizeof limit, "%ld", (long)ER_IMAGE_MAX_PIXELS);
+        setenv("OPENCV_IO_MAX_IMAGE_PIXELS", limit, 1);
+        std::fflush(stderr);
+        std::FILE *cap = std::tmpfile();
+        int saved = dup(2);
+        if (cap && saved >= 0)
+            dup2(fileno(cap), 2);
+        cv::Mat m;
+        try {
+            m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+        } catch (...) {
+            m = cv::Mat();
+        }
+        std::fflush(stderr);
+        if (saved >= 0) {
+            dup2(saved, 2);
+            close(saved);
+        }
+        if (cap) {
+            std::rewind(cap);
+            size_t n = std::fread(said, 1, sizeof said - 1, cap);
+            said[n] = 0;
+            std::fclose(cap);
+            for (char *q = said; *q; q++)
+                if (*q == '\n' || *q == '\r')
+                    *q = ' ';
+        }
+        {
+            std::string low(said);
+            std::transform(low.begin(), low.end(), low.begin(), ::tolower);
+            if (low.find("premature") != std::string::npos ||
+                low.find("corrupt") != std::string::npos ||
+                low.find("truncat") != std::string::npos)
+                return er_fail(err, ER_ERR, "%s: corrupt or truncated image (decoder: %.200s)",
+                               path, said);
+        }
         if (m.empty())
             return er_fail(err, ER_ERR, "%s: cannot read this image (missing, or not "
                            "a format OpenCV decodes)", path);

@@ -58,6 +58,11 @@ static int begin_read(FILE *f, png_structp *png, png_infop *info, png_ctx *ctx,
     }
     /* Our own limit is checked below; lift libpng's (1e6 columns). */
     png_set_user_limits(*png, 0x7fffffff, 0x7fffffff);
+    /* but cap what an ancillary chunk may allocate (libpng's default is no
+     * limit: an 84-byte file declaring a 1.9 GB iTXt chunk allocated 1.9 GB),
+     * and the number of such chunks */
+    png_set_chunk_malloc_max(*png, (png_alloc_size_t)ER_PNG_MAX_CHUNK);
+    png_set_chunk_cache_max(*png, 1000);
     png_init_io(*png, f);
     png_set_sig_bytes(*png, 8);
     return ER_OK;

@@ -8,7 +8,8 @@
  * pixel is kept as it is).  Samples are on the 8-bit scale (see er_image.h):
  * low bit depths are scaled to [0, 255] (a 1-bit 1 is 255), 16-bit v gives
  * v / 257.  Images above ER_IMAGE_MAX_PIXELS are refused before any pixel
- * is decoded.
+ * is decoded; an ancillary chunk (text, ICC profile...) may not ask for
+ * more than ER_PNG_MAX_CHUNK bytes (libpng skips it with a warning).
  *
  * Writing produces an 8-bit grey (c = 1) or RGB (c = 3) PNG, samples rounded
  * to the nearest integer and clamped to [0, 255], written atomically.
@@ -17,6 +18,8 @@
 #define ER_PNG_H
 
 #include "er_image.h"
+
+#define ER_PNG_MAX_CHUNK (8L << 20)
 
 /* Read path into a new image (*out, owned by the caller). */
 int er_png_read(er_image **out, const char *path, er_error *err);

@@ -40,6 +40,7 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
         goto done;
     in.m = m;
     in.report = report;
+    er_mat3_normalize(in.F); /* any scale: 1e300 F is F */
     if (!(er_mat3_norm(in.F) > 0) || !er_fund_epipoles(e0, e1, in.F)) {
         er_fail(err, ER_ERR, "%s: not a fundamental matrix", pos[2]);
         goto done;
@@ -54,13 +55,15 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
             goto done;
         }
     }
-    if (in.n < 8) {
-        er_fail(err, ER_ERR, "%s: %d inliers, at least 8 are needed", pos[3], in.n);
-        goto done;
-    }
     bad = er_matches_check(m, in.n, in.w0, in.h0, in.w1, in.h1);
     if (bad >= 0) {
         er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[3], bad + 1);
+        goto done;
+    }
+    if (er_rect_check_inliers(in.F, m, in.n, err) != ER_OK) {
+        char msg[sizeof err->msg];
+        memcpy(msg, err->msg, sizeof msg);
+        er_fail(err, ER_ERR, "%.200s: %.300s", pos[3], msg);
         goto done;
     }
     if (er_rect_check_epipoles(in.F, in.w0, in.h0, in.w1, in.h1, margin, err) != ER_OK ||

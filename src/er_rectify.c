@@ -310,3 +310,74 @@ void er_rect_errors_compute(er_rect_errors *e, const double *H0, const double *H
         e->disp_min = e->disp_max = 0;
     }
 }
+
+static int cmp_match(const void *a, const void *b)
+{
+    const er_match *p = a, *q = b;
+    double d[4] = {p->x0 - q->x0, p->y0 - q->y0, p->x1 - q->x1, p->y1 - q->y1};
+    int k;
+    for (k = 0; k < 4; k++)
+        if (d[k] != 0)
+            return d[k] < 0 ? -1 : 1;
+    return 0;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Median over the matches of max(d0, d1) under F. */
+static double median_distance(const double *F, const er_match *m, int n, double *tmp)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        double d0, d1;
+        er_fund_distances(&d0, &d1, F, &m[i]);
+        tmp[i] = fmax(d0, d1);
+    }
+    qsort(tmp, (size_t)n, sizeof *tmp, cmp_double);
+    return n % 2 ? tmp[n / 2] : 0.5 * (tmp[n / 2 - 1] + tmp[n / 2]);
+}
+
+int er_rect_check_inliers(const double *F, const er_match *m, int n, er_error *err)
+{
+    er_match *s;
+    double *tmp, med, medt, Ft[9];
+    int i, distinct = n > 0;
+    if (n < 8)
+        return er_fail(err, ER_ERR, "%d inliers, at least 8 are needed", n);
+    s = malloc(sizeof *s * (size_t)n);
+    tmp = malloc(sizeof *tmp * (size_t)n);
+    if (!s || !tmp) {
+        free(s);
+        free(tmp);
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    }
+    memcpy(s, m, sizeof *s * (size_t)n);
+    qsort(s, (size_t)n, sizeof *s, cmp_match);
+    for (i = 1; i < n; i++)
+        distinct += cmp_match(&s[i - 1], &s[i]) != 0;
+    free(s);
+    if (distinct < 8) {
+        free(tmp);
+        return er_fail(err, ER_ERR, "%d distinct inliers (of %d), at least 8 are needed",
+                       distinct, n);
+    }
+    med = median_distance(F, m, n, tmp);
+    if (med <= ER_RECT_MAX_MEDIAN_PX) {
+        free(tmp);
+        return ER_OK;
+    }
+    er_mat3_transpose(Ft, F);
+    medt = median_distance(Ft, m, n, tmp);
+    free(tmp);
+    if (medt <= ER_RECT_MAX_MEDIAN_PX)
+        return er_fail(err, ER_ERR, "F does not fit the inliers (median epipolar distance "
+                       "%.3g px) but its transpose does (%.3g px): F is probably that of the "
+                       "images in the other order (the convention is x1^T F x0 = 0, x0 in "
+                       "image 0)", med, medt);
+    return er_fail(err, ER_ERR, "F does not fit the inliers: median epipolar distance %.3g px "
+                   "(at most %.0f px expected)", med, ER_RECT_MAX_MEDIAN_PX);
+}

@@ -64,6 +64,14 @@ int er_rect_check_epipoles(const double *F, int w0, int h0, int w1, int h1,
  * gets its image rotated by 180 degrees (upright with the other). */
 int er_rect_orient(double *H0, double *H1, const er_rect_input *in, er_error *err);
 
+/* The inliers against F, before rectifying: at least 8 distinct matches (a
+ * match repeated counts once), and F must fit them (median of the larger of
+ * a match's two distances to its epipolar lines at most 5 px); when F^T
+ * fits them instead, the message says that F is probably that of the images
+ * in the other order. */
+#define ER_RECT_MAX_MEDIAN_PX 5.0
+int er_rect_check_inliers(const double *F, const er_match *m, int n, er_error *err);
+
 /* Framing (shared by all rectifiers): a common uniform scale s chosen so that
  * the rectified images have the total area of the originals, the same
  * vertical offset for both, one horizontal offset per image.

@@ -20,6 +20,12 @@ extern "C" {
 
 #define ER_SIFT_DIM 128
 
+/* Largest image SIFT is run on, in pixels: OpenCV's SIFT needs about 0.4 GB
+ * per megapixel (its scale space in float), so 12 Mpx per image is about
+ * 5 GB for a pair.  Larger images are matched on reduced copies
+ * (sift_match --max-pixels, er_reduce.h). */
+#define ER_SIFT_MAX_PIXELS 12000000L
+
 typedef struct {
     float x, y;     /* position, pixels */
     float scale;    /* OpenCV's keypoint size (diameter), pixels */

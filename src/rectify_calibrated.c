@@ -65,6 +65,10 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
         return ER_ERR;
     if (matches && er_matches_read(&m, NULL, &n, matches, err) != ER_OK)
         return ER_ERR;
+    if (m && (k = er_matches_check(m, n, in.w0, in.h0, in.w1, in.h1)) >= 0) {
+        er_fail(err, ER_ERR, "%s: match %d is outside the images", matches, k + 1);
+        goto done;
+    }
     opt.paper_typo = typo;
     opt.du0 = du0;
     if (er_calib_rectify(T[0], T[1], Pn[0], Pn[1], Po[0], Po[1], &opt, err) != ER_OK)

@@ -30,6 +30,10 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
             return ER_ERR;
     for (k = 0; k < 2; k++) {
         double Hi[9];
+        er_mat3_normalize(H[k]); /* any scale: 1e300 H is H */
+        if (w[k] < 2 || h[k] < 2)
+            return er_fail(err, ER_ERR, "%s: %dx%d: the distortion figures need at least "
+                           "2x2 pixels", pos[k], w[k], h[k]);
         if (!er_mat3_inverse(Hi, H[k]))
             return er_fail(err, ER_ERR, "%s: the homography is singular", pos[2 + k]);
         if (!er_metrics_compute(&mt[k], H[k], w[k], h[k]))
@@ -38,6 +42,15 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     }
     if (er_matches_read(&m, NULL, &n, pos[4], err) != ER_OK)
         return ER_ERR;
+    if (n == 0) {
+        free(m);
+        return er_fail(err, ER_ERR, "%s: no inliers: no rectification error to measure",
+                       pos[4]);
+    }
+    if ((k = er_matches_check(m, n, w[0], h[0], w[1], h[1])) >= 0) {
+        free(m);
+        return er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[4], k + 1);
+    }
     er_rect_errors_compute(&e, H[0], H[1], m, n);
     free(m);
     printf("inliers=%d\n", n);

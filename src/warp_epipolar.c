@@ -62,6 +62,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
                                                           : ER_INTERP_SPLINE;
     if (er_matrix_read(H, 3, 3, pos[1], err) != ER_OK)
         return ER_ERR;
+    er_mat3_normalize(H); /* any scale: 1e300 H is H */
     if (!er_mat3_inverse(Hi, H))
         return er_fail(err, ER_ERR, "%s: the homography is singular", pos[1]);
     if (o->matches && er_matches_read(&m, NULL, &nm, o->matches, err) != ER_OK)

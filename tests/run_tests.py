@@ -49,7 +49,7 @@ def main():
 
 def run_all(only):
     tests = []
-    for exe in sorted(glob.glob(os.path.join(ROOT, "build", "test_*"))):
+    for exe in sorted(glob.glob(os.path.join(testlib.BUILD, "test_*"))):
         if os.path.isfile(exe) and os.access(exe, os.X_OK) and not exe.endswith((".o", ".c")):
             tests.append(("C " + os.path.basename(exe), exe))
     for path in sorted(glob.glob(os.path.join(HERE, "test_*.py"))):

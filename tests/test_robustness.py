@@ -8,10 +8,12 @@ import os
 import resource
 import signal
 import stat
+import struct
 import subprocess
 import time
+import zlib
 
-from testlib import BIN, DEMO_DATA, assert_error, kv, run, tmpdir
+from testlib import BIN, DEMO_DATA, SHARED, assert_error, kv, run, tmpdir, write_png
 
 LEFT = os.path.join(DEMO_DATA, "books", "left.png")
 RIGHT = os.path.join(DEMO_DATA, "books", "right.png")
@@ -136,3 +138,94 @@ def test_success_replaces_all_outputs_together():
     with open(out, "rb") as f, open(mask, "rb") as g:
         assert f.read(8) == b"\x89PNG\r\n\x1a\n" and g.read(8) == b"\x89PNG\r\n\x1a\n"
     assert sorted(os.listdir(d)) == ["I.txt", "a.png", "b.png", "m.txt", "mask.png", "out.png"]
+
+
+def fit(d, a, b, m):
+    F, inl = os.path.join(d, "F.txt"), os.path.join(d, "i.txt")
+    run("orsa_fundamental", a, b, m, F, inl, check=0)
+    return F, inl
+
+
+def test_bad_data_refused():
+    d, a, b, m, I = setup()
+    F, inl = fit(d, a, b, m)
+    H0, H1 = os.path.join(d, "H0.txt"), os.path.join(d, "H1.txt")
+    # one match repeated 60 times is one match
+    dup = os.path.join(d, "dup.txt")
+    first = open(inl).readline()
+    open(dup, "w").write(first * 60)
+    assert_error(run("rectify_hartley", a, b, F, dup, H0, H1), "rectify_hartley",
+                 part="1 distinct inliers (of 60)")
+    # F of the images in the other order
+    rows = [l.split() for l in open(F) if l.strip()]
+    Ft = os.path.join(d, "Ft.txt")
+    open(Ft, "w").write("\n".join(" ".join(r[j] for r in rows) for j in range(3)) + "\n")
+    assert_error(run("rectify_loop_zhang", a, b, Ft, inl, H0, H1), "rectify_loop_zhang",
+                 part="other order")
+    assert not os.path.exists(H0)
+    # F at any scale is F
+    big = os.path.join(d, "Fbig.txt")
+    open(big, "w").write("\n".join(" ".join("%.17g" % (float(v) * 1e300) for v in r)
+                                   for r in rows) + "\n")
+    k1 = kv(run("rectify_hartley", a, b, F, inl, H0, H1, check=0).stdout)
+    k2 = kv(run("rectify_hartley", a, b, big, inl, H0, H1, check=0).stdout)
+    assert k1["rect_error_rms_px"] == k2["rect_error_rms_px"], (k1, k2)
+    hbig = os.path.join(d, "Hbig.txt")
+    open(hbig, "w").write("1e300 0 0\n0 1e300 0\n0 0 1e300\n")
+    run("warp_epipolar", a, hbig, os.path.join(d, "w.png"), check=0)
+    # rectify_metrics: no inliers, a 1-pixel-high image
+    empty = os.path.join(d, "empty.txt")
+    open(empty, "w").write("")
+    assert_error(run("rectify_metrics", a, b, I, I, empty), "rectify_metrics",
+                 part="no inliers")
+    thin = os.path.join(d, "thin.png")
+    write_png(thin, 30, 1, [100] * 30)
+    one = os.path.join(d, "one.txt")
+    open(one, "w").write("1 0 1 0\n")
+    assert_error(run("rectify_metrics", thin, thin, I, I, one), "rectify_metrics",
+                 part="at least 2x2")
+    # rectify_calibrated: matches outside the images
+    cb = os.path.join(DEMO_DATA, "chessboard")
+    far = os.path.join(d, "far.txt")
+    open(far, "w").write("5000 10 20 30\n")
+    assert_error(run("rectify_calibrated", "--matches", far, os.path.join(cb, "left01.png"),
+                     os.path.join(cb, "right01.png"), os.path.join(cb, "P1.txt"),
+                     os.path.join(cb, "P2.txt"), H0, H1), "rectify_calibrated",
+                 part="outside the images")
+
+
+def test_hostile_images():
+    d = tmpdir()
+    # a JPEG cut short: libjpeg would fill the rest with grey; one line, no output
+    jpg = os.path.join(SHARED, "books", "left.jpg")
+    if os.path.exists(jpg):
+        src, out = os.path.join(d, "cut.jpg"), os.path.join(d, "cut.png")
+        open(src, "wb").write(open(jpg, "rb").read()[:3000])
+        assert_error(run("to_png", src, out), "to_png", part="truncated")
+        assert not os.path.exists(out)
+    # an 80-byte PNG declaring a 1.9 GB iTXt chunk: refused without allocating it
+    raw = b"".join(b"\x00" + bytes(4) for _ in range(4))
+
+    def chunk(t, data, length=None):
+        n = len(data) if length is None else length
+        return (struct.pack(">I", n) + t + data +
+                struct.pack(">I", zlib.crc32(t + data) & 0xffffffff))
+    bomb = os.path.join(d, "bomb.png")
+    open(bomb, "wb").write(b"\x89PNG\r\n\x1a\n" +
+                           chunk(b"IHDR", struct.pack(">IIBBBBB", 4, 4, 8, 0, 0, 0, 0)) +
+                           chunk(b"iTXt", b"", 1900000000) + chunk(b"IDAT", zlib.compress(raw)) +
+                           chunk(b"IEND", b""))
+    I = os.path.join(d, "I.txt")
+    open(I, "w").write("1 0 0\n0 1 0\n0 0 1\n")
+
+    def limit():  # (AddressSanitizer's shadow memory cannot live under a limit)
+        if "ASAN_OPTIONS" not in os.environ:
+            resource.setrlimit(resource.RLIMIT_AS, (300 << 20, 300 << 20))
+    p = subprocess.run([os.path.join(BIN, "warp_epipolar"), bomb, I, os.path.join(d, "o.png")],
+                       capture_output=True, text=True, preexec_fn=limit)
+    assert_error(p, "warp_epipolar", part="truncated")
+    # a header declaring 6000x4000: sift_match refuses before decoding
+    huge = os.path.join(d, "huge.png")
+    write_png(huge, 2, 2, [0] * 4, declared=(6000, 4000))
+    p = run("sift_match", huge, huge, os.path.join(d, "m.txt"))
+    assert_error(p, "sift_match", part="use --max-pixels")

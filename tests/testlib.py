@@ -8,8 +8,9 @@ import tempfile
 import zlib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BIN = os.path.join(ROOT, "bin")
-BUILD = os.path.join(ROOT, "build")
+# ER_BIN / ER_BUILD: another build of the executables and C tests (make sanitize)
+BIN = os.environ.get("ER_BIN") or os.path.join(ROOT, "bin")
+BUILD = os.environ.get("ER_BUILD") or os.path.join(ROOT, "build")
 DEMO_DATA = os.path.join(ROOT, "demo", "data")
 sys.path.insert(0, os.path.join(ROOT, "demo"))
 from epirect import parse_kv as kv, read_matches, read_matrix  # noqa: E402,F401

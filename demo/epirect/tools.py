@@ -26,7 +26,10 @@ ROOT = os.path.dirname(PACKAGE_PARENT)
 
 def default_bin_dir():
     """bin/ of the repository; or, when the package was installed beside the
-    executables (IPOL's flat bin/ folder, the Docker image), that folder."""
+    executables (IPOL's flat bin/ folder, the Docker image), that folder;
+    $ER_BIN when set (the test suite on another build)."""
+    if os.environ.get("ER_BIN"):
+        return os.environ["ER_BIN"]
     if os.path.exists(os.path.join(PACKAGE_PARENT, "sift_match")):
         return PACKAGE_PARENT
     return os.path.join(ROOT, "bin")

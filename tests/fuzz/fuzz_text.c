@@ -1,0 +1,33 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* fuzz_text - the text readers (matrices 3x3 and 3x4, matches) on any bytes:
+ * finite values or one error. */
+#include "fuzz_common.h"
+
+#include <math.h>
+
+#include "er_io.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    double M[12];
+    er_match *m = NULL;
+    int *lines = NULL, n = 0, i;
+    er_error err;
+    const char *p = fuzz_file(data, size);
+    if (er_matrix_read(M, 3, 3, p, &err) == ER_OK)
+        for (i = 0; i < 9; i++)
+            if (!isfinite(M[i]))
+                abort();
+    if (er_matrix_read(M, 3, 4, p, &err) == ER_OK)
+        for (i = 0; i < 12; i++)
+            if (!isfinite(M[i]))
+                abort();
+    if (er_matches_read(&m, &lines, &n, p, &err) == ER_OK) {
+        for (i = 0; i < n; i++)
+            if (!isfinite(m[i].x0) || !isfinite(m[i].y1) || lines[i] < 1)
+                abort();
+        free(m);
+        free(lines);
+    }
+    return 0;
+}
