@@ -188,6 +188,14 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
         "midline_length_ratio": epirect.floats(km.get("midline_length_ratio", "nan nan")),
         "disparity_range": [float(km.get("disparity_min", "nan")),
                             float(km.get("disparity_max", "nan"))],
+        "disparity_raw": [float(km.get("disparity_raw_min", "nan")),
+                          float(km.get("disparity_raw_max", "nan"))],
+        "disparity_inside_fraction": float(km.get("disparity_inside_fraction", "nan")),
+        "frame": a.frame,
+        "frame_shift_px": float(k.get("frame_shift_px", "nan")),
+        "frame_scale": float(k.get("frame_scale", "nan")),
+        "inliers_outside": int(k.get("inliers_outside", "0")),
+        "valid_fraction": epirect.floats(k.get("valid_fraction", "nan nan")),
         "seconds": round(seconds, 4),
         "warnings": [w for key, w in sorted(k.items()) if key.startswith("warning")],
     })
@@ -328,7 +336,9 @@ def parse_args(argv):
     ap.add_argument("--ratio", type=float, default=0.8,
                     help="SIFT ratio (default 0.8: the default pair needs it)")
     ap.add_argument("--precision", type=float, default=0.0)
-    ap.add_argument("--frame", default="full", choices=["full", "valid", "input"])
+    ap.add_argument("--frame", default="valid", choices=["full", "valid", "input"],
+                    help="framing of the rectified pair (default valid: every inlier, "
+                         "no black border where possible, at the content's resolution)")
     ap.add_argument("--match-max-pixels", type=float, default=MATCH_MAX_PIXELS,
                     help="match on copies reduced to this many pixels per image "
                          "(default %d; 0: full size)" % MATCH_MAX_PIXELS)

@@ -27,11 +27,10 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
     er_rect_input in;
     er_match *m = NULL;
     double H0[9], H1[9], e0[3], e1[3], cond;
-    int W, Hh, r = ER_ERR, bad;
+    int r = ER_ERR, bad;
     char report[ER_REPORT_SIZE] = "";
-    er_rect_errors e;
-    er_frame mode = strcmp(frame, "valid") == 0 ? ER_FRAME_VALID
-                  : strcmp(frame, "input") == 0 ? ER_FRAME_INPUT : ER_FRAME_FULL;
+    er_frame_options fo;
+    er_frame_result fr;
     memset(&in, 0, sizeof in);
     if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
         er_png_read_size(&in.w1, &in.h1, pos[1], err) != ER_OK ||
@@ -75,8 +74,11 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
                 "(residual %.3g)", cond);
         goto done;
     }
+    fo.mode = er_rect_cli_frame(frame);
+    fo.max_area_ratio = 4.0;
+    fo.common_offset = 0;
     if (er_rect_orient(H0, H1, &in, err) != ER_OK ||
-        er_rect_frame(H0, H1, &W, &Hh, &in, mode, 4.0, err) != ER_OK)
+        er_rect_frame(H0, H1, &fr, &in, &fo, err) != ER_OK)
         goto done;
     er_mat3_normalize(H0);
     er_mat3_normalize(H1);
@@ -84,11 +86,7 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
         goto done;
     if (er_matrix_write(pos[5], H1, 3, 3, err) != ER_OK)
         goto done;
-    er_rect_errors_compute(&e, H0, H1, m, in.n);
-    printf("output_size=%d %d\n", W, Hh);
-    printf("rect_error_mean_px=%.6g\nrect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n",
-           e.err_mean, e.err_rms, e.err_max);
-    printf("disparity_min=%.6g\ndisparity_max=%.6g\n", e.disp_min, e.disp_max);
+    er_rect_cli_print(&fr, H0, H1, m, in.n);
     printf("condition_residual=%.3g\n", cond);
     print_epipole("epipole0", e0);
     print_epipole("epipole1", e1);
@@ -155,4 +153,33 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
     cli.nopts = (int)(sizeof opts / sizeof *opts);
     cli.npos_min = cli.npos_max = 6;
     return er_cli_run(&cli, argc, argv, body, &o);
+}
+
+er_frame er_rect_cli_frame(const char *name)
+{
+    return strcmp(name, "valid") == 0 ? ER_FRAME_VALID
+         : strcmp(name, "input") == 0 ? ER_FRAME_INPUT : ER_FRAME_FULL;
+}
+
+void er_rect_cli_print_disparity(const er_disparity *d)
+{
+    printf("disparity_min=%.6g\ndisparity_max=%.6g\n", d->min, d->max);
+    printf("disparity_raw_min=%.6g\ndisparity_raw_max=%.6g\n", d->raw_min, d->raw_max);
+    printf("disparity_inside_fraction=%.6g\n", d->inside_fraction);
+}
+
+void er_rect_cli_print(const er_frame_result *f, const double *H0, const double *H1,
+                       const er_match *m, int n)
+{
+    printf("output_size=%d %d\n", f->W, f->H);
+    printf("frame_shift_px=%.6g\nframe_scale=%.6g\n", f->shift, f->scale);
+    printf("inliers_outside=%d\n", f->inliers_outside);
+    printf("valid_fraction=%.4f %.4f\n", f->valid_fraction[0], f->valid_fraction[1]);
+    if (m && n > 0) {
+        er_rect_errors e;
+        er_rect_errors_compute(&e, H0, H1, m, n);
+        printf("rect_error_mean_px=%.6g\nrect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n",
+               e.err_mean, e.err_rms, e.err_max);
+        er_rect_cli_print_disparity(&e.disp);
+    }
 }

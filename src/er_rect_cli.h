@@ -16,4 +16,17 @@
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
                      er_rectifier method, int exact);
 
+/* The frame mode named by --frame (full | valid | input). */
+er_frame er_rect_cli_frame(const char *name);
+
+/* key=value lines of a framing and of the errors (m may be NULL):
+ * output_size=, frame_shift_px=, frame_scale=, inliers_outside=,
+ * valid_fraction=, rect_error_*, disparity_min/max (robust),
+ * disparity_raw_min/max, disparity_inside_fraction=. */
+void er_rect_cli_print(const er_frame_result *f, const double *H0, const double *H1,
+                       const er_match *m, int n);
+
+/* The disparity lines alone. */
+void er_rect_cli_print_disparity(const er_disparity *d);
+
 #endif

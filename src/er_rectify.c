@@ -161,125 +161,351 @@ static void premul(double *H, double s, double tx, double ty)
     }
 }
 
-int er_rect_frame(double *H0, double *H1, int *W, int *H, const er_rect_input *in,
-                  er_frame mode, double max_area_ratio, er_error *err)
+static int cmp_double(const void *a, const void *b)
 {
-    double px[2][4 * NB], py[2][4 * NB], xmin[2], xmax[2], ymin[2], ymax[2], s;
-    double *Hk[2] = {H0, H1};
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* The q-quantile of sorted v[0..n), linear between ranks. */
+static double quantile(const double *v, int n, double q)
+{
+    double r = q * (n - 1);
+    int i = (int)floor(r);
+    if (i >= n - 1)
+        return v[n - 1];
+    return v[i] + (r - i) * (v[i + 1] - v[i]);
+}
+
+int er_disparity_range(er_disparity *d, const double *H0, const double *H1,
+                       const er_match *m, int n)
+{
+    double *v;
+    int i, k = 0, inside = 0;
+    memset(d, 0, sizeof *d);
+    if (n <= 0)
+        return ER_OK;
+    v = malloc(sizeof *v * (size_t)n);
+    if (!v)
+        return ER_ERR_ALLOC;
+    for (i = 0; i < n; i++) {
+        double u0, v0, u1, v1;
+        if (er_homog_apply(&u0, &v0, H0, m[i].x0, m[i].y0) &&
+            er_homog_apply(&u1, &v1, H1, m[i].x1, m[i].y1))
+            v[k++] = u1 - u0;
+    }
+    if (k > 0) {
+        double lo, hi, margin;
+        qsort(v, (size_t)k, sizeof *v, cmp_double);
+        d->raw_min = v[0];
+        d->raw_max = v[k - 1];
+        lo = quantile(v, k, ER_DISPARITY_QUANTILE);
+        hi = quantile(v, k, 1 - ER_DISPARITY_QUANTILE);
+        margin = ER_DISPARITY_MARGIN * (hi - lo) + ER_DISPARITY_MARGIN_PX;
+        d->min = lo - margin;
+        d->max = hi + margin;
+        for (i = 0; i < k; i++)
+            inside += v[i] >= d->min && v[i] <= d->max;
+        d->inside_fraction = (double)inside / k;
+        d->centre = 0.5 * (lo + hi);
+    }
+    free(v);
+    return ER_OK;
+}
+
+/* ---- framing, in stages: scale, placement, window, figures ---- */
+
+typedef struct {
+    double px[2][4 * NB], py[2][4 * NB]; /* borders of both images */
+    double bx0, by0, bx1, by1;           /* bounding box of the inliers (both images) */
+    int have_inliers;
+} frame_geom;
+
+static int geometry(frame_geom *g, double *const *Hk, const er_rect_input *in)
+{
     int k, i, ws[2] = {in->w0, in->w1}, hs[2] = {in->h0, in->h1};
-    double big = fmax((double)in->w0 * in->h0, (double)in->w1 * in->h1);
     for (k = 0; k < 2; k++)
-        if (!border(px[k], py[k], Hk[k], ws[k], hs[k]))
-            return er_fail(err, ER_ERR, "image %d is sent to infinity", k);
+        if (!border(g->px[k], g->py[k], Hk[k], ws[k], hs[k]))
+            return 0;
+    g->bx0 = g->by0 = HUGE_VAL;
+    g->bx1 = g->by1 = -HUGE_VAL;
+    g->have_inliers = 0;
+    for (i = 0; i < in->n; i++)
+        for (k = 0; k < 2; k++) {
+            double u, v, x = k ? in->m[i].x1 : in->m[i].x0, y = k ? in->m[i].y1 : in->m[i].y0;
+            if (!er_homog_apply(&u, &v, Hk[k], x, y))
+                continue;
+            g->bx0 = fmin(g->bx0, u);
+            g->bx1 = fmax(g->bx1, u);
+            g->by0 = fmin(g->by0, v);
+            g->by1 = fmax(g->by1, v);
+            g->have_inliers = 1;
+        }
+    return 1;
+}
+
+static void extent(const frame_geom *g, double *x0, double *y0, double *x1, double *y1)
+{
+    int k, i;
+    *x0 = *y0 = HUGE_VAL;
+    *x1 = *y1 = -HUGE_VAL;
+    for (k = 0; k < 2; k++)
+        for (i = 0; i < 4 * NB; i++) {
+            *x0 = fmin(*x0, g->px[k][i]);
+            *x1 = fmax(*x1, g->px[k][i]);
+            *y0 = fmin(*y0, g->py[k][i]);
+            *y1 = fmax(*y1, g->py[k][i]);
+        }
+}
+
+/* Stage 1: one uniform scale, the total area of the originals. */
+static int frame_scale(double *const *Hk, const er_rect_input *in, er_error *err)
+{
+    frame_geom g;
+    double s;
+    if (!geometry(&g, Hk, in))
+        return er_fail(err, ER_ERR, "an image is sent to infinity");
     s = sqrt(((double)in->w0 * in->h0 + (double)in->w1 * in->h1) /
-             (poly_area(px[0], py[0], 4 * NB) + poly_area(px[1], py[1], 4 * NB)));
+             (poly_area(g.px[0], g.py[0], 4 * NB) + poly_area(g.px[1], g.py[1], 4 * NB)));
     if (!isfinite(s) || !(s > 0))
         return er_fail(err, ER_ERR, "degenerate rectified images");
+    premul(Hk[0], s, 0, 0);
+    premul(Hk[1], s, 0, 0);
+    return ER_OK;
+}
+
+/* Stage 2: image 1 placed so that the robust disparity range of the
+ * inliers is centred on 0 (common_offset: no relative move). */
+static double frame_place(double *const *Hk, const er_rect_input *in,
+                          const er_frame_options *o)
+{
+    er_disparity d;
+    if (o->common_offset || in->n == 0 ||
+        er_disparity_range(&d, Hk[0], Hk[1], in->m, in->n) != ER_OK)
+        return 0;
+    premul(Hk[1], 1, -d.centre, 0);
+    return -d.centre;
+}
+
+/* The largest rectangle inside both images (convex) containing the box
+ * [bx0, bx1] x [by0, by1] (none when bx0 > bx1); 0 when there is none. */
+static int largest_valid(double *rx0, double *ry0, double *rx1, double *ry1,
+                         const frame_geom *g, double bx0, double by0, double bx1, double by1)
+{
+    enum { R = 160 };
+    double ya = -HUGE_VAL, yb = HUGE_VAL, L[R + 1], Rr[R + 1], best = 0;
+    int k, i, a, b, i0 = 0, i1 = R;
     for (k = 0; k < 2; k++) {
-        premul(Hk[k], s, 0, 0);
-        xmin[k] = ymin[k] = HUGE_VAL;
-        xmax[k] = ymax[k] = -HUGE_VAL;
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
         for (i = 0; i < 4 * NB; i++) {
-            px[k][i] *= s;
-            py[k][i] *= s;
-            xmin[k] = fmin(xmin[k], px[k][i]);
-            xmax[k] = fmax(xmax[k], px[k][i]);
-            ymin[k] = fmin(ymin[k], py[k][i]);
-            ymax[k] = fmax(ymax[k], py[k][i]);
+            lo = fmin(lo, g->py[k][i]);
+            hi = fmax(hi, g->py[k][i]);
+        }
+        ya = fmax(ya, lo);
+        yb = fmin(yb, hi);
+    }
+    if (!(yb > ya))
+        return 0;
+    for (i = 0; i <= R; i++) {
+        double yy = ya + (yb - ya) * i / R, l, r;
+        L[i] = -HUGE_VAL;
+        Rr[i] = HUGE_VAL;
+        for (k = 0; k < 2; k++) {
+            if (!row_span(&l, &r, g->px[k], g->py[k], 4 * NB, yy))
+                l = HUGE_VAL, r = -HUGE_VAL;
+            L[i] = fmax(L[i], l);
+            Rr[i] = fmin(Rr[i], r);
         }
     }
-    if (in->common_offset) { /* one horizontal range for both */
-        xmin[0] = xmin[1] = fmin(xmin[0], xmin[1]);
-        xmax[0] = xmax[1] = fmax(xmax[0], xmax[1]);
+    if (bx0 <= bx1) { /* rows that can hold the box: a above it, b below */
+        if (by0 < ya || by1 > yb)
+            return 0;
+        i0 = (int)floor((by0 - ya) / (yb - ya) * R);
+        i1 = (int)ceil((by1 - ya) / (yb - ya) * R);
     }
-    if (mode == ER_FRAME_FULL || mode == ER_FRAME_INPUT) {
-        double y0 = fmin(ymin[0], ymin[1]), y1 = fmax(ymax[0], ymax[1]);
-        double wf = fmax(xmax[0] - xmin[0], xmax[1] - xmin[1]);
-        if (mode == ER_FRAME_FULL) {
-            if (wf * (y1 - y0) > max_area_ratio * big)
-                return er_fail(err, ER_ERR, "the rectified images would cover %.0fx%.0f "
-                               "pixels, more than %g times the input area: an epipole is "
-                               "too close to the images", wf, y1 - y0, max_area_ratio);
-            *W = (int)ceil(wf - 1e-9);
-            *H = (int)ceil(y1 - y0 - 1e-9);
-            for (k = 0; k < 2; k++)
-                premul(Hk[k], 1, -0.5 - xmin[k], -0.5 - y0);
+    /* left ends are convex and right ends concave in y (a convex region):
+     * over rows a..b the valid span is given by rows a and b */
+    for (a = 0; a <= i0; a++)
+        for (b = bx0 <= bx1 ? i1 : a + 1; b <= R; b++) {
+            double l = fmax(L[a], L[b]), r = fmin(Rr[a], Rr[b]);
+            double hgt = (yb - ya) * (b - a) / R;
+            if (b <= a || !(r > l) || (bx0 <= bx1 && (l > bx0 || r < bx1)))
+                continue;
+            if ((r - l) * hgt > best) {
+                best = (r - l) * hgt;
+                *rx0 = l;
+                *rx1 = r;
+                *ry0 = ya + (yb - ya) * a / R;
+                *ry1 = ya + (yb - ya) * b / R;
+            }
+        }
+    return best > 0;
+}
+
+/* The zoom that gives the inliers' neighbourhoods their native resolution:
+ * 1 / sqrt of the mean area scale det(H) / w^3 of H at the inliers (w the
+ * third homogeneous coordinate), both images. */
+static double window_zoom(double *const *Hk, const er_rect_input *in)
+{
+    double acc = 0;
+    int i, k, c = 0;
+    for (k = 0; k < 2; k++) {
+        double d = er_mat3_det(Hk[k]);
+        for (i = 0; i < in->n; i++) {
+            double x = k ? in->m[i].x1 : in->m[i].x0, y = k ? in->m[i].y1 : in->m[i].y0;
+            double w = Hk[k][6] * x + Hk[k][7] * y + Hk[k][8];
+            if (w != 0) {
+                acc += fabs(d / (w * w * w));
+                c++;
+            }
+        }
+    }
+    return c && acc > 0 ? 1 / sqrt(acc / c) : 1;
+}
+
+/* Stage 3: the window of each mode, as [x0, x1] x [y0, y1] in the common
+ * frame, and the size W x H; the valid and input modes may scale both
+ * images (*t). */
+static int frame_window(double *const *Hk, int *W, int *H, double *t, const er_rect_input *in,
+                        const er_frame_options *o, er_error *err)
+{
+    frame_geom g;
+    double x0, y0, x1, y1, big = fmax((double)in->w0 * in->h0, (double)in->w1 * in->h1);
+    int k;
+    *t = 1;
+    if (!geometry(&g, Hk, in))
+        return er_fail(err, ER_ERR, "an image is sent to infinity");
+    extent(&g, &x0, &y0, &x1, &y1);
+    if (o->mode == ER_FRAME_VALID) {
+        /* inside both images and holding every inlier; if no such rectangle
+         * exists, the smallest one holding the inliers (black borders) */
+        double rx0 = 0, ry0 = 0, rx1 = 0, ry1 = 0;
+        double bx0 = g.have_inliers ? g.bx0 : 1, bx1 = g.have_inliers ? g.bx1 : 0;
+        if (largest_valid(&rx0, &ry0, &rx1, &ry1, &g, bx0, g.by0, bx1, g.by1)) {
+            x0 = rx0 + 0.5;  /* stay half a pixel inside */
+            x1 = rx1 - 0.5;
+            y0 = ry0 + 0.5;
+            y1 = ry1 - 0.5;
+        } else if (g.have_inliers) {
+            x0 = g.bx0 - 2;
+            x1 = g.bx1 + 2;
+            y0 = g.by0 - 2;
+            y1 = g.by1 + 2;
         } else {
-            *W = in->w0;
-            *H = in->h0;
-            for (k = 0; k < 2; k++)
-                premul(Hk[k], 1, 0.5 * (*W - 1) - 0.5 * (xmin[k] + xmax[k]),
-                       0.5 * (*H - 1) - 0.5 * (y0 + y1));
-        }
-    } else {
-        /* valid: rows sampled over the common vertical extent */
-        enum { R = 200 };
-        double ya = fmax(ymin[0], ymin[1]), yb = fmin(ymax[0], ymax[1]);
-        double L[2][R + 1], Rr[2][R + 1], best = 0, bx[2] = {0, 0}, by = 0, bw = 0, bh = 0;
-        double br[2] = {0, 0};
-        int a, b;
-        if (!(yb > ya))
-            return er_fail(err, ER_ERR, "the rectified images have no row in common");
-        for (i = 0; i <= R; i++) {
-            double yy = ya + (yb - ya) * i / R;
-            for (k = 0; k < 2; k++)
-                if (!row_span(&L[k][i], &Rr[k][i], px[k], py[k], 4 * NB, yy)) {
-                    L[k][i] = HUGE_VAL;
-                    Rr[k][i] = -HUGE_VAL;
-                }
-        }
-        /* left ends are convex and right ends concave in y (convex images):
-         * over rows a..b the valid span of image k is given by rows a and b */
-        for (a = 0; a <= R; a++)
-            for (b = a + 1; b <= R; b++) {
-                double hgt = (yb - ya) * (b - a) / R, wid = HUGE_VAL, lk[2];
-                for (k = 0; k < 2; k++) {
-                    lk[k] = fmax(L[k][a], L[k][b]);
-                    wid = fmin(wid, fmin(Rr[k][a], Rr[k][b]) - lk[k]);
-                }
-                if (in->common_offset) { /* the intersection of both spans */
-                    double l = fmax(lk[0], lk[1]);
-                    wid = fmin(fmin(Rr[0][a], Rr[0][b]), fmin(Rr[1][a], Rr[1][b])) - l;
-                    lk[0] = lk[1] = l;
-                }
-                if (wid > 0 && wid * hgt > best) {
-                    best = wid * hgt;
-                    bw = wid;
-                    bh = hgt;
-                    by = ya + (yb - ya) * a / R;
-                    for (k = 0; k < 2; k++) {
-                        bx[k] = lk[k];
-                        br[k] = in->common_offset ? lk[k] + wid : fmin(Rr[k][a], Rr[k][b]);
-                    }
-                }
-            }
-        if (best < 1)
             return er_fail(err, ER_ERR, "the rectified images have no valid region in common");
-        /* an image whose valid span is wider than the window: the window
-         * goes where its matches are (centred on their mean abscissa) */
-        for (k = 0; k < 2 && in->n > 0; k++)
-            if (br[k] - bx[k] > bw + 1) {
-                double mx = 0, u, v;
-                int c = 0;
-                for (i = 0; i < in->n; i++) {
-                    double x = k ? in->m[i].x1 : in->m[i].x0, y = k ? in->m[i].y1 : in->m[i].y0;
-                    if (er_homog_apply(&u, &v, Hk[k], x, y)) {
-                        mx += u;
-                        c++;
-                    }
-                }
-                if (c > 0)
-                    bx[k] = fmin(fmax(mx / c - 0.5 * bw, bx[k]), br[k] - bw);
-            }
-        /* stay half a pixel inside the valid region */
-        *W = (int)floor(bw - 1);
-        *H = (int)floor(bh - 1);
-        if (*W < 1 || *H < 1)
+        }
+        if (x1 - x0 < 1 || y1 - y0 < 1)
             return er_fail(err, ER_ERR, "the rectified images have no valid region in common");
+        /* the window at the resolution of its content: the area-preserving
+         * scale of stage 1 is an average over the whole images, far from
+         * what the matched part gets when an epipole is near */
+        if (g.have_inliers) {
+            double z = window_zoom(Hk, in), lim = sqrt(o->max_area_ratio * big /
+                                                       ((x1 - x0) * (y1 - y0)));
+            z = fmin(z, lim);
+            if (z > 0 && isfinite(z)) {
+                for (k = 0; k < 2; k++)
+                    premul(Hk[k], z, 0, 0);
+                x0 *= z;
+                x1 *= z;
+                y0 *= z;
+                y1 *= z;
+                *t = z;
+            }
+        }
+    } else if (o->mode == ER_FRAME_INPUT) {
+        /* the input's size; both images scaled by one factor (at most 1) so
+         * that every inlier (or, without inliers, both images) fits */
+        double cx0 = g.have_inliers ? g.bx0 : x0, cx1 = g.have_inliers ? g.bx1 : x1;
+        double cy0 = g.have_inliers ? g.by0 : y0, cy1 = g.have_inliers ? g.by1 : y1;
+        double mw = 0.05 * (cx1 - cx0) + 2, mh = 0.05 * (cy1 - cy0) + 2;
+        *W = in->w0;
+        *H = in->h0;
+        *t = fmin(1.0, fmin((*W - 1) / (cx1 - cx0 + 2 * mw), (*H - 1) / (cy1 - cy0 + 2 * mh)));
         for (k = 0; k < 2; k++)
-            /* the output domain [-0.5, W - 0.5] centred in [bx, bx + bw] */
-            premul(Hk[k], 1, -0.5 - bx[k] - 0.5 * (bw - *W), -0.5 - by - 0.5 * (bh - *H));
+            premul(Hk[k], *t, 0.5 * (*W - 1) - *t * 0.5 * (cx0 + cx1),
+                   0.5 * (*H - 1) - *t * 0.5 * (cy0 + cy1));
+        return ER_OK;
     }
+    if ((x1 - x0) * (y1 - y0) > o->max_area_ratio * big)
+        return er_fail(err, ER_ERR, "the rectified images would cover %.0fx%.0f pixels, more "
+                       "than %g times the input area: an epipole is too close to the images",
+                       x1 - x0, y1 - y0, o->max_area_ratio);
+    *W = (int)ceil(x1 - x0 - 1e-9);
+    *H = (int)ceil(y1 - y0 - 1e-9);
+    if (*W < 1 || *H < 1)
+        return er_fail(err, ER_ERR, "the rectified images have no valid region in common");
+    for (k = 0; k < 2; k++) /* the output domain [-0.5, W - 0.5] centred on the window */
+        premul(Hk[k], 1, -0.5 - x0 - 0.5 * ((x1 - x0) - *W), -0.5 - y0 - 0.5 * ((y1 - y0) - *H));
+    return ER_OK;
+}
+
+/* Area of the convex polygon (x, y) clipped to [-0.5, W - 0.5] x [-0.5, H - 0.5]
+ * (Sutherland-Hodgman). */
+static double clipped_area(const double *x, const double *y, int n, int W, int H)
+{
+    double ax[4 * NB + 8], ay[4 * NB + 8], bx[4 * NB + 8], by[4 * NB + 8];
+    double lim[4] = {-0.5, W - 0.5, -0.5, H - 0.5};
+    int e, i, m = n;
+    memcpy(ax, x, sizeof *x * (size_t)n);
+    memcpy(ay, y, sizeof *y * (size_t)n);
+    for (e = 0; e < 4 && m > 0; e++) {
+        int k = 0;
+        for (i = 0; i < m; i++) {
+            int j = (i + 1) % m;
+            double pi = e < 2 ? ax[i] : ay[i], pj = e < 2 ? ax[j] : ay[j];
+            double si = e % 2 ? lim[e] - pi : pi - lim[e], sj = e % 2 ? lim[e] - pj : pj - lim[e];
+            if (si >= 0 && k < 4 * NB + 8) {
+                bx[k] = ax[i];
+                by[k++] = ay[i];
+            }
+            if ((si >= 0) != (sj >= 0) && k < 4 * NB + 8) {
+                double f = si / (si - sj);
+                bx[k] = ax[i] + f * (ax[j] - ax[i]);
+                by[k++] = ay[i] + f * (ay[j] - ay[i]);
+            }
+        }
+        m = k;
+        memcpy(ax, bx, sizeof *ax * (size_t)m);
+        memcpy(ay, by, sizeof *ay * (size_t)m);
+    }
+    return m >= 3 ? poly_area(ax, ay, m) : 0;
+}
+
+/* Stage 4: what the canvas shows. */
+static void frame_figures(er_frame_result *r, double *const *Hk, const er_rect_input *in)
+{
+    frame_geom g;
+    int i, k;
+    r->inliers_outside = 0;
+    r->valid_fraction[0] = r->valid_fraction[1] = 0;
+    if (!geometry(&g, Hk, in))
+        return;
+    for (k = 0; k < 2; k++)
+        r->valid_fraction[k] = clipped_area(g.px[k], g.py[k], 4 * NB, r->W, r->H) /
+                               ((double)r->W * r->H);
+    for (i = 0; i < in->n; i++) {
+        int out = 0;
+        for (k = 0; k < 2; k++) {
+            double u, v, x = k ? in->m[i].x1 : in->m[i].x0, y = k ? in->m[i].y1 : in->m[i].y0;
+            out |= !er_homog_apply(&u, &v, Hk[k], x, y) || u < -0.5 || u > r->W - 0.5 ||
+                   v < -0.5 || v > r->H - 0.5;
+        }
+        r->inliers_outside += out;
+    }
+}
+
+int er_rect_frame(double *H0, double *H1, er_frame_result *res, const er_rect_input *in,
+                  const er_frame_options *opt, er_error *err)
+{
+    double *Hk[2] = {H0, H1};
+    memset(res, 0, sizeof *res);
+    if (frame_scale(Hk, in, err) != ER_OK)
+        return ER_ERR;
+    res->shift = frame_place(Hk, in, opt);
+    if (frame_window(Hk, &res->W, &res->H, &res->scale, in, opt, err) != ER_OK)
+        return ER_ERR;
+    frame_figures(res, Hk, in);
     return ER_OK;
 }
 
@@ -289,8 +515,6 @@ void er_rect_errors_compute(er_rect_errors *e, const double *H0, const double *H
     int i;
     double s = 0, s2 = 0;
     memset(e, 0, sizeof *e);
-    e->disp_min = HUGE_VAL;
-    e->disp_max = -HUGE_VAL;
     for (i = 0; i < n; i++) {
         double u0, v0, u1, v1, d;
         if (!er_homog_apply(&u0, &v0, H0, m[i].x0, m[i].y0) ||
@@ -300,15 +524,12 @@ void er_rect_errors_compute(er_rect_errors *e, const double *H0, const double *H
         s += d;
         s2 += d * d;
         e->err_max = fmax(e->err_max, d);
-        e->disp_min = fmin(e->disp_min, u1 - u0);
-        e->disp_max = fmax(e->disp_max, u1 - u0);
     }
     if (n > 0) {
         e->err_mean = s / n;
         e->err_rms = sqrt(s2 / n);
-    } else {
-        e->disp_min = e->disp_max = 0;
     }
+    er_disparity_range(&e->disp, H0, H1, m, n);
 }
 
 static int cmp_match(const void *a, const void *b)
@@ -322,11 +543,6 @@ static int cmp_match(const void *a, const void *b)
     return 0;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
 
 /* Median over the matches of max(d0, d1) under F. */
 static double median_distance(const double *F, const er_match *m, int n, double *tmp)

@@ -33,9 +33,6 @@ typedef struct {
     int w0, h0, w1, h1;     /* image sizes */
     char *report;           /* NULL, or ER_REPORT_SIZE chars where a method
                                may write extra key=value lines */
-    int common_offset;      /* framing: 1 = the same horizontal offset for both
-                               images (new cameras differing only in their
-                               centres, calibrated case); 0 = one per image */
 } er_rect_input;
 
 #define ER_REPORT_SIZE 1024
@@ -72,21 +69,68 @@ int er_rect_orient(double *H0, double *H1, const er_rect_input *in, er_error *er
 #define ER_RECT_MAX_MEDIAN_PX 5.0
 int er_rect_check_inliers(const double *F, const er_match *m, int n, er_error *err);
 
-/* Framing (shared by all rectifiers): a common uniform scale s chosen so that
- * the rectified images have the total area of the originals, the same
- * vertical offset for both, one horizontal offset per image.
- *   full:  both warped images entirely, height of their union;
- *   valid: the largest rectangle valid in both (no border);
- *   input: the size of image 0, the union centred in it.
- * Refuses outputs of more than max_area_ratio (4) times the larger input
- * area.  H0, H1 are updated; *W, *H receive the output size. */
-int er_rect_frame(double *H0, double *H1, int *W, int *H, const er_rect_input *in,
-                  er_frame mode, double max_area_ratio, er_error *err);
+/* The disparity d = x1' - x0' of the inliers after rectification:
+ * raw min and max, and a robust range [min, max]: the 0.5th to 99.5th
+ * percentiles widened on each side by ER_DISPARITY_MARGIN times their width
+ * plus ER_DISPARITY_MARGIN_PX pixels (false inliers lying on their epipolar
+ * lines inflate the raw range), with the fraction of the inliers inside it
+ * and the centre of the percentiles.  On the gt-warped pairs it holds >= 99.1%
+ * of the true disparities and is at most 1.31 times as wide as their 1st-99th
+ * percentiles (scripts/bench_framing.py). */
+#define ER_DISPARITY_QUANTILE 0.005
+#define ER_DISPARITY_MARGIN 0.035
+#define ER_DISPARITY_MARGIN_PX 2.0
+typedef struct {
+    double raw_min, raw_max, min, max, inside_fraction, centre;
+} er_disparity;
+
+int er_disparity_range(er_disparity *d, const double *H0, const double *H1,
+                       const er_match *m, int n);
+
+/* Framing (shared by all rectifiers), in four stages:
+ *   1. scale: one uniform scale for both, the total area of the originals;
+ *   2. placement: image 1 moved horizontally (by 'shift') so that the robust
+ *      disparity range of the inliers is centred on 0 - corresponding
+ *      points at the same place in both canvases, and the smallest symmetric
+ *      search [-D, D] for a stereo matcher (one that wants d >= 0 subtracts
+ *      disparity_min); not with common_offset (calibrated: the new cameras
+ *      must keep one principal point);
+ *   3. one window, the same for both images (both canvases W x H):
+ *        full:  both warped images whole (their union);
+ *        valid: the largest rectangle inside both images that holds every
+ *               inlier of both; when none exists, the smallest rectangle
+ *               holding them (black borders); then both images scaled
+ *               ('scale') so that the inliers keep on average their native
+ *               resolution (mean area scale 1 at the inliers), within the
+ *               max_area_ratio bound;
+ *        input: the size of image 0, both images scaled by one factor
+ *               ('scale', at most 1) so that every inlier is on the canvas;
+ *   4. figures: inliers outside the canvas (0 by construction), the
+ *      fraction of each canvas covered by its image.
+ * Refuses a full window of more than max_area_ratio times the larger input
+ * area.  H0, H1 are updated. */
+typedef struct {
+    er_frame mode;
+    double max_area_ratio; /* 4 */
+    int common_offset;     /* 1: no relative placement (calibrated pairs) */
+} er_frame_options;
+
+typedef struct {
+    int W, H;                 /* size of both canvases */
+    double shift;             /* horizontal move of image 1 (stage 2), pixels */
+    double scale;             /* the valid or input mode's extra scale (1: none) */
+    int inliers_outside;      /* inliers with a point off the canvas */
+    double valid_fraction[2]; /* canvas fraction covered by each image */
+} er_frame_result;
+
+int er_rect_frame(double *H0, double *H1, er_frame_result *res, const er_rect_input *in,
+                  const er_frame_options *opt, er_error *err);
 
 /* Figures of a rectification on the inliers: |y0' - y1'| (mean, RMS, max),
- * and the range of the disparity x1' - x0'. */
+ * and the disparity. */
 typedef struct {
-    double err_mean, err_rms, err_max, disp_min, disp_max;
+    double err_mean, err_rms, err_max;
+    er_disparity disp;
 } er_rect_errors;
 
 void er_rect_errors_compute(er_rect_errors *e, const double *H0, const double *H1,

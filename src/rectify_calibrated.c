@@ -16,6 +16,7 @@
 #include "er_io.h"
 #include "er_linalg.h"
 #include "er_png.h"
+#include "er_rect_cli.h"
 #include "er_rectify.h"
 
 #define PROG "rectify_calibrated"
@@ -54,9 +55,10 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     er_rect_input in;
     er_calib_options opt;
     er_match *m = NULL;
-    int n = 0, W = 0, Hh = 0, k, r = ER_ERR;
-    er_frame mode = strcmp(frame, "valid") == 0 ? ER_FRAME_VALID
-                  : strcmp(frame, "input") == 0 ? ER_FRAME_INPUT : ER_FRAME_FULL;
+    int n = 0, k, r = ER_ERR;
+    er_frame mode = er_rect_cli_frame(frame);
+    er_frame_options fo;
+    er_frame_result fr;
     memset(&in, 0, sizeof in);
     if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
         er_png_read_size(&in.w1, &in.h1, pos[1], err) != ER_OK ||
@@ -76,16 +78,20 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     camera_F(in.F, Po[0], Po[1]);
     in.m = m;
     in.n = n;
-    in.common_offset = 1;
+    fo.mode = mode;
+    fo.max_area_ratio = 4.0;
+    fo.common_offset = 1; /* the new cameras keep one principal point */
+    memset(&fr, 0, sizeof fr);
     if (!raw) {
         if (er_rect_orient(T[0], T[1], &in, err) != ER_OK ||
-            er_rect_frame(T[0], T[1], &W, &Hh, &in, mode, 4.0, err) != ER_OK)
+            er_rect_frame(T[0], T[1], &fr, &in, &fo, err) != ER_OK)
             goto done;
         for (k = 0; k < 2; k++)
             mul34(Pn[k], T[k], Po[k]); /* Pn = H Po: same centre, new image frame */
     } else {
-        W = in.w0;
-        Hh = in.h0;
+        fr.W = in.w0;
+        fr.H = in.h0;
+        fr.scale = 1;
     }
     if (er_matrix_write(pos[4], T[0], 3, 3, err) != ER_OK)
         goto done;
@@ -93,14 +99,7 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
         (npos == 8 && (er_matrix_write(pos[6], Pn[0], 3, 4, err) != ER_OK ||
                        er_matrix_write(pos[7], Pn[1], 3, 4, err) != ER_OK)))
         goto done;
-    printf("output_size=%d %d\n", W, Hh);
-    if (m) {
-        er_rect_errors e;
-        er_rect_errors_compute(&e, T[0], T[1], m, n);
-        printf("rect_error_mean_px=%.6g\nrect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n",
-               e.err_mean, e.err_rms, e.err_max);
-        printf("disparity_min=%.6g\ndisparity_max=%.6g\n", e.disp_min, e.disp_max);
-    }
+    er_rect_cli_print(&fr, T[0], T[1], m, n);
     printf("condition_residual=%.3g\n", er_rect_condition(in.F, T[0], T[1]));
     if (er_fund_epipoles(e0, e1, in.F)) {
         char b0[128], b1[128];

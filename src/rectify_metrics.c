@@ -11,6 +11,7 @@
 #include "er_linalg.h"
 #include "er_metrics.h"
 #include "er_png.h"
+#include "er_rect_cli.h"
 #include "er_rectify.h"
 
 #define PROG "rectify_metrics"
@@ -56,7 +57,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     printf("inliers=%d\n", n);
     printf("rect_error_mean_px=%.6g\nrect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n",
            e.err_mean, e.err_rms, e.err_max);
-    printf("disparity_min=%.6g\ndisparity_max=%.6g\n", e.disp_min, e.disp_max);
+    er_rect_cli_print_disparity(&e.disp);
     printf("orthogonality_deg=%.6g %.6g\n", mt[0].orthogonality_deg, mt[1].orthogonality_deg);
     printf("aspect_ratio=%.6g %.6g\n", mt[0].aspect_ratio, mt[1].aspect_ratio);
     printf("area_ratio=%.6g %.6g\n", mt[0].area_ratio, mt[1].area_ratio);

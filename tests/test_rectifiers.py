@@ -44,23 +44,30 @@ def test_default_pair_all_methods():
 def test_framing_modes():
     d = tmpdir()
     _, F, inl, _ = chain(d, LEFT, RIGHT)
-    sizes = {}
+    sizes, keys = {}, {}
     for mode in ("full", "valid", "input"):
         H0, H1 = os.path.join(d, mode + "0.txt"), os.path.join(d, mode + "1.txt")
         k = kv(run("rectify_loop_zhang", "--frame", mode, LEFT, RIGHT, F, inl, H0, H1,
                    check=0).stdout)
         sizes[mode] = tuple(int(v) for v in k["output_size"].split())
+        keys[mode] = k
+        assert k["inliers_outside"] == "0", (mode, k)
         # same rows: the framing keeps the rectification
         assert float(k["rect_error_rms_px"]) < 1.0
     assert sizes["input"] == (612, 459)
     assert sizes["valid"][0] * sizes["valid"][1] < sizes["full"][0] * sizes["full"][1]
-    # valid: no pixel outside either image
+    # valid: the printed valid fractions are what the warps cover (1: no black
+    # border; below 1 only when no rectangle inside both images holds every
+    # inlier - the books pair, whose right-hand book reaches image 1's edge)
+    vf = [float(v) for v in keys["valid"]["valid_fraction"].split()]
     for side, im in ((0, LEFT), (1, RIGHT)):
         H = os.path.join(d, "valid%d.txt" % side)
         out, mask = os.path.join(d, "o.png"), os.path.join(d, "mask%d.png" % side)
         run("warp_epipolar", "--size", *sizes["valid"], "--mask", mask, im, H, out, check=0)
         w, h, c, px = read_png(mask)
-        assert min(px) == 255, "black border in the valid framing of image %d" % side
+        covered = sum(1 for v in px if v == 255) / len(px)
+        assert abs(covered - vf[side]) < 0.01, (side, covered, vf)
+        assert covered > 0.85, (side, covered)
     # full: every pixel of each image lands inside the output
     for side, im in ((0, LEFT), (1, RIGHT)):
         H = read_matrix(os.path.join(d, "full%d.txt" % side))

@@ -68,8 +68,16 @@ static void pair(const char *label, const double *ang, const double *t, double r
         check(er_rect_condition(in.F, H0, H1) < 1e-9, "%s %s: raw condition %g", label,
               names[k], er_rect_condition(in.F, H0, H1));
         check(er_rect_orient(H0, H1, &in, &err) == ER_OK, "%s %s: orient %s", label, names[k], err.msg);
-        check(er_rect_frame(H0, H1, &W, &H, &in, ER_FRAME_FULL, 4, &err) == ER_OK,
-              "%s %s: frame %s", label, names[k], err.msg);
+        {
+            er_frame_options fo = {ER_FRAME_FULL, 4, 0};
+            er_frame_result fr;
+            check(er_rect_frame(H0, H1, &fr, &in, &fo, &err) == ER_OK,
+                  "%s %s: frame %s", label, names[k], err.msg);
+            W = fr.W;
+            H = fr.H;
+            check(fr.inliers_outside == 0, "%s %s: %d inliers outside", label, names[k],
+                  fr.inliers_outside);
+        }
         check(er_rect_condition(in.F, H0, H1) < 1e-9, "%s %s: F ~ H1^T [i]x H0: %g", label,
               names[k], er_rect_condition(in.F, H0, H1));
         for (i = 0; i < 80; i++) {
@@ -180,7 +188,6 @@ int main(void)
         in.w0 = in.w1 = 640;
         in.h0 = in.h1 = 480;
         in.report = NULL;
-        in.common_offset = 0;
         /* refused by the default margin (2% of the diagonal) ... */
         check(er_rect_check_epipoles(in.F, 640, 480, 640, 480, 0.02, &err) != ER_OK &&
               strstr(err.msg, "too close to image"), "margin: %s", err.msg);
@@ -190,7 +197,11 @@ int main(void)
         if (r == ER_OK) {
             er_rectify_hartley(H0, H1, &in, &err);
             er_rect_orient(H0, H1, &in, &err);
-            r = er_rect_frame(H0, H1, &W, &H, &in, ER_FRAME_FULL, 3, &err);
+            er_frame_options fo = {ER_FRAME_FULL, 3, 0};
+            er_frame_result fr;
+            r = er_rect_frame(H0, H1, &fr, &in, &fo, &err);
+            W = fr.W;
+            H = fr.H;
             check(r != ER_OK && strstr(err.msg, "more than 3 times the input area") &&
                   strstr(err.msg, "epipole is too close"),
                   "absurd output refused: %s (%dx%d)", r == ER_OK ? "accepted" : err.msg, W, H);

@@ -22,7 +22,14 @@ def test_rectify_metrics_identity_and_bad_input():
     assert k["area_ratio"] == "1 1" and k["projective_distortion"] == "0 0"
     assert k["area_term"] == "0 0"
     assert float(k["rect_error_max_px"]) == 3 and float(k["rect_error_mean_px"]) == 1.5
-    assert float(k["disparity_min"]) == -50 and float(k["disparity_max"]) == 20
+    assert float(k["disparity_raw_min"]) == -50 and float(k["disparity_raw_max"]) == 20
+    assert k["midline_length_ratio"] == "1 1"
+    # robust: the 0.5th-99.5th percentiles widened by 3.5% of their width + 2 px
+    lo, hi = -50 + 0.005 * 70, 20 - 0.005 * 70
+    margin = 0.035 * (hi - lo) + 2
+    assert abs(float(k["disparity_min"]) - (lo - margin)) < 1e-4, k
+    assert abs(float(k["disparity_max"]) - (hi + margin)) < 1e-4, k
+    assert k["disparity_inside_fraction"] == "1"
     sing = os.path.join(d, "S.txt")
     write_matrix(sing, [[1, 2, 3], [2, 4, 6], [0, 0, 1]])
     assert_error(run("rectify_metrics", LEFT, RIGHT, sing, I, m), "rectify_metrics", 1, "singular")

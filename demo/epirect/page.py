@@ -86,8 +86,18 @@ def render(out, summary, lines):
             continue
         for w in m.get("warnings", []):
             b.append("<p class='warning'>Warning: %s</p>" % _e(w))
-        b.append("<p>Rectified pair (%dx%d each), %d epipolar lines, inliers as crosses:</p>"
-                 % (m["output_size"][0], m["output_size"][1], lines))
+        vf = m.get("valid_fraction") or [float("nan")] * 2
+        b.append("<p>Rectified pair (%dx%d each, framing '%s': %.0f%% and %.0f%% of the "
+                 "canvases covered by the images, %d inliers outside; image 1 moved by %s px "
+                 "so that the disparities are centred on 0), %d epipolar lines, inliers as "
+                 "crosses.  Disparity x1' - x0' of the inliers: %s to %s px (robust range, "
+                 "raw %s to %s).</p>"
+                 % (m["output_size"][0], m["output_size"][1], _e(str(m.get("frame", ""))),
+                    100 * vf[0], 100 * vf[1], m.get("inliers_outside", 0),
+                    _num(m.get("frame_shift_px"), "%.1f"), lines,
+                    _num(m["disparity_range"][0], "%.1f"), _num(m["disparity_range"][1], "%.1f"),
+                    _num((m.get("disparity_raw") or [None])[0], "%.1f"),
+                    _num((m.get("disparity_raw") or [None, None])[1], "%.1f")))
         b.append("<img src='%s/composite.png' alt='%s composite'>" % (n, n))
         b.append(_pair(n, "original_0.png", "original_1.png", n + " original"))
     with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "page.html")) as f:
