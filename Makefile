@@ -31,23 +31,45 @@ CV_LIBS    = -lopencv_features2d -lopencv_imgcodecs -lopencv_core
 CERES_CFLAGS = $(shell pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/include/eigen3)
 CERES_LIBS = -lceres -lglog
 
-# Executables: those of C only, and those that link the OpenCV shim.
+# The layers of src/ (README.txt, ARCHITECTURE): lib (numerics and images,
+# C99, no I/O, no solver), io (PNG, text formats, output files), cli (option
+# parsing, printing, the mains), glue (the C++ behind C headers: OpenCV,
+# Ceres).  Each layer is compiled seeing only the headers it may include:
+# lib sees lib; io sees lib and io; glue sees lib, io and glue; cli sees all.
+LIB_SRC  = $(notdir $(wildcard src/lib/*.c))
+IO_SRC   = $(notdir $(wildcard src/io/*.c))
+CLI_LIB_SRC = er_cli.c er_rect_cli.c
+LIB_OBJ  = $(LIB_SRC:%.c=$(B)/lib/%.o)
+IO_OBJ   = $(IO_SRC:%.c=$(B)/io/%.o)
+CLI_OBJ  = $(CLI_LIB_SRC:%.c=$(B)/cli/%.o)
+LIBS_A   = $(B)/libercli.a $(B)/liberio.a $(B)/liber.a
+
+# Executables, and the glue each one links besides the three libraries.
 C_PROGS  = fit_fundamental warp_epipolar compose_pair rectify_hartley rectify_loop_zhang \
            rectify_gluckman rectify_metrics rectify_calibrated
-CV_PROGS = to_png
-CERES_PROGS = orsa_fundamental rectify_quasi_euclidean
-PROGS    = $(C_PROGS) sift_match $(CV_PROGS) $(CERES_PROGS)
+GLUE_PROGS = sift_match to_png orsa_fundamental rectify_quasi_euclidean
+PROGS    = $(C_PROGS) $(GLUE_PROGS)
+GLUE_sift_match = $(B)/glue/er_opencv_sift.o
+LIBS_sift_match = -lopencv_features2d -lopencv_core -pthread
+GLUE_to_png = $(B)/glue/er_opencv_decode.o
+LIBS_to_png = -lopencv_imgcodecs -lopencv_core -pthread
+GLUE_orsa_fundamental = $(B)/glue/er_ceres_refine.o
+LIBS_orsa_fundamental = $(CERES_LIBS)
+GLUE_rectify_quasi_euclidean = $(B)/glue/er_ceres_qe.o
+LIBS_rectify_quasi_euclidean = $(CERES_LIBS)
 
-LIB_SRC = er_error.c er_image.c er_io.c er_png.c er_cli.c er_nn.c er_linalg.c \
-          er_rng.c er_fundamental.c er_homography.c er_orsa.c er_fund_estimate.c \
-          er_warp.c er_draw.c er_rectify.c er_hartley.c er_loop_zhang.c \
-          er_gluckman.c er_rect_cli.c er_metrics.c er_outputs.c \
-          er_quasi_euclidean.c er_calibrated.c er_reduce.c
-LIB_OBJ = $(LIB_SRC:%.c=$(B)/%.o)
-SHIM_OBJ = $(B)/er_opencv.o
-CERES_OBJ = $(B)/er_ceres.o
+INC_LIB  = -Isrc/lib
+INC_IO   = -Isrc/lib -Isrc/io
+INC_GLUE = -Isrc/lib -Isrc/io -Isrc/glue
+INC_ALL  = -Isrc/lib -Isrc/io -Isrc/glue -Isrc/cli
 
-TESTS = test_png test_io test_cli test_linalg test_reduce test_fundamental test_orsa test_rectify test_quasi_euclidean test_calibrated tool_warp
+# C test programs: one per library module, and those of io and cli; the
+# ones that need a solver link its glue.
+TESTS = test_png test_io test_cli test_linalg test_reduce test_fundamental test_orsa \
+        test_rectify test_quasi_euclidean test_calibrated test_warp test_draw test_nn \
+        test_homography test_rng test_metrics test_lib_plain tool_warp
+GLUE_test_quasi_euclidean = $(B)/glue/er_ceres_qe.o
+GLUE_test_fundamental = $(B)/glue/er_ceres_refine.o
 
 HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 	test -f /usr/include/opencv4/opencv2/features2d.hpp && \
@@ -74,41 +96,57 @@ endif
 
 $(PROGS): %: $(BINDIR)/%
 
-$(B)/%.o: src/%.c src/*.h | deps $(B)
-	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -c $< -o $@
+$(B)/lib/%.o: src/lib/%.c src/lib/*.h | deps
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC_LIB) -c $< -o $@
 
-$(B)/er_opencv.o: src/er_opencv.cpp src/er_sift.h src/er_decode.h src/er_error.h src/er_image.h | deps $(B)
-	$(CXX) $(CXXFLAGS) -pthread $(CV_CFLAGS) -Isrc -c $< -o $@
+$(B)/io/%.o: src/io/%.c src/lib/*.h src/io/*.h | deps
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) $(INC_IO) -c $< -o $@
 
-# the same shim without image decoding: sift_match does not load imgcodecs
-$(B)/er_opencv_sift.o: src/er_opencv.cpp src/er_sift.h src/er_error.h src/er_image.h | deps $(B)
-	$(CXX) $(CXXFLAGS) -pthread -DER_OPENCV_SIFT_ONLY $(CV_CFLAGS) -Isrc -c $< -o $@
+$(B)/cli/%.o: src/cli/%.c src/*/*.h | deps
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) $(INC_ALL) -c $< -o $@
 
-$(BINDIR)/sift_match: $(B)/sift_match.o $(B)/er_opencv_sift.o $(B)/liber.a | $(BINDIR)
-	$(CXX) $(LDFLAGS) $^ $(PNG_LIBS) -lopencv_features2d -lopencv_core -pthread -o $@
+$(B)/glue/er_opencv_%.o: src/glue/er_opencv_%.cpp src/lib/*.h src/glue/*.h | deps
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) -pthread $(CV_CFLAGS) $(INC_GLUE) -c $< -o $@
+
+$(B)/glue/er_ceres_%.o: src/glue/er_ceres_%.cpp src/lib/*.h src/glue/*.h | deps
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) $(CERES_CFLAGS) $(INC_GLUE) -c $< -o $@
 
 $(B)/liber.a: $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(C_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/%.o $(B)/liber.a | $(BINDIR)
+$(B)/liberio.a: $(IO_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+
+$(B)/libercli.a: $(CLI_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+
+$(C_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/cli/%.o $(LIBS_A) | $(BINDIR)
 	$(CC) $(CFLAGS) $^ $(PNG_LIBS) -pthread -o $@
 
-$(B)/er_ceres.o: src/er_ceres.cpp src/*.h | deps $(B)
-	$(CXX) $(CXXFLAGS) $(CERES_CFLAGS) -Isrc -c $< -o $@
+.SECONDEXPANSION:
+$(GLUE_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/cli/%.o $$(GLUE_$$*) $(LIBS_A) | $(BINDIR)
+	$(CXX) $(LDFLAGS) $^ $(PNG_LIBS) $(LIBS_$*) -o $@
 
-$(CERES_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/%.o $(CERES_OBJ) $(B)/liber.a | $(BINDIR)
-	$(CXX) $(LDFLAGS) $^ $(PNG_LIBS) $(CERES_LIBS) -o $@
+# test_lib_plain links the algorithm library alone, with the C compiler and
+# the maths library: no libpng, no OpenCV, no Ceres, no glog
+$(B)/test_lib_plain: tests/test_lib_plain.c tests/*.h $(B)/liber.a | $(B)
+	$(CC) $(CFLAGS) $(INC_LIB) -Itests $< $(B)/liber.a -lm -pthread -o $@
 
-$(CV_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/%.o $(SHIM_OBJ) $(B)/liber.a | $(BINDIR)
-	$(CXX) $(LDFLAGS) $^ $(PNG_LIBS) $(CV_LIBS) -pthread -o $@
+$(B)/test_%: tests/test_%.c tests/*.h $$(GLUE_test_$$*) $(LIBS_A) | $(B)
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) $(INC_ALL) -Itests -c $< -o $@.o
+	$(if $(GLUE_test_$*),$(CXX),$(CC)) $(LDFLAGS) $@.o $(GLUE_test_$*) $(LIBS_A) $(PNG_LIBS) \
+	    $(if $(GLUE_test_$*),$(CERES_LIBS)) -lz -pthread -o $@
 
-$(B)/test_%: tests/test_%.c tests/*.h $(CERES_OBJ) $(B)/liber.a | $(B)
-	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc -Itests -c $< -o $@.o
-	$(CXX) $(LDFLAGS) $@.o $(CERES_OBJ) $(B)/liber.a $(PNG_LIBS) $(CERES_LIBS) -lz -pthread -o $@
-
-$(B)/tool_%: tests/tool_%.c $(B)/liber.a | $(B)
-	$(CC) $(CFLAGS) $(PNG_CFLAGS) -Isrc $< $(B)/liber.a $(PNG_LIBS) -pthread -o $@
+$(B)/tool_%: tests/tool_%.c $(LIBS_A) | $(B)
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) $(INC_ALL) $< $(LIBS_A) $(PNG_LIBS) -pthread -o $@
 
 $(B) $(BINDIR):
 	mkdir -p $@
@@ -144,7 +182,8 @@ sanitize: | test-deps
 # readers and the option parser, each for FUZZ_SECONDS from its seed corpus.
 FUZZ_SECONDS ?= 20
 FUZZ_CC ?= clang-14
-FUZZ_LIB_SRC = src/er_error.c src/er_image.c src/er_io.c src/er_png.c src/er_cli.c src/er_outputs.c
+FUZZ_LIB_SRC = src/lib/er_error.c src/lib/er_image.c src/lib/er_match.c src/io/er_io.c \
+               src/io/er_png.c src/io/er_outputs.c src/cli/er_cli.c
 FUZZERS = fuzz_png fuzz_text fuzz_cli
 HAVE_FUZZ_DEPS := $(shell test -f /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a && command -v $(FUZZ_CC) >/dev/null && echo yes)
 fuzz-deps:
@@ -163,9 +202,9 @@ fuzz: $(FUZZERS:%=build/fuzz/%)
 	    grep -E "stat::(number_of_executed_units|new_units_added)" build/fuzz/$$f.log; \
 	done
 
-build/fuzz/%: tests/fuzz/%.c tests/fuzz/fuzz_common.h $(FUZZ_LIB_SRC) src/*.h | fuzz-deps
+build/fuzz/%: tests/fuzz/%.c tests/fuzz/fuzz_common.h $(FUZZ_LIB_SRC) src/*/*.h | fuzz-deps
 	@mkdir -p build/fuzz
-	$(FUZZ_CC) -g -O1 -fsanitize=fuzzer,address,undefined $(PNG_CFLAGS) -Isrc $< \
+	$(FUZZ_CC) -g -O1 -fsanitize=fuzzer,address,undefined $(PNG_CFLAGS) $(INC_ALL) $< \
 	    $(FUZZ_LIB_SRC) $(PNG_LIBS) -o $@
 
 clean:

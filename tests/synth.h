@@ -7,7 +7,7 @@
 
 #include <math.h>
 
-#include "er_io.h"
+#include "er_match.h"
 #include "er_linalg.h"
 #include "er_rng.h"
 

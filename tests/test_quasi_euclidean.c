@@ -9,7 +9,7 @@
 
 #include "check.h"
 #include "er_linalg.h"
-#include "er_quasi_euclidean.h"
+#include "er_qe_solve.h"
 #include "synth.h"
 
 int main(void)
@@ -74,10 +74,16 @@ int main(void)
             worst = fmax(worst, fabs(v0 - v1));
         }
         check(worst < 1e-4, "rows differ by %g px after rectification", worst);
-        check(strstr(rep, "focal_px=") != NULL, "report");
-        {
-            double f = atof(strstr(rep, "focal_px=") + 9);
-            check(fabs(f - 700) < 1, "focal %g, true 700", f);
+        {   /* the solver's own result: the focal, the model, why it stopped */
+            er_qe_result res;
+            er_qe_sizes sz = {640, 480, 640, 480};
+            double a[2];
+            check(er_qe_solve(&res, m, 100, &sz, &err) == ER_OK, "%s", err.msg);
+            er_qe_homographies(H0, H1, a, res.p, &sz);
+            check(fabs(a[0] - 700) < 1 && fabs(a[1] - 700) < 1, "focal %g %g, true 700",
+                  a[0], a[1]);
+            check(!res.two_focals && !res.prior_used && strcmp(res.stop, "converged") == 0,
+                  "model %d, prior %d, stop %s", res.two_focals, res.prior_used, res.stop);
         }
         printf("%s", rep);
     }

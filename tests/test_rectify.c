@@ -11,7 +11,10 @@
 #include "check.h"
 #include "er_linalg.h"
 #include "er_metrics.h"
-#include "er_rectifiers.h"
+#include "er_gluckman.h"
+#include "er_hartley.h"
+#include "er_loop_zhang.h"
+#include "er_metrics.h"
 #include "synth.h"
 
 static const char *names[3] = {"hartley", "loop_zhang", "gluckman"};

@@ -1,0 +1,153 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* orsa_fundamental - robust fundamental matrix of a pair from its matches.
+ *
+ * ORSA (Moisan & Stival 2004; Moisan, Moulon, Monasse, IPOL 2016,
+ * doi:10.5201/ipol.2016.147) with the 7-point solver (seed 000, §4.2.1),
+ * normalized 8-point refit on the inliers (seed 000, Algorithm 1), Sampson
+ * refinement (Ceres).  Convention x1^T F x0 = 0, x0 in im0.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "er_cli.h"
+#include "er_fund_estimate.h"
+#include "er_fund_refine.h"
+#include "er_fundamental.h"
+#include "er_io.h"
+#include "er_png.h"
+
+#define PROG "orsa_fundamental"
+
+/* Write the kept lines of the match file, verbatim, in their order. */
+static int write_kept_lines(const char *out, const char *in, const int *lines,
+                            const unsigned char *keep, int n, er_error *err)
+{
+    size_t len;
+    char *text = er_read_file(in, &len, err), *line, *next;
+    er_atomic a;
+    FILE *f;
+    int ln = 0, k = 0;
+    if (!text)
+        return ER_ERR_IO;
+    f = er_atomic_open(&a, out, err);
+    if (!f) {
+        free(text);
+        return ER_ERR_IO;
+    }
+    for (line = text; line && *line; line = next) {
+        next = strchr(line, '\n');
+        if (next)
+            *next++ = '\0';
+        ln++;
+        while (k < n && lines[k] < ln)
+            k++;
+        if (k < n && lines[k] == ln && keep[k])
+            fprintf(f, "%s\n", line);
+    }
+    free(text);
+    return er_atomic_commit(&a, err);
+}
+
+static void print_epipole(const char *name, const double *e)
+{
+    char buf[128];
+    er_epipole_format(buf, sizeof buf, e);
+    printf("%s=%s\n", name, buf);
+}
+
+static int run(char **pos, const er_fund_params *p, er_error *err)
+{
+    int w0, h0, w1, h1, n = 0, *lines = NULL, bad, r = ER_ERR;
+    er_match *m = NULL;
+    unsigned char *inl = NULL;
+    er_fund_result res;
+    if (er_png_read_size(&w0, &h0, pos[0], err) != ER_OK ||
+        er_png_read_size(&w1, &h1, pos[1], err) != ER_OK)
+        return ER_ERR;
+    if (er_matches_read(&m, &lines, &n, pos[2], err) != ER_OK)
+        return ER_ERR;
+    bad = er_matches_check(m, n, w0, h0, w1, h1);
+    if (bad >= 0) {
+        er_fail(err, ER_ERR, "%s:%d: match outside the images (%dx%d, %dx%d)",
+                pos[2], lines[bad], w0, h0, w1, h1);
+        goto done;
+    }
+    inl = calloc((size_t)(n ? n : 1), 1);
+    if (!inl) {
+        er_fail(err, ER_ERR_ALLOC, "out of memory");
+        goto done;
+    }
+    if (er_fund_estimate(&res, inl, m, n, w0, h0, w1, h1, p, err) != ER_OK)
+        goto done;
+    if (er_matrix_write(pos[3], res.F, 3, 3, err) != ER_OK)
+        goto done;
+    if (write_kept_lines(pos[4], pos[2], lines, inl, n, err) != ER_OK)
+        goto done;
+    printf("matches=%d\ndistinct_matches=%d\nambiguous_matches=%d\ninliers=%d\n", n,
+           res.n_distinct, res.n_ambiguous, res.ninliers);
+    printf("log10_nfa=%.4g\nprecision_px=%.6g\nrms_error_px=%.6g\nmax_error_px=%.6g\n",
+           res.log10_nfa, res.precision, res.rms_error, res.max_error);
+    printf("iterations=%d\nhomography_fraction=%.4g\n", res.iterations,
+           res.homography_fraction);
+    print_epipole("epipole0", res.e0);
+    print_epipole("epipole1", res.e1);
+    r = ER_OK;
+done:
+    free(m);
+    free(lines);
+    free(inl);
+    return r;
+}
+
+typedef struct {
+    double precision, ransac;
+    int iterations, seed, refine, allowdeg;
+} opts_t;
+
+static int body(char **pos, int npos, void *ctx, er_error *err)
+{
+    const opts_t *o = ctx;
+    er_fund_params p;
+    (void)npos;
+    er_fund_params_default(&p);
+    p.precision = o->precision;
+    p.ransac_threshold = o->ransac;
+    p.iterations = o->iterations;
+    p.seed = o->seed ? (unsigned)o->seed : (unsigned)time(NULL);
+    p.refine = o->refine ? er_fund_refine_sampson : NULL;
+    p.check_degenerate = !o->allowdeg;
+    return run(pos, &p, err);
+}
+
+int main(int argc, char **argv)
+{
+    opts_t o;
+    const er_opt opts[] = {
+        {"precision", ER_OPT_DOUBLE, &o.precision, "0", 0, 1e6, NULL, "P",
+         "cap on the inlier threshold, pixels (0 = automatic, the ORSA way)", 0},
+        {"ransac", ER_OPT_DOUBLE, &o.ransac, "0", 0, 1e6, NULL, "T",
+         "plain RANSAC with fixed threshold T pixels instead of ORSA (0 = off)", 0},
+        {"iterations", ER_OPT_INT, &o.iterations, "10000", 1, 1e8, NULL, "N",
+         "number of random samples", 0},
+        {"seed", ER_OPT_INT, &o.seed, "42", 0, 2147483647, NULL, "S",
+         "random seed (0 = from the clock)", 0},
+        {"refine", ER_OPT_FLAG, &o.refine, NULL, 0, 0, NULL, NULL,
+         "refine F by the Sampson error (Ceres) after the 8-point refit", 0},
+        {"allow-degenerate", ER_OPT_FLAG, &o.allowdeg, NULL, 0, 0, NULL, NULL,
+         "output F even when one homography explains the inliers", 0},
+    };
+    const er_cli cli = {
+        PROG, "im0.png im1.png matches.txt F.txt inliers.txt",
+        "Fundamental matrix by ORSA (a contrario RANSAC), x1^T F x0 = 0.",
+        "  im0.png, im1.png  the images (only their sizes are read)\n"
+        "  matches.txt       input matches, one per line: x0 y0 x1 y1\n"
+        "  F.txt             output F, 3 lines of 3 numbers, unit Frobenius norm\n"
+        "  inliers.txt       output, the kept lines of matches.txt, in order\n"
+        "stdout: matches=, inliers=, log10_nfa=, precision_px=, rms_error_px=,\n"
+        "  max_error_px=, iterations=, epipole0=, epipole1= (x y, or at_infinity dx dy)\n",
+        opts, (int)(sizeof opts / sizeof *opts), 5, 5, "iiioo"};
+    return er_cli_run(&cli, argc, argv, body, &o);
+}

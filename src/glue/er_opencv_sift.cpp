@@ -1,0 +1,112 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+// er_opencv_sift.cpp - SIFT by OpenCV behind er_sift.h (features2d only:
+// sift_match does not load imgcodecs and its hundred libraries, about 80 ms
+// at every start).  Exceptions never cross the extern "C" boundary.
+#include "er_sift.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <numeric>
+#include <thread>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+extern "C" int er_sift_detect(er_features **out, const er_image *grey,
+                              int max_features, er_error *err)
+{
+    *out = nullptr;
+    if (!grey || grey->c != 1)
+        return er_fail(err, ER_ERR, "er_sift_detect: 'grey' must be a 1-channel image");
+    if (max_features < 0)
+        return er_fail(err, ER_ERR, "er_sift_detect: 'max_features' must be >= 0");
+    try {
+        cv::Mat im(grey->h, grey->w, CV_8UC1);
+        for (int y = 0; y < grey->h; y++) {
+            const float *s = grey->data + (size_t)y * grey->w;
+            unsigned char *d = im.ptr<unsigned char>(y);
+            for (int x = 0; x < grey->w; x++) {
+                float v = s[x] + 0.5f;
+                d[x] = (unsigned char)(!(v > 0.f) ? 0 : v >= 255.f ? 255 : (int)v);
+            }
+        }
+        cv::Ptr<cv::SIFT> sift = cv::SIFT::create(max_features);
+        std::vector<cv::KeyPoint> kps;
+        cv::Mat desc;
+        sift->detectAndCompute(im, cv::noArray(), kps, desc);
+        const int n = (int)kps.size();
+        if (n > 0 && (desc.rows != n || desc.cols != ER_SIFT_DIM || desc.type() != CV_32F))
+            return er_fail(err, ER_ERR, "unexpected SIFT descriptor layout");
+        // Deterministic order, independent of OpenCV's parallel loops.
+        std::vector<int> order(n);
+        std::iota(order.begin(), order.end(), 0);
+        std::sort(order.begin(), order.end(), [&](int a, int b) {
+            const cv::KeyPoint &p = kps[a], &q = kps[b];
+            if (p.pt.y != q.pt.y) return p.pt.y < q.pt.y;
+            if (p.pt.x != q.pt.x) return p.pt.x < q.pt.x;
+            if (p.size != q.size) return p.size < q.size;
+            if (p.angle != q.angle) return p.angle < q.angle;
+            return std::memcmp(desc.ptr<float>(a), desc.ptr<float>(b),
+                               ER_SIFT_DIM * sizeof(float)) < 0;
+        });
+        er_features *f = (er_features *)std::calloc(1, sizeof *f);
+        if (!f)
+            return er_fail(err, ER_ERR_ALLOC, "out of memory");
+        f->n = n;
+        f->kp = (er_keypoint *)std::malloc((size_t)(n ? n : 1) * sizeof *f->kp);
+        f->desc = (unsigned char *)std::malloc((size_t)(n ? n : 1) * ER_SIFT_DIM);
+        if (!f->kp || !f->desc) {
+            er_features_delete(f);
+            return er_fail(err, ER_ERR_ALLOC, "out of memory");
+        }
+        for (int i = 0; i < n; i++) {
+            const cv::KeyPoint &p = kps[order[i]];
+            f->kp[i].x = p.pt.x;
+            f->kp[i].y = p.pt.y;
+            f->kp[i].scale = p.size;
+            f->kp[i].angle = p.angle;
+            const float *s = desc.ptr<float>(order[i]);
+            for (int k = 0; k < ER_SIFT_DIM; k++) {
+                float v = s[k] + 0.5f;
+                f->desc[(size_t)i * ER_SIFT_DIM + k] =
+                    (unsigned char)(!(v > 0.f) ? 0 : v >= 255.f ? 255 : (int)v);
+            }
+        }
+        *out = f;
+        return ER_OK;
+    } catch (const std::exception &e) {
+        return er_fail(err, ER_ERR, "OpenCV SIFT failed: %s", e.what());
+    } catch (...) {
+        return er_fail(err, ER_ERR, "OpenCV SIFT failed");
+    }
+}
+
+extern "C" int er_sift_detect_pair(er_features **out0, er_features **out1,
+                                   const er_image *grey0, const er_image *grey1,
+                                   int max_features, er_error *err)
+{
+    er_error e0, e1;
+    int r0 = ER_ERR, r1 = ER_ERR;
+    *out0 = *out1 = nullptr;
+    er_error_clear(&e0);
+    er_error_clear(&e1);
+    try {
+        std::thread t([&] { r1 = er_sift_detect(out1, grey1, max_features, &e1); });
+        r0 = er_sift_detect(out0, grey0, max_features, &e0);
+        t.join();
+    } catch (...) {
+        // no thread available: sequentially
+        if (!*out0) r0 = er_sift_detect(out0, grey0, max_features, &e0);
+        if (!*out1) r1 = er_sift_detect(out1, grey1, max_features, &e1);
+    }
+    if (r0 != ER_OK || r1 != ER_OK) {
+        er_features_delete(*out0);
+        er_features_delete(*out1);
+        *out0 = *out1 = nullptr;
+        return er_fail(err, ER_ERR, "SIFT of image %d: %s", r0 != ER_OK ? 0 : 1,
+                       r0 != ER_OK ? e0.msg : e1.msg);
+    }
+    return ER_OK;
+}

@@ -1,0 +1,366 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* er_io.c - see er_io.h */
+#define _POSIX_C_SOURCE 200809L
+#include "er_io.h"
+#include "er_outputs.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+FILE *er_atomic_open(er_atomic *a, const char *path, er_error *err)
+{
+    size_t len = strlen(path);
+    int fd;
+    a->f = NULL;
+    a->tmp = malloc(len + 16);
+    a->path = malloc(len + 1);
+    if (!a->tmp || !a->path) {
+        free(a->tmp);
+        free(a->path);
+        er_fail(err, ER_ERR_ALLOC, "out of memory");
+        return NULL;
+    }
+    memcpy(a->path, path, len + 1);
+    sprintf(a->tmp, "%s.tmpXXXXXX", path);
+    fd = mkstemp(a->tmp);
+    if (fd < 0) {
+        er_fail(err, ER_ERR_IO, "cannot write %s: %s", path, strerror(errno));
+        free(a->tmp);
+        free(a->path);
+        return NULL;
+    }
+    er_cleanup_add(a->tmp);
+    fchmod(fd, 0644);
+    a->f = fdopen(fd, "wb");
+    if (!a->f) {
+        er_fail(err, ER_ERR_IO, "cannot write %s: %s", path, strerror(errno));
+        close(fd);
+        unlink(a->tmp);
+        er_cleanup_remove(a->tmp);
+        free(a->tmp);
+        free(a->path);
+        return NULL;
+    }
+    return a->f;
+}
+
+static void atomic_free(er_atomic *a)
+{
+    if (a->tmp)
+        er_cleanup_remove(a->tmp);
+    free(a->tmp);
+    free(a->path);
+    a->tmp = a->path = NULL;
+    a->f = NULL;
+}
+
+int er_atomic_commit(er_atomic *a, er_error *err)
+{
+    int bad = ferror(a->f);
+    if (fclose(a->f) != 0)
+        bad = 1;
+    if (bad) {
+        er_fail(err, ER_ERR_IO, "cannot write %s: %s", a->path, strerror(errno));
+        unlink(a->tmp);
+        atomic_free(a);
+        return ER_ERR_IO;
+    }
+    if (rename(a->tmp, a->path) != 0) {
+        er_fail(err, ER_ERR_IO, "cannot write %s: %s", a->path, strerror(errno));
+        unlink(a->tmp);
+        atomic_free(a);
+        return ER_ERR_IO;
+    }
+    atomic_free(a);
+    return ER_OK;
+}
+
+void er_atomic_abort(er_atomic *a)
+{
+    if (a->f) {
+        fclose(a->f);
+        unlink(a->tmp);
+    }
+    atomic_free(a);
+}
+
+char *er_read_file(const char *path, size_t *len, er_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf = NULL;
+    size_t cap = 0, n = 0;
+    if (!f) {
+        er_fail(err, ER_ERR_IO, "cannot open %s: %s", path, strerror(errno));
+        return NULL;
+    }
+    for (;;) {
+        size_t got;
+        if (n + 4096 + 1 > cap) {
+            size_t ncap = cap ? 2 * cap : 8192;
+            char *nb = realloc(buf, ncap);
+            if (!nb) {
+                free(buf);
+                fclose(f);
+                er_fail(err, ER_ERR_ALLOC, "out of memory reading %s", path);
+                return NULL;
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        got = fread(buf + n, 1, 4096, f);
+        n += got;
+        if (got < 4096)
+            break;
+    }
+    if (ferror(f)) {
+        free(buf);
+        fclose(f);
+        er_fail(err, ER_ERR_IO, "cannot read %s", path);
+        return NULL;
+    }
+    fclose(f);
+    buf[n] = '\0';
+    if (memchr(buf, '\0', n)) {
+        free(buf);
+        er_fail(err, ER_ERR, "%s: not a text file", path);
+        return NULL;
+    }
+    if (len)
+        *len = n;
+    return buf;
+}
+
+/* Parse up to max numbers from s (already stripped of comments and brackets);
+ * returns the count, or -1 on a token that is not a number, -2 on a
+ * non-finite one, -3 on more than max numbers. */
+static int parse_numbers(double *v, int max, char *s)
+{
+    int k = 0;
+    char *p = s;
+    for (;;) {
+        char *end;
+        double x;
+        while (isspace((unsigned char)*p) || *p == ',')
+            p++;
+        if (*p == '\0')
+            return k;
+        errno = 0;
+        x = strtod(p, &end);
+        if (end == p || (*end && !isspace((unsigned char)*end) && *end != ','))
+            return -1;
+        if (!isfinite(x))
+            return -2;
+        if (k == max)
+            return -3;
+        v[k++] = x;
+        p = end;
+    }
+}
+
+/* Remove a '#' comment in place. */
+static void strip_comment(char *line)
+{
+    char *h = strchr(line, '#');
+    if (h)
+        *h = '\0';
+}
+
+static const char *number_problem(int r)
+{
+    return r == -2 ? "non-finite number" : r == -3 ? "too many numbers"
+                                                   : "not a number";
+}
+
+int er_matches_read(er_match **m, int **lines, int *n, const char *path,
+                    er_error *err)
+{
+    size_t len;
+    char *buf = er_read_file(path, &len, err), *line, *next;
+    er_match *out = NULL;
+    int *lno = NULL;
+    int cap = 0, cnt = 0, ln = 0;
+    if (!buf)
+        return err ? err->code : ER_ERR_IO;
+    for (line = buf; line && *line; line = next) {
+        double v[4];
+        int r;
+        next = strchr(line, '\n');
+        if (next)
+            *next++ = '\0';
+        ln++;
+        strip_comment(line);
+        r = parse_numbers(v, 4, line);
+        if (r == 0)
+            continue;
+        if (r != 4) {
+            er_fail(err, ER_ERR, "%s:%d: expected 4 numbers \"x0 y0 x1 y1\" (%s)",
+                    path, ln, r < 0 ? number_problem(r) : "too few numbers");
+            goto fail;
+        }
+        if (cnt == cap) {
+            int ncap = cap ? 2 * cap : 256;
+            er_match *nm = realloc(out, (size_t)ncap * sizeof *nm);
+            int *nl = realloc(lno, (size_t)ncap * sizeof *nl);
+            if (nm)
+                out = nm;
+            if (nl)
+                lno = nl;
+            if (!nm || !nl) {
+                er_fail(err, ER_ERR_ALLOC, "out of memory reading %s", path);
+                goto fail;
+            }
+            cap = ncap;
+        }
+        out[cnt].x0 = v[0];
+        out[cnt].y0 = v[1];
+        out[cnt].x1 = v[2];
+        out[cnt].y1 = v[3];
+        lno[cnt] = ln;
+        cnt++;
+    }
+    free(buf);
+    *m = out;
+    *n = cnt;
+    if (lines)
+        *lines = lno;
+    else
+        free(lno);
+    return ER_OK;
+fail:
+    free(buf);
+    free(out);
+    free(lno);
+    return err ? err->code : ER_ERR;
+}
+
+int er_matches_write(const char *path, const er_match *m, int n, er_error *err)
+{
+    er_atomic a;
+    FILE *f = er_atomic_open(&a, path, err);
+    int i;
+    if (!f)
+        return ER_ERR_IO;
+    for (i = 0; i < n; i++)
+        fprintf(f, "%.10g %.10g %.10g %.10g\n", m[i].x0, m[i].y0, m[i].x1,
+                m[i].y1);
+    return er_atomic_commit(&a, err);
+}
+
+int er_matrix_parse(double *M, int rows, int cols, const char *text,
+                    const char *name, er_error *err)
+{
+    size_t len = strlen(text);
+    char *buf = malloc(len + 1), *line, *next;
+    int row = 0, ln = 0, open = 0, closed = 0;
+    if (!buf)
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    memcpy(buf, text, len + 1);
+    for (line = buf; line && *line; line = next) {
+        char *seg, *p;
+        next = strchr(line, '\n');
+        if (next)
+            *next++ = '\0';
+        ln++;
+        strip_comment(line);
+        for (p = line; *p; p++) {
+            if (*p == '[') {
+                if (open || row > 0) {
+                    er_fail(err, ER_ERR, "%s:%d: unexpected '['", name, ln);
+                    goto fail;
+                }
+                open = 1;
+                *p = ' ';
+            } else if (*p == ']') {
+                if (!open || closed) {
+                    er_fail(err, ER_ERR, "%s:%d: unexpected ']'", name, ln);
+                    goto fail;
+                }
+                closed = 1;
+                *p = ';';
+            } else if (closed && !isspace((unsigned char)*p) && *p != ';') {
+                er_fail(err, ER_ERR, "%s:%d: text after ']'", name, ln);
+                goto fail;
+            }
+        }
+        /* ';' separates rows; in the plain form each line is one row. */
+        for (seg = line; seg; ) {
+            char *semi = strchr(seg, ';');
+            double v[16];
+            int r;
+            if (semi)
+                *semi = '\0';
+            r = parse_numbers(v, cols, seg);
+            if (r < 0 && r != -3) {
+                er_fail(err, ER_ERR, "%s:%d: %s", name, ln, number_problem(r));
+                goto fail;
+            }
+            if (r != 0) {
+                if (r != cols) {
+                    er_fail(err, ER_ERR, "%s:%d: expected %d numbers per row",
+                            name, ln, cols);
+                    goto fail;
+                }
+                if (row == rows) {
+                    er_fail(err, ER_ERR, "%s:%d: more than %d rows", name, ln,
+                            rows);
+                    goto fail;
+                }
+                memcpy(M + row * cols, v, (size_t)cols * sizeof(double));
+                row++;
+            }
+            seg = semi ? semi + 1 : NULL;
+        }
+    }
+    if (open && !closed) {
+        er_fail(err, ER_ERR, "%s:%d: missing ']'", name, ln);
+        goto fail;
+    }
+    if (row != rows) {
+        er_fail(err, ER_ERR, "%s: expected a %dx%d matrix, found %d row%s", name,
+                rows, cols, row, row == 1 ? "" : "s");
+        goto fail;
+    }
+    free(buf);
+    return ER_OK;
+fail:
+    free(buf);
+    return ER_ERR;
+}
+
+int er_matrix_read(double *M, int rows, int cols, const char *path,
+                   er_error *err)
+{
+    char *text = er_read_file(path, NULL, err);
+    int r;
+    if (!text)
+        return err ? err->code : ER_ERR_IO;
+    r = er_matrix_parse(M, rows, cols, text, path, err);
+    free(text);
+    return r;
+}
+
+int er_matrix_write(const char *path, const double *M, int rows, int cols,
+                    er_error *err)
+{
+    er_atomic a;
+    FILE *f;
+    int i, j;
+    for (i = 0; i < rows * cols; i++)
+        if (!isfinite(M[i]))
+            return er_fail(err, ER_ERR, "%s: refusing to write a non-finite matrix",
+                           path);
+    f = er_atomic_open(&a, path, err);
+    if (!f)
+        return ER_ERR_IO;
+    for (i = 0; i < rows; i++)
+        for (j = 0; j < cols; j++)
+            fprintf(f, "%.17g%c", M[i * cols + j], j + 1 < cols ? ' ' : '\n');
+    return er_atomic_commit(&a, err);
+}
+
+

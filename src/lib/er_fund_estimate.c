@@ -1,0 +1,361 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* er_fund_estimate.c - see er_fund_estimate.h */
+#include "er_fund_estimate.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "er_fundamental.h"
+#include "er_homography.h"
+#include "er_linalg.h"
+#include "er_orsa.h"
+#include "er_rng.h"
+
+void er_fund_params_default(er_fund_params *p)
+{
+    p->iterations = 10000;
+    p->precision = 0;
+    p->ransac_threshold = 0;
+    p->seed = 42;
+    p->refine = NULL; /* measured: no gain on gt-warped (README.txt) */
+    p->check_degenerate = 1;
+    p->degenerate_fraction = 0.9;
+}
+
+/* ---- the F problem for ORSA: 7-point samples, max of the two distances */
+typedef struct {
+    const er_match *m;  /* distinct matches, pixels */
+    int n;
+} fprob;
+
+static int f_fit(void *ctx, const int *sample, double *models)
+{
+    fprob *p = ctx;
+    er_match s[7];
+    int i;
+    for (i = 0; i < 7; i++)
+        s[i] = p->m[sample[i]];
+    return er_fund_7point(models, s); /* normalizes the sample itself */
+}
+
+static int f_refit(void *ctx, const int *idx, int k, double *model)
+{
+    fprob *p = ctx;
+    er_match *s = malloc((size_t)k * sizeof *s);
+    int i, ok;
+    if (!s)
+        return 0;
+    for (i = 0; i < k; i++)
+        s[i] = p->m[idx[i]];
+    ok = er_fund_8point(model, s, k, 1, NULL) == ER_OK;
+    free(s);
+    return ok;
+}
+
+/* The larger of the two point-to-epipolar-line distances (er_fund_distances,
+ * written out here: it is the inner loop of ORSA): |x1^T F x0| over the
+ * smaller of the norms of the first two coordinates of F x0 and F^T x1. */
+static void f_errors(void *ctx, const double *F, float *err, unsigned char *side)
+{
+    fprob *p = ctx;
+    int i;
+    for (i = 0; i < p->n; i++) {
+        const er_match *m = &p->m[i];
+        double l1a = F[0] * m->x0 + F[1] * m->y0 + F[2];
+        double l1b = F[3] * m->x0 + F[4] * m->y0 + F[5];
+        double l1c = F[6] * m->x0 + F[7] * m->y0 + F[8];
+        double l0a = F[0] * m->x1 + F[3] * m->y1 + F[6];
+        double l0b = F[1] * m->x1 + F[4] * m->y1 + F[7];
+        double r = fabs(m->x1 * l1a + m->y1 * l1b + l1c);
+        double n1 = l1a * l1a + l1b * l1b, n0 = l0a * l0a + l0b * l0b;
+        double nmin = n0 < n1 ? n0 : n1;
+        side[i] = n0 < n1 ? 0 : 1; /* the distance is larger in image 0 */
+        err[i] = nmin > 0 ? (float)(r / sqrt(nmin)) : HUGE_VALF;
+    }
+}
+
+/* Order of matches by key: ER_KEY_ALL (x0, y0, x1, y1), ER_KEY_P0 (x0, y0)
+ * or ER_KEY_P1 (x1, y1); ties by index, so that the order is total. */
+enum { ER_KEY_ALL, ER_KEY_P0, ER_KEY_P1 };
+
+static int cmp_match(int a, int b, const er_match *m, int key)
+{
+    const er_match *p = &m[a], *q = &m[b];
+    if (key != ER_KEY_P1) {
+        if (p->x0 != q->x0) return p->x0 < q->x0 ? -1 : 1;
+        if (p->y0 != q->y0) return p->y0 < q->y0 ? -1 : 1;
+    }
+    if (key != ER_KEY_P0) {
+        if (p->x1 != q->x1) return p->x1 < q->x1 ? -1 : 1;
+        if (p->y1 != q->y1) return p->y1 < q->y1 ? -1 : 1;
+    }
+    return a - b;
+}
+
+/* qsort has no context argument: a small merge sort of indices instead. */
+static void sort_idx(int *idx, int *tmp, int n, const er_match *m, int key)
+{
+    int h, i, j, k;
+    if (n < 2)
+        return;
+    h = n / 2;
+    sort_idx(idx, tmp, h, m, key);
+    sort_idx(idx + h, tmp, n - h, m, key);
+    for (i = 0, j = h, k = 0; i < h || j < n;)
+        tmp[k++] = (j >= n || (i < h && cmp_match(idx[i], idx[j], m, key) <= 0))
+                       ? idx[i++] : idx[j++];
+    memcpy(idx, tmp, (size_t)n * sizeof *idx);
+}
+
+/* Standard deviations along the principal axes of points (stride 4). */
+static void spread(double *smin, double *smax, const double *x, int n)
+{
+    double cx = 0, cy = 0, sxx = 0, syy = 0, sxy = 0, tr, det, disc;
+    int i;
+    for (i = 0; i < n; i++) {
+        cx += x[4 * i];
+        cy += x[4 * i + 1];
+    }
+    cx /= n;
+    cy /= n;
+    for (i = 0; i < n; i++) {
+        double dx = x[4 * i] - cx, dy = x[4 * i + 1] - cy;
+        sxx += dx * dx;
+        syy += dy * dy;
+        sxy += dx * dy;
+    }
+    sxx /= n;
+    syy /= n;
+    sxy /= n;
+    tr = sxx + syy;
+    det = sxx * syy - sxy * sxy;
+    disc = sqrt(fmax(0, tr * tr / 4 - det));
+    *smax = sqrt(fmax(0, tr / 2 + disc));
+    *smin = sqrt(fmax(0, tr / 2 - disc));
+}
+
+int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
+                     const er_match *m, int n, int w0, int h0, int w1, int h1,
+                     const er_fund_params *p, er_error *err)
+{
+    int *idx = NULL, *tmp = NULL, *orig = NULL, nd = 0, i, k, r = ER_ERR;
+    er_match *d = NULL, *inl = NULL;
+    unsigned char *din = NULL;
+    fprob fp;
+    er_orsa_problem pb;
+    er_orsa_params op;
+    er_orsa_result orr;
+    er_rng rng;
+    double smin, smax;
+
+    memset(res, 0, sizeof *res);
+    memset(&fp, 0, sizeof fp);
+    if (n > 0)
+        memset(inlier, 0, (size_t)n);
+    if (er_matches_check(m, n, w0, h0, w1, h1) >= 0)
+        return er_fail(err, ER_ERR, "match %d is outside the images or not finite",
+                       er_matches_check(m, n, w0, h0, w1, h1) + 1);
+    if (n < 8)
+        return er_fail(err, ER_ERR, "only %d matches: at least 8 distinct matches are needed", n);
+    idx = malloc((size_t)n * sizeof *idx);
+    tmp = malloc((size_t)n * sizeof *tmp);
+    orig = malloc((size_t)n * sizeof *orig);
+    d = malloc((size_t)n * sizeof *d);
+    din = malloc((size_t)n);
+    inl = malloc((size_t)n * sizeof *inl);
+    if (!idx || !tmp || !orig || !d || !din || !inl) {
+        er_fail(err, ER_ERR_ALLOC, "out of memory");
+        goto done;
+    }
+    /* duplicates fake consensus: keep the first occurrence of each match */
+    for (i = 0; i < n; i++)
+        idx[i] = i;
+    sort_idx(idx, tmp, n, m, ER_KEY_ALL);
+    for (i = 0; i < n; i++)
+        tmp[i] = 1;
+    for (i = 1; i < n; i++) {
+        const er_match *a = &m[idx[i]], *b = &m[idx[i - 1]];
+        if (a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1)
+            tmp[idx[i]] = 0;
+    }
+    /* a point matched to several distinct points of the other image: at most
+     * one of these matches is right, and a model whose epipole falls on the
+     * point fits them all exactly: all are set aside */
+    for (k = 0; k < 2; k++) {
+        int j = 0;
+        for (i = 0; i < n; i++)
+            if (tmp[i])
+                idx[j++] = i;
+        sort_idx(idx, orig, j, m, k ? ER_KEY_P1 : ER_KEY_P0); /* orig: scratch */
+        for (i = 0; i + 1 < j; i++)
+            if (k ? m[idx[i]].x1 == m[idx[i + 1]].x1 && m[idx[i]].y1 == m[idx[i + 1]].y1
+                  : m[idx[i]].x0 == m[idx[i + 1]].x0 && m[idx[i]].y0 == m[idx[i + 1]].y0)
+                tmp[idx[i]] = tmp[idx[i + 1]] = 2; /* ambiguous */
+    }
+    for (i = 0; i < n; i++) {
+        if (tmp[i] == 1) {
+            orig[nd] = i;
+            d[nd++] = m[i];
+        } else if (tmp[i] == 2) {
+            res->n_ambiguous++;
+        }
+    }
+    res->n_distinct = nd + res->n_ambiguous;
+    if (nd < 8) {
+        if (res->n_ambiguous)
+            er_fail(err, ER_ERR, "only %d distinct unambiguous matches (%d more pair one "
+                    "point with several): at least 8 are needed", nd, res->n_ambiguous);
+        else
+            er_fail(err, ER_ERR, "only %d distinct matches: at least 8 are needed", nd);
+        goto done;
+    }
+    for (k = 0; k < 2; k++) {
+        spread(&smin, &smax, k ? &d[0].x1 : &d[0].x0, nd);
+        if (smin < 0.5 || smin < 0.01 * smax) {
+            er_fail(err, ER_ERR, "degenerate configuration: all matches lie on a "
+                    "line in image %d, F is not determined", k);
+            goto done;
+        }
+    }
+    fp.m = d;
+    fp.n = nd;
+    pb.n = nd;
+    pb.sample_size = 7;
+    pb.max_models = 3;
+    pb.model_size = 9;
+    /* alpha0 = 2 D / A: probability that a uniform point of the image is
+     * within distance 1 of a line (D diagonal, A area) */
+    pb.logalpha0[0] = log10(2.0 * hypot(w0, h0) / ((double)w0 * h0));
+    pb.logalpha0[1] = log10(2.0 * hypot(w1, h1) / ((double)w1 * h1));
+    pb.fit = f_fit;
+    pb.errors = f_errors;
+    pb.refit = f_refit;
+    pb.ctx = &fp;
+    er_rng_seed(&rng, p->seed);
+    op.iterations = p->iterations;
+    op.precision = p->precision;
+    op.ransac_threshold = p->ransac_threshold;
+    op.rng = &rng;
+    orr.model = res->F;
+    orr.inlier = din;
+    if (er_orsa(&orr, &pb, &op, err) != ER_OK) {
+        if (err && err->code == ER_ERR)
+            er_fail(err, ER_ERR, "degenerate configuration: no 7 matches determine "
+                    "a fundamental matrix (identical images or no camera motion?)");
+        goto done;
+    }
+    res->iterations = orr.iterations;
+    res->log10_nfa = orr.log10_nfa;
+    res->precision = orr.precision;
+    if (p->ransac_threshold <= 0 && !(orr.log10_nfa < 0)) {
+        er_fail(err, ER_ERR, "no meaningful fundamental matrix (best log10 NFA = %.1f)",
+                orr.log10_nfa);
+        goto done;
+    }
+    for (i = 0, k = 0; i < nd; i++)
+        if (din[i]) {
+            inl[k++] = d[i];
+            inlier[orig[i]] = 1;
+        }
+    res->ninliers = k;
+    if (k < 8) {
+        er_fail(err, ER_ERR, "only %d inliers: at least 8 are needed", k);
+        goto done;
+    }
+    /* refit on all inliers: normalized 8-point, then Sampson refinement */
+    {
+        double F8[9];
+        if (er_fund_8point(F8, inl, k, 1, err) != ER_OK)
+            goto done;
+        memcpy(res->F, F8, sizeof F8);
+        if (p->refine && p->refine(res->F, inl, k, err) != ER_OK)
+            goto done;
+    }
+    /* the ambiguous matches, set aside, are classified by the final F: the
+     * best of each group (smallest error, below the ORSA threshold), whose
+     * points no inlier uses yet, joins the inliers */
+    if (res->n_ambiguous > 0) {
+        int na = 0, a, b;
+        int *amb = malloc((size_t)n * sizeof *amb);
+        double *ae = malloc((size_t)n * sizeof *ae);
+        if (!amb || !ae) {
+            free(amb);
+            free(ae);
+            er_fail(err, ER_ERR_ALLOC, "out of memory");
+            goto done;
+        }
+        for (i = 0; i < n; i++)
+            if (tmp[i] == 2) {
+                double d0, d1;
+                er_fund_distances(&d0, &d1, res->F, &m[i]);
+                amb[na] = i;
+                ae[na++] = d0 > d1 ? d0 : d1;
+            }
+        for (a = 1; a < na; a++) { /* by increasing error */
+            int ia = amb[a];
+            double ea = ae[a];
+            for (b = a; b > 0 && ae[b - 1] > ea; b--) {
+                amb[b] = amb[b - 1];
+                ae[b] = ae[b - 1];
+            }
+            amb[b] = ia;
+            ae[b] = ea;
+        }
+        for (a = 0; a < na && ae[a] <= res->precision; a++) {
+            const er_match *c = &m[amb[a]];
+            int used = 0;
+            for (i = 0; i < n && !used; i++)
+                used = inlier[i] && ((m[i].x0 == c->x0 && m[i].y0 == c->y0) ||
+                                     (m[i].x1 == c->x1 && m[i].y1 == c->y1));
+            if (!used) {
+                inlier[amb[a]] = 1;
+                inl[k++] = *c;
+            }
+        }
+        res->ninliers = k;
+        free(amb);
+        free(ae);
+    }
+    {
+        double s2 = 0, mx = 0;
+        for (i = 0; i < k; i++) {
+            double d0, d1, e;
+            er_fund_distances(&d0, &d1, res->F, &inl[i]);
+            e = d0 > d1 ? d0 : d1;
+            s2 += e * e;
+            if (e > mx)
+                mx = e;
+        }
+        res->rms_error = sqrt(s2 / k);
+        res->max_error = mx;
+    }
+    /* planar scene or pure rotation: one homography explains the inliers */
+    {
+        double H[9], t = fmax(2 * res->precision, 1.0);
+        int c = er_homog_ransac(H, inl, k, t, 500, &rng);
+        res->homography_fraction = (double)c / k;
+        if (p->check_degenerate && res->homography_fraction >= p->degenerate_fraction) {
+            er_fail(err, ER_ERR, "degenerate configuration: %d of the %d inliers "
+                    "(%.0f%%) fit one homography within %.2f px (planar scene or "
+                    "pure rotation), F is not determined", c, k,
+                    100 * res->homography_fraction, t);
+            goto done;
+        }
+    }
+    if (!er_fund_epipoles(res->e0, res->e1, res->F)) {
+        er_fail(err, ER_ERR, "cannot compute the epipoles");
+        goto done;
+    }
+    r = ER_OK;
+done:
+    if (r != ER_OK && n > 0)
+        memset(inlier, 0, (size_t)n);
+    free(idx);
+    free(tmp);
+    free(orig);
+    free(d);
+    free(din);
+    free(inl);
+    return r;
+}

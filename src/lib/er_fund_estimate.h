@@ -1,0 +1,61 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* er_fund_estimate.h - robust estimation of the fundamental matrix from
+ * SIFT matches: checks, duplicate removal, ORSA (or RANSAC) with the 7-point
+ * solver, normalized 8-point refit on the inliers, optional non-linear
+ * refinement, detection of degenerate configurations.
+ *
+ * Convention: x1^T F x0 = 0 (see er_fundamental.h).
+ */
+#ifndef ER_FUND_ESTIMATE_H
+#define ER_FUND_ESTIMATE_H
+
+#include <stdint.h>
+
+#include "er_error.h"
+#include "er_match.h"
+
+/* A non-linear refinement of F on n matches (F in: estimate, out: refined);
+ * reached through this pointer so that the library needs no solver. */
+typedef int (*er_fund_refiner)(double *F, const er_match *m, int n, er_error *err);
+
+typedef struct {
+    int iterations;          /* ORSA samples, 10000 suggested */
+    double precision;        /* cap on the ORSA threshold, px; 0 = automatic */
+    double ransac_threshold; /* > 0: plain RANSAC with this threshold, px */
+    uint64_t seed;           /* random seed */
+    er_fund_refiner refine;  /* after the 8-point refit, e.g. the Sampson
+                                refinement of glue/er_fund_refine.h (Ceres);
+                                NULL suggested (no gain measured, README.txt) */
+    int check_degenerate;    /* 1: refuse planar / pure-rotation configurations */
+    double degenerate_fraction; /* fraction of inliers explained by one
+                                   homography above which F is refused (0.9) */
+} er_fund_params;
+
+/* Suggested values. */
+void er_fund_params_default(er_fund_params *p);
+
+typedef struct {
+    double F[9];            /* unit Frobenius norm */
+    int n_distinct;         /* matches after removal of duplicates */
+    int n_ambiguous;        /* set aside: a point matched to several points */
+    int ninliers;
+    double log10_nfa, precision;
+    double rms_error, max_error; /* of the inliers, max of the two distances */
+    int iterations;
+    double homography_fraction;  /* inliers explained by one homography */
+    double e0[3], e1[3];    /* epipoles (homogeneous, unit) */
+} er_fund_result;
+
+/* Estimate F from n matches between images of sizes (w0, h0) and (w1, h1).
+ * inlier (n flags, given by the caller) marks the inliers among the input
+ * matches (a duplicated match counts once: its first occurrence).  Matches
+ * that pair one point with several distinct points of the other image are
+ * ambiguous and set aside (at most one of them is right, and a model whose
+ * epipole falls on the point would fit them all exactly).
+ * Errors (ER_ERR, message in err): fewer than 8 distinct matches, matches on
+ * a line, no meaningful model, degenerate configuration. */
+int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
+                     const er_match *m, int n, int w0, int h0, int w1, int h1,
+                     const er_fund_params *p, er_error *err);
+
+#endif

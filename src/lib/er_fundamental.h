@@ -1,0 +1,67 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* er_fundamental.h - the fundamental matrix: 7-point and normalized 8-point
+ * solvers, epipolar errors, epipoles.
+ *
+ * Convention everywhere: x1^T F x0 = 0, x0 = (x0, y0, 1) in image 0 (left),
+ * x1 = (x1, y1, 1) in image 1 (right); F x0 is the epipolar line of x0 in
+ * image 1, F^T x1 that of x1 in image 0; F e0 = 0 and F^T e1 = 0 define the
+ * epipoles e0 (image 0) and e1 (image 1).  Seed 000 (Monasse, Morel, Tang,
+ * "Epipolar rectification") writes x'^T F x = 0 (eq. 12) with x in the left
+ * image: the same convention, x = x0, x' = x1.
+ */
+#ifndef ER_FUNDAMENTAL_H
+#define ER_FUNDAMENTAL_H
+
+#include <stddef.h>
+
+#include "er_error.h"
+#include "er_match.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Hartley's normalization (seed 000, Algorithm 1, step 1): T translates the
+ * centroid of the n points (x[2i], x[2i+1]) (stride 'stride' doubles between
+ * points) to the origin and scales their mean distance to it to sqrt(2).
+ * Returns 0 when all points coincide. */
+int er_fund_normalization(double *T, const double *x, int stride, int n);
+
+/* Normalized 8-point algorithm (seed 000, Algorithm 1) on n >= 8 matches:
+ * least-squares solution of A f = 0 (eq. 22-23) by SVD, rank 2 enforced by
+ * zeroing the smallest singular value, F = T1^T F^ T0.  With normalize = 0
+ * the normalization step is skipped (for the comparison of seed 000 §4.2.2).
+ * F has unit Frobenius norm. */
+int er_fund_8point(double *F, const er_match *m, int n, int normalize,
+                   er_error *err);
+
+/* 7-point algorithm (seed 000, §4.2.1) on exactly 7 matches: the 2-D null
+ * space {a F1 + (1 - a) F2} of A, and the real roots of the cubic
+ * det(a F1 + (1 - a) F2) = 0.  F receives 1 to 3 solutions (9 doubles each,
+ * unit norm); returns their number, 0 when the sample is degenerate. */
+int er_fund_7point(double *F, const er_match *m);
+
+/* Distances of a match to its epipolar lines: d1 in image 1 (x1 to F x0),
+ * d0 in image 0 (x0 to F^T x1).  Infinite when a line is undefined. */
+void er_fund_distances(double *d0, double *d1, const double *F, const er_match *m);
+
+/* Sampson error (first-order geometric error) of a match, pixels:
+ * (x1^T F x0)^2 / ((F x0)_1^2 + (F x0)_2^2 + (F^T x1)_1^2 + (F^T x1)_2^2). */
+double er_fund_sampson2(const double *F, const er_match *m);
+
+/* Epipoles: e0 with F e0 = 0, e1 with F^T e1 = 0 (unit homogeneous 3-vectors,
+ * sign so that the third coordinate is >= 0). */
+int er_fund_epipoles(double *e0, double *e1, const double *F);
+
+/* An epipole as text: "x y" (its inhomogeneous coordinates), or
+ * "at_infinity dx dy" (the unit direction) when it is at infinity. */
+void er_epipole_format(char *buf, size_t size, const double *e);
+
+/* Enforce rank 2 (closest rank-2 matrix in Frobenius norm) and unit norm. */
+int er_fund_rank2(double *F);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,23 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* er_nn.h - matching of SIFT descriptors by nearest neighbour.
+ *
+ * Exhaustive search in L2 distance, with Lowe's ratio test (Lowe 2004,
+ * section 7.1): a keypoint of image 0 is matched to its nearest neighbour in
+ * image 1 when d1 < ratio * d2 (d1, d2 the distances to the nearest and the
+ * second nearest).  With 'mutual', the match is also kept only when the
+ * keypoint of image 0 is the nearest neighbour of its match.  Matches whose
+ * four coordinates repeat an earlier match (keypoints detected twice with two
+ * orientations) are kept once.  Order: that of the keypoints of image 0.
+ */
+#ifndef ER_NN_H
+#define ER_NN_H
+
+#include "er_match.h"
+#include "er_error.h"
+#include "er_features.h"
+
+/* *out (owned by the caller, free()) receives *n matches. */
+int er_nn_match(er_match **out, int *n, const er_features *f0,
+                const er_features *f1, double ratio, int mutual, er_error *err);
+
+#endif

@@ -1,0 +1,60 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
+"""The layers of src/ (README.txt, ARCHITECTURE): the algorithm library never
+prints, never exits and needs no C++ (nm); each layer includes only the
+layers below it; a plain C program links the library alone (test_lib_plain,
+built with cc and -lm)."""
+import glob
+import os
+import re
+import shutil
+import subprocess
+
+from testlib import BUILD, ROOT, Skip
+
+ORDER = {"lib": {"lib"}, "io": {"lib", "io"}, "glue": {"lib", "io", "glue"},
+         "cli": {"lib", "io", "glue", "cli"}}
+PRINTING = {"printf", "puts", "putchar", "fprintf", "fputs", "fputc", "vprintf", "vfprintf",
+            "perror", "exit", "_exit", "abort", "stdout", "stderr", "fwrite"}
+
+
+def undefined(archive):
+    p = subprocess.run(["nm", "-u", archive], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return {l.split()[-1] for l in p.stdout.splitlines() if l.strip() and ":" not in l}
+
+
+def test_library_never_prints_nor_needs_cpp():
+    if not shutil.which("nm"):
+        raise Skip("no nm")
+    lib = undefined(os.path.join(BUILD, "liber.a"))
+    assert not lib & PRINTING, sorted(lib & PRINTING)
+    assert not [s for s in lib if s.startswith(("_Z", "__cxa", "__gxx"))], sorted(lib)
+    io = undefined(os.path.join(BUILD, "liberio.a"))
+    assert not io & {"printf", "puts", "exit", "abort", "stdout"}, sorted(io)
+    assert not [s for s in io if s.startswith(("_Z", "__cxa"))], sorted(io)
+    # the C++ glue defines no symbol the library calls
+    assert "er_qe_solve" not in lib and "er_fund_refine_sampson" not in lib
+
+
+def test_layers_include_downwards():
+    headers = {}
+    for layer in ORDER:
+        for h in glob.glob(os.path.join(ROOT, "src", layer, "*.h")):
+            headers[os.path.basename(h)] = layer
+    for layer, allowed in ORDER.items():
+        for f in glob.glob(os.path.join(ROOT, "src", layer, "*.[ch]")) + \
+                glob.glob(os.path.join(ROOT, "src", layer, "*.cpp")):
+            for inc in re.findall(r'#include "([^"]+)"', open(f).read()):
+                assert inc in headers, (f, inc)
+                assert headers[inc] in allowed, "%s (%s) includes %s (%s)" % (
+                    os.path.relpath(f, ROOT), layer, inc, headers[inc])
+
+
+def test_plain_c_program_links_the_library():
+    exe = os.path.join(BUILD, "test_lib_plain")
+    assert os.path.exists(exe), "make builds it with cc and -lm only"
+    p = subprocess.run(["ldd", exe], capture_output=True, text=True)
+    for lib in ("ceres", "glog", "opencv", "png", "stdc++"):
+        assert lib not in p.stdout, (lib, p.stdout)
+    p = subprocess.run([exe], capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout

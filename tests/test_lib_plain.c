@@ -1,0 +1,60 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* test_lib_plain - a plain C program linked with the algorithm library alone
+ * (build/liber.a -lm -pthread: no libpng, OpenCV, Ceres or glog; see the
+ * Makefile): synthetic matches -> normalized 8-point F -> Loop-Zhang ->
+ * orientation and framing -> equal rows; metrics; a warp. */
+#include <math.h>
+
+#include "check.h"
+#include "er_fundamental.h"
+#include "er_linalg.h"
+#include "er_loop_zhang.h"
+#include "er_metrics.h"
+#include "er_rectify.h"
+#include "er_warp.h"
+#include "synth.h"
+
+int main(void)
+{
+    synth_rig g;
+    er_match m[60];
+    er_rng r;
+    er_rect_input in;
+    er_frame_options fo = {ER_FRAME_VALID, 4, 0};
+    er_frame_result fr;
+    er_error err;
+    er_metrics mt;
+    double ang[3] = {0.05, -0.1, 0.03}, t[3] = {1, 0.1, 0.05}, H0[9], H1[9], worst = 0;
+    int i;
+    er_rng_seed(&r, 1);
+    synth_make_rig(&g, 700, 720, 640, 480, ang, t);
+    synth_matches(m, 60, &g, 640, 480, &r);
+    check(er_fund_8point(in.F, m, 60, 1, &err) == ER_OK, "8-point");
+    in.m = m;
+    in.n = 60;
+    in.w0 = in.w1 = 640;
+    in.h0 = in.h1 = 480;
+    in.report = NULL;
+    check(er_rectify_loop_zhang(H0, H1, &in, &err) == ER_OK, "%s", err.msg);
+    check(er_rect_orient(H0, H1, &in, &err) == ER_OK, "%s", err.msg);
+    check(er_rect_frame(H0, H1, &fr, &in, &fo, &err) == ER_OK, "%s", err.msg);
+    for (i = 0; i < 60; i++) {
+        double u0, v0, u1, v1;
+        er_homog_apply(&u0, &v0, H0, m[i].x0, m[i].y0);
+        er_homog_apply(&u1, &v1, H1, m[i].x1, m[i].y1);
+        worst = fmax(worst, fabs(v0 - v1));
+    }
+    check(worst < 1e-6 && fr.inliers_outside == 0, "rows differ by %g, %d outside", worst,
+          fr.inliers_outside);
+    check(er_metrics_compute(&mt, H0, 640, 480) && fabs(mt.orthogonality_deg - 90) < 1e-3,
+          "Loop-Zhang orthogonality %g", mt.orthogonality_deg);
+    {
+        er_image *im = er_image_new(64, 48, 1, &err);
+        unsigned char out[32 * 24];
+        double Hi[9] = {2, 0, 0.5, 0, 2, 0.5, 0, 0, 1};
+        check(im && er_warp_to_bytes(out, 1, NULL, 32, 24, im, Hi, ER_INTERP_BICUBIC, 0, 1, 1,
+                                     NULL) == 32 * 24, "warp");
+        er_image_delete(im);
+    }
+    return check_report("test_lib_plain");
+}
