@@ -23,6 +23,7 @@ import math
 import os
 import struct
 import sys
+import shutil
 import tempfile
 import time
 import zlib
@@ -140,10 +141,20 @@ def cloud(P0, P1, n, rng):
 
 
 def F_of(P0, P1):
-    c0 = -np.linalg.solve(P0[:, :3], P0[:, 3])
-    e1 = P1 @ np.r_[c0, 1]
-    E = np.array([[0, -e1[2], e1[1]], [e1[2], 0, -e1[0]], [-e1[1], e1[0], 0]])
-    return E @ P1[:, :3] @ np.linalg.inv(P0[:, :3])
+    """F of two cameras, x1^T F x0 = 0, as rectify_calibrated computes it
+    (its camera_F= line): one implementation, in src/lib/er_calibrated.c."""
+    tmp = tempfile.mkdtemp(prefix="er_fig_F_")
+    try:
+        f = lambda n: os.path.join(tmp, n)  # noqa: E731
+        save_matrix(f("P0.txt"), P0)
+        save_matrix(f("P1.txt"), P1)
+        im = tmp_png(tmp, 8, 8)
+        k = T.rectify_calibrated(im, im, f("P0.txt"), f("P1.txt"), f("H0.txt"), f("H1.txt"),
+                                 raw=True)
+        return np.array([float(v) for v in k["camera_F"].split()]).reshape(3, 3)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+        _blank.pop((tmp, 8, 8), None)
 
 
 def rectify_cameras(tmp, P0, P1, raw=False, typo=False, du0=None, name="r"):
@@ -462,7 +473,6 @@ def prepared(tmp, name, a, b, ratio):
     f = lambda n: os.path.join(tmp, "%s_%s" % (name, n))
     for k, src in enumerate((a, b)):
         if src.endswith(".png"):
-            import shutil
             shutil.copyfile(src, f("%d.png" % k))
         else:
             T.to_png(src, f("%d.png" % k))

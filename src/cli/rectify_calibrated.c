@@ -21,25 +21,6 @@
 
 #define PROG "rectify_calibrated"
 
-/* F of two cameras, x1^T F x0 = 0: F = [e1]_x Q1 Q0^-1 with e1 = P1 c0 the
- * image of the centre of camera 0 (Hartley & Zisserman, eq. 9.1 with the
- * pseudo-inverse of P0 replaced by Q0^-1, valid for finite cameras). */
-static void camera_F(double *F, const double *P0, const double *P1)
-{
-    double c0[3], Q0[9], Q1[9], Q0i[9], e1[3], E[9];
-    int i;
-    er_calib_centre(c0, P0);
-    for (i = 0; i < 3; i++) {
-        Q0[3 * i] = P0[4 * i]; Q0[3 * i + 1] = P0[4 * i + 1]; Q0[3 * i + 2] = P0[4 * i + 2];
-        Q1[3 * i] = P1[4 * i]; Q1[3 * i + 1] = P1[4 * i + 1]; Q1[3 * i + 2] = P1[4 * i + 2];
-        e1[i] = P1[4 * i] * c0[0] + P1[4 * i + 1] * c0[1] + P1[4 * i + 2] * c0[2] + P1[4 * i + 3];
-    }
-    er_mat3_inverse(Q0i, Q0);
-    er_mat3_cross(E, e1);
-    er_mat3_mul(F, E, Q1);
-    er_mat3_mul(F, F, Q0i);
-}
-
 static void mul34(double *Pn, const double *H, const double *P)
 {
     int i, j;
@@ -75,7 +56,7 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     opt.du0 = du0;
     if (er_calib_rectify(T[0], T[1], Pn[0], Pn[1], Po[0], Po[1], &opt, err) != ER_OK)
         goto done;
-    camera_F(in.F, Po[0], Po[1]);
+    er_calib_fundamental(in.F, Po[0], Po[1]);
     in.m = m;
     in.n = n;
     fo.mode = mode;
@@ -100,6 +81,14 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
                        er_matrix_write(pos[7], Pn[1], 3, 4, err) != ER_OK)))
         goto done;
     er_rect_cli_print(&fr, T[0], T[1], m, n);
+    {
+        double Fn[9];
+        memcpy(Fn, in.F, sizeof Fn);
+        er_mat3_normalize(Fn);
+        printf("camera_F=");
+        for (k = 0; k < 9; k++)
+            printf("%.17g%s", Fn[k], k < 8 ? " " : "\n");
+    }
     printf("condition_residual=%.3g\n", er_rect_condition(in.F, T[0], T[1]));
     if (er_fund_epipoles(e0, e1, in.F)) {
         char b0[128], b1[128];

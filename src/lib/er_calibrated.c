@@ -157,3 +157,23 @@ int er_calib_rectify(double *T1, double *T2, double *Pn1, double *Pn2,
     }
     return ER_OK;
 }
+
+/* F of two cameras, x1^T F x0 = 0: F = [e1]_x Q1 Q0^-1 with e1 = P1 c0 the
+ * image of the centre of camera 0 (Hartley & Zisserman, eq. 9.1 with the
+ * pseudo-inverse of P0 replaced by Q0^-1, valid for finite cameras). */
+void er_calib_fundamental(double *F, const double *P0, const double *P1)
+{
+    double c0[3], Q0[9], Q1[9], Q0i[9], e1[3], E[9];
+    int i;
+    er_calib_centre(c0, P0);
+    for (i = 0; i < 3; i++) {
+        Q0[3 * i] = P0[4 * i]; Q0[3 * i + 1] = P0[4 * i + 1]; Q0[3 * i + 2] = P0[4 * i + 2];
+        Q1[3 * i] = P1[4 * i]; Q1[3 * i + 1] = P1[4 * i + 1]; Q1[3 * i + 2] = P1[4 * i + 2];
+        e1[i] = P1[4 * i] * c0[0] + P1[4 * i + 1] * c0[1] + P1[4 * i + 2] * c0[2] + P1[4 * i + 3];
+    }
+    er_mat3_inverse(Q0i, Q0);
+    er_mat3_cross(E, e1);
+    er_mat3_mul(F, E, Q1);
+    er_mat3_mul(F, F, Q0i);
+}
+

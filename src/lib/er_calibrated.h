@@ -41,6 +41,10 @@ int er_calib_art(double *A, double *R, double *t, const double *P);
 /* The optical centre c = -Q^-1 q (eq. 6). */
 int er_calib_centre(double *c, const double *P);
 
+/* F of two finite cameras, x1^T F x0 = 0: F = [e1]_x Q1 Q0^-1, e1 = P1 c0 the
+ * image of the centre of camera 0 (Hartley & Zisserman, eq. 9.1). */
+void er_calib_fundamental(double *F, const double *P0, const double *P1);
+
 typedef struct {
     int paper_typo;   /* 1: [A2,R2,t2] = art(Po1) as printed (A = A1) */
     double du0;       /* added to A(1,3) ("A(1,3) = A(1,3) + 160" in §6.1) */

@@ -53,8 +53,8 @@ static int f_refit(void *ctx, const int *idx, int k, double *model)
     return ok;
 }
 
-/* The larger of the two point-to-epipolar-line distances (er_fund_distances,
- * written out here: it is the inner loop of ORSA): |x1^T F x0| over the
+/* The larger of the two point-to-epipolar-line distances (er_fund_distances
+ * in single precision, the inner loop of ORSA): |x1^T F x0| over the
  * smaller of the norms of the first two coordinates of F x0 and F^T x1. */
 static void f_errors(void *ctx, const double *F, float *err, unsigned char *side)
 {
@@ -62,13 +62,8 @@ static void f_errors(void *ctx, const double *F, float *err, unsigned char *side
     int i;
     for (i = 0; i < p->n; i++) {
         const er_match *m = &p->m[i];
-        double l1a = F[0] * m->x0 + F[1] * m->y0 + F[2];
-        double l1b = F[3] * m->x0 + F[4] * m->y0 + F[5];
-        double l1c = F[6] * m->x0 + F[7] * m->y0 + F[8];
-        double l0a = F[0] * m->x1 + F[3] * m->y1 + F[6];
-        double l0b = F[1] * m->x1 + F[4] * m->y1 + F[7];
-        double r = fabs(m->x1 * l1a + m->y1 * l1b + l1c);
-        double n1 = l1a * l1a + l1b * l1b, n0 = l0a * l0a + l0b * l0b;
+        double l1[3], l0[2], r = fabs(er_fund_lines(l1, l0, F, m));
+        double n1 = l1[0] * l1[0] + l1[1] * l1[1], n0 = l0[0] * l0[0] + l0[1] * l0[1];
         double nmin = n0 < n1 ? n0 : n1;
         side[i] = n0 < n1 ? 0 : 1; /* the distance is larger in image 0 */
         err[i] = nmin > 0 ? (float)(r / sqrt(nmin)) : HUGE_VALF;

@@ -210,26 +210,16 @@ int er_fund_7point(double *F, const er_match *m)
 
 void er_fund_distances(double *d0, double *d1, const double *F, const er_match *m)
 {
-    double l1a = F[0] * m->x0 + F[1] * m->y0 + F[2]; /* F x0 */
-    double l1b = F[3] * m->x0 + F[4] * m->y0 + F[5];
-    double l1c = F[6] * m->x0 + F[7] * m->y0 + F[8];
-    double l0a = F[0] * m->x1 + F[3] * m->y1 + F[6]; /* F^T x1 */
-    double l0b = F[1] * m->x1 + F[4] * m->y1 + F[7];
-    double r = fabs(m->x1 * l1a + m->y1 * l1b + l1c);  /* |x1^T F x0| */
-    double n1 = sqrt(l1a * l1a + l1b * l1b), n0 = sqrt(l0a * l0a + l0b * l0b);
+    double l1[3], l0[2], r = fabs(er_fund_lines(l1, l0, F, m)); /* |x1^T F x0| */
+    double n1 = sqrt(l1[0] * l1[0] + l1[1] * l1[1]), n0 = sqrt(l0[0] * l0[0] + l0[1] * l0[1]);
     *d1 = n1 > 0 ? r / n1 : HUGE_VAL;
     *d0 = n0 > 0 ? r / n0 : HUGE_VAL;
 }
 
 double er_fund_sampson2(const double *F, const er_match *m)
 {
-    double l1a = F[0] * m->x0 + F[1] * m->y0 + F[2];
-    double l1b = F[3] * m->x0 + F[4] * m->y0 + F[5];
-    double l1c = F[6] * m->x0 + F[7] * m->y0 + F[8];
-    double l0a = F[0] * m->x1 + F[3] * m->y1 + F[6];
-    double l0b = F[1] * m->x1 + F[4] * m->y1 + F[7];
-    double r = m->x1 * l1a + m->y1 * l1b + l1c;
-    double d = l1a * l1a + l1b * l1b + l0a * l0a + l0b * l0b;
+    double l1[3], l0[2], r = er_fund_lines(l1, l0, F, m);
+    double d = l1[0] * l1[0] + l1[1] * l1[1] + l0[0] * l0[0] + l0[1] * l0[1];
     return d > 0 ? r * r / d : HUGE_VAL;
 }
 

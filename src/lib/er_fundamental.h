@@ -43,6 +43,20 @@ int er_fund_7point(double *F, const er_match *m);
 
 /* Distances of a match to its epipolar lines: d1 in image 1 (x1 to F x0),
  * d0 in image 0 (x0 to F^T x1).  Infinite when a line is undefined. */
+/* The epipolar lines of a match: l1 = F x0 (in image 1, 3 coordinates) and
+ * the first two coordinates of l0 = F^T x1 (in image 0); returns the
+ * residual x1^T F x0.  Inline: the inner loop of ORSA. */
+static inline double er_fund_lines(double *l1, double *l0, const double *F,
+                                   const er_match *m)
+{
+    l1[0] = F[0] * m->x0 + F[1] * m->y0 + F[2];
+    l1[1] = F[3] * m->x0 + F[4] * m->y0 + F[5];
+    l1[2] = F[6] * m->x0 + F[7] * m->y0 + F[8];
+    l0[0] = F[0] * m->x1 + F[3] * m->y1 + F[6];
+    l0[1] = F[1] * m->x1 + F[4] * m->y1 + F[7];
+    return m->x1 * l1[0] + m->y1 * l1[1] + l1[2];
+}
+
 void er_fund_distances(double *d0, double *d1, const double *F, const er_match *m);
 
 /* Sampson error (first-order geometric error) of a match, pixels:

@@ -65,6 +65,14 @@ static int gn_sums(const gn_problem *p, double h8, double *s1, double *s2)
  * image sum to 1).  The framing rescales every method to keep the total
  * area; the h8 found here is also the best under that normalisation to the
  * precision the tests measure. */
+static double gn_eps(const gn_problem *p, double h8, double *q);
+
+static double gn_eps_fn(double h8, void *ctx)
+{
+    double q;
+    return gn_eps(ctx, h8, &q);
+}
+
 static double gn_eps(const gn_problem *p, double h8, double *q)
 {
     double s1, s2;
@@ -86,7 +94,7 @@ static void rigid(double *T, double ox, double oy, double th)
 int er_rectify_gluckman(double *H0, double *H1, const er_rect_input *in, er_error *err)
 {
     double e0[3], e1[3], T0[9], T1[9], T0i[9], T1i[9], Fp[9], c0x, c0y, c1x, c1y;
-    double l[3], pc[3], th0, q = 1, best, h8, lo, hi, S;
+    double l[3], pc[3], th0, q = 1, best, h8, S;
     gn_problem p;
     int i, j, k;
     const double *F = in->F;
@@ -157,28 +165,10 @@ int er_rectify_gluckman(double *H0, double *H1, const er_rect_input *in, er_erro
     }
     /* h8: scan a bracket around f5/2, then golden section */
     S = 4 * (fabs(p.f6) + fabs(p.f8)) / fmin(in->h0, in->h1) + fabs(p.f5);
-    h8 = 0.5 * p.f5;
-    best = gn_eps(&p, h8, &q);
-    for (k = -400; k <= 400; k++) {
-        double t = 0.5 * p.f5 + S * k / 400.0, qq, v = gn_eps(&p, t, &qq);
-        if (v < best) {
-            best = v;
-            h8 = t;
-        }
-    }
+    h8 = er_minimize_1d(gn_eps_fn, &p, 0.5 * p.f5, 0.5 * p.f5 - S, 0.5 * p.f5 + S, 800, 0, 80,
+                        &best);
     if (!isfinite(best))
         return er_fail(err, ER_ERR, "Gluckman-Nayar: no h8 keeps the images finite");
-    lo = h8 - S / 400.0;
-    hi = h8 + S / 400.0;
-    for (k = 0; k < 80; k++) {
-        double g = 0.6180339887498949, a = hi - g * (hi - lo), b = lo + g * (hi - lo), qq;
-        if (gn_eps(&p, a, &qq) < gn_eps(&p, b, &qq))
-            hi = b;
-        else
-            lo = a;
-    }
-    if (gn_eps(&p, 0.5 * (lo + hi), &q) <= best)
-        h8 = 0.5 * (lo + hi);
     gn_eps(&p, h8, &q);
     {
         double h1 = sqrt(q);

@@ -349,3 +349,37 @@ int er_solve(double *A, double *b, int n)
     }
     return 1;
 }
+
+double er_minimize_1d(er_fn1 f, void *ctx, double x0, double lo, double hi, int n, int open,
+                      int iters, double *fx)
+{
+    const double g = 0.6180339887498949, step = (hi - lo) / n;
+    double best = f(x0, ctx), x = x0, a, b;
+    int k;
+    for (k = 0; k <= n - (open ? 1 : 0); k++) {
+        double t = lo + k * step, v = f(t, ctx);
+        if (v < best || (!isfinite(best) && isfinite(v))) {
+            best = v;
+            x = t;
+        }
+    }
+    a = x - step;
+    b = x + step;
+    for (k = 0; k < iters; k++) { /* golden section */
+        double u = b - g * (b - a), v = a + g * (b - a);
+        if (f(u, ctx) < f(v, ctx))
+            b = v;
+        else
+            a = u;
+    }
+    {
+        double mid = 0.5 * (a + b), vm = f(mid, ctx);
+        if (vm <= best) {
+            x = mid;
+            best = vm;
+        }
+    }
+    if (fx)
+        *fx = best;
+    return x;
+}

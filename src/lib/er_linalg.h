@@ -51,6 +51,17 @@ int er_svd3(double *U, double *s, double *V, const double *A);
  * Returns their number (0 to 3) in roots (increasing). */
 int er_cubic_roots(double *roots, double a, double b, double c, double d);
 
+/* A function of one variable, with its context. */
+typedef double (*er_fn1)(double x, void *ctx);
+
+/* The minimum of f on [lo, hi], for the 1-D problems of the rectifiers: the
+ * best of x0 and the n + 1 points lo + k (hi - lo) / n (k < n only when
+ * 'open', for a periodic f), refined by 'iters' golden-section steps in the
+ * bracket of one step around it.  Returns x; *fx (may be NULL) its value.
+ * Non-finite values never win. */
+double er_minimize_1d(er_fn1 f, void *ctx, double x0, double lo, double hi, int n, int open,
+                      int iters, double *fx);
+
 /* Solve the n x n linear system A x = b (row-major A, destroyed; b replaced
  * by x) by Gaussian elimination with partial pivoting; 0 when singular. */
 int er_solve(double *A, double *b, int n);

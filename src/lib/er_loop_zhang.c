@@ -60,6 +60,13 @@ static double quad(const double *Q, double l, double m)
     return Q[0] * l * l + (Q[1] + Q[2]) * l * m + Q[3] * m * m;
 }
 
+static double objective(const lz_forms *f, double th);
+
+static double objective_fn(double th, void *ctx)
+{
+    return objective(ctx, th);
+}
+
 static double objective(const lz_forms *f, double th)
 {
     double l = cos(th), m = sin(th);
@@ -117,7 +124,7 @@ int er_rectify_loop_zhang(double *H0, double *H1, const er_rect_input *in, er_er
     double e0[3], e1[3], E[9], w0[3], w1[3], v0[3], v1[3], z[3], th, best, Hs[9];
     const double *F = in->F;
     lz_forms f[2];
-    int i, k;
+    int i;
     if (!er_fund_epipoles(e0, e1, F))
         return er_fail(err, ER_ERR, "Loop-Zhang: cannot compute the epipoles");
     er_mat3_cross(E, e0);
@@ -132,30 +139,7 @@ int er_rectify_loop_zhang(double *H0, double *H1, const er_rect_input *in, er_er
         best = objective(f, th);
     }
     /* exact minimisation over the angle (period pi) */
-    {
-        double step = 3.14159265358979323846 / 3600, lo, hi, g = 0.6180339887498949;
-        int kbest = -1;
-        for (k = 0; k < 3600; k++) {
-            double v = objective(f, k * step);
-            if (v < best) {
-                best = v;
-                kbest = k;
-            }
-        }
-        if (kbest >= 0)
-            th = kbest * step;
-        lo = th - step;
-        hi = th + step;
-        for (k = 0; k < 60; k++) { /* golden section */
-            double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-            if (objective(f, a) < objective(f, b))
-                hi = b;
-            else
-                lo = a;
-        }
-        if (objective(f, 0.5 * (lo + hi)) <= best)
-            th = 0.5 * (lo + hi);
-    }
+    th = er_minimize_1d(objective_fn, f, th, 0, 3.14159265358979323846, 3600, 1, 60, &best);
     if (!isfinite(objective(f, th)))
         return er_fail(err, ER_ERR, "Loop-Zhang: no valid projective transform");
     z[0] = cos(th);
