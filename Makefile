@@ -46,7 +46,7 @@ LIBS_A   = $(B)/libercli.a $(B)/liberio.a $(B)/liber.a
 
 # Executables, and the glue each one links besides the three libraries.
 C_PROGS  = fit_fundamental warp_epipolar compose_pair rectify_hartley rectify_loop_zhang \
-           rectify_gluckman rectify_metrics rectify_calibrated
+           rectify_gluckman rectify_metrics rectify_calibrated rectify_polar
 GLUE_PROGS = sift_match to_png orsa_fundamental rectify_quasi_euclidean
 PROGS    = $(C_PROGS) $(GLUE_PROGS)
 GLUE_sift_match = $(B)/glue/er_opencv_sift.o

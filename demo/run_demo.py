@@ -38,7 +38,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import epirect  # noqa: E402
 from epirect import page  # noqa: E402
 
-UNCALIBRATED = list(epirect.METHODS)
+UNCALIBRATED = list(epirect.METHODS) + ["polar"]
 ALL_METHODS = UNCALIBRATED + ["calibrated"]
 LINES = 12
 # SIFT's memory grows by about 0.4 GB per megapixel and image: above this
@@ -48,7 +48,7 @@ MATCH_MAX_PIXELS = 3000000
 # The composites are for the page: reduced to this many pixels at most.
 COMPOSITE_MAX_PIXELS = 16000000
 METHOD_FILES = ("H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "rectified_1.png",
-                "original_0.png", "original_1.png", "composite.png")
+                "original_0.png", "original_1.png", "composite.png", "map0.txt", "map1.txt")
 TOP_FILES = ("input_0.png", "input_1.png", "matches.txt", "inliers.txt", "F.txt",
              "inputs_matches.png", "algo_info.txt", "summary.json", "index.html",
              "demo_failure.txt", "_identity.txt", "_m0.png", "_m1.png")
@@ -145,6 +145,39 @@ def copy_input(t, prog, src, dst, k):
                                     else ", copied"))
     else:
         prog.step("to_png %d" % k, t.to_png, src, dst)
+
+
+def rectify_polar(t, prog, out, entry):
+    """The polar rectification: its own outputs and figures (no homography)."""
+    d = os.path.join(out, "polar")
+    os.makedirs(d, exist_ok=True)
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    i0, i1 = os.path.join(out, "input_0.png"), os.path.join(out, "input_1.png")
+    t0 = time.time()
+    k = prog.step("rectify_polar", t.rectify_polar, i0, i1, os.path.join(out, "F.txt"),
+                  os.path.join(out, "inliers.txt"), f("rectified_0.png"), f("rectified_1.png"),
+                  f("map0.txt"), f("map1.txt"), lines=LINES)
+    seconds = time.time() - t0
+    prog.step("  compose_pair", t.compose_pair, f("rectified_0.png"), f("rectified_1.png"),
+              f("composite.png"), lines=LINES, max_pixels=COMPOSITE_MAX_PIXELS)
+    nan = float("nan")
+    entry.update({
+        "status": "ok", "error": "", "kind": "polar",
+        "output_size": [int(v) for v in k["output_size0"].split()],
+        "output_size1": [int(v) for v in k["output_size1"].split()],
+        "rect_error_px": {"mean": nan, "rms": float(k.get("rect_error_rms_px", "nan")),
+                          "max": float(k.get("rect_error_max_px", "nan"))},
+        "rect_error_input_rms_px": float(k.get("rect_error_input_rms_px", "nan")),
+        "orthogonality_deg": [nan, nan], "aspect_ratio": [nan, nan], "area_ratio": [nan, nan],
+        "midline_length_ratio": [nan, nan],
+        "disparity_range": [float(k.get("disparity_min", "nan")),
+                            float(k.get("disparity_max", "nan"))],
+        "min_local_scale": float(k["min_local_scale"]),
+        "valid_fraction": epirect.floats(k["valid_fraction"]),
+        "inliers_outside": len(epirect.read_matches(os.path.join(out, "inliers.txt"))) -
+        int(k.get("inliers_located", "0")),
+        "seconds": round(seconds, 4), "warnings": [],
+    })
 
 
 def rectify_one(t, prog, name, a, cameras, out, entry):
@@ -275,8 +308,12 @@ def messages_of(summary):
             out.append("%s: %s." % (page.TITLES[n], m["error"].split(": ", 1)[-1]))
         for w in m.get("warnings", []):
             out.append("%s: %s." % (page.TITLES[n], w))
-    if summary["methods"] and all(m["status"] != "ok" for m in summary["methods"].values()):
+    ms = summary["methods"]
+    if ms and all(m["status"] != "ok" for m in ms.values()):
         out.insert(0, "No method could rectify this pair.")
+    elif ms.get("polar", {}).get("status") == "ok" and len(ms) > 1 and \
+            all(m["status"] != "ok" for n, m in ms.items() if n != "polar"):
+        out.insert(0, "No homography can rectify this pair: the polar rectification is shown.")
     return out
 
 
@@ -311,7 +348,10 @@ def run(a, out):
         entry = {"status": "failed", "error": ""}
         summary["methods"][name] = entry
         try:
-            rectify_one(t, prog, name, a, cameras, out, entry)
+            if name == "polar":
+                rectify_polar(t, prog, out, entry)
+            else:
+                rectify_one(t, prog, name, a, cameras, out, entry)
         except epirect.ToolError as e:
             entry["error"] = e.message
     messages = messages_of(summary)
@@ -328,7 +368,9 @@ def parse_args(argv):
     ap.add_argument("im0")
     ap.add_argument("im1")
     ap.add_argument("--out", required=True)
-    ap.add_argument("--method", default="all", choices=["all"] + ALL_METHODS)
+    ap.add_argument("--method", default="all", choices=["all"] + ALL_METHODS,
+                    help="all: every uncalibrated method, polar included (and calibrated "
+                         "with camera matrices)")
     cams = ap.add_mutually_exclusive_group()
     cams.add_argument("--cameras", nargs=2, metavar=("P0.txt", "P1.txt"))
     cams.add_argument("--cameras-if-present", nargs=2, metavar=("P0.txt", "P1.txt"),

@@ -39,15 +39,20 @@ def test_default_pair_end_to_end():
     assert s["image0"] == {"w": 612, "h": 459} and s["image1"] == {"w": 612, "h": 459}
     assert s["matches"] >= 50 and s["inliers"] >= 50
     assert len(s["F"]) == 3 and all(len(r) == 3 for r in s["F"])
-    assert set(s["methods"]) == {"hartley", "loop_zhang", "gluckman", "quasi_euclidean"}
+    assert set(s["methods"]) == {"hartley", "loop_zhang", "gluckman", "quasi_euclidean", "polar"}
     for name, m in s["methods"].items():
         assert m["status"] == "ok", (name, m["error"])
-        for key in ("H0", "H1", "output_size", "rect_error_px", "orthogonality_deg",
-                    "aspect_ratio", "area_ratio", "disparity_range", "seconds"):
+        keys = ("output_size", "rect_error_px", "disparity_range", "seconds") + (
+            ("min_local_scale", "valid_fraction") if name == "polar" else
+            ("H0", "H1", "orthogonality_deg", "aspect_ratio", "area_ratio"))
+        for key in keys:
             assert key in m, (name, key)
         assert m["rect_error_px"]["rms"] < 1.0, (name, m["rect_error_px"])
-        for f in ("H0.txt", "H1.txt", "rectified_0.png", "rectified_1.png", "original_0.png",
-                  "original_1.png", "composite.png"):
+        files = ("map0.txt", "map1.txt", "rectified_0.png", "rectified_1.png",
+                 "composite.png") if name == "polar" else (
+                 "H0.txt", "H1.txt", "rectified_0.png", "rectified_1.png", "original_0.png",
+                 "original_1.png", "composite.png")
+        for f in files:
             assert os.path.getsize(os.path.join(out, name, f)) > 0, (name, f)
     info = dict(l.split("=", 1) for l in open(os.path.join(out, "algo_info.txt")).read().split("\n") if l)
     assert info["loop_zhang_status"] == "ok" and int(info["inliers"]) == s["inliers"]
@@ -133,6 +138,9 @@ def test_epipole_inside_polarect():
     assert p.returncode == 0, p.stdout + p.stderr
     s = json.load(open(os.path.join(out, "summary.json")))
     for name, m in s["methods"].items():
+        if name == "polar":   # any geometry: it rectifies this pair
+            assert m["status"] == "ok" and m["min_local_scale"] >= 1 - 1e-9, m
+            continue
         assert m["status"] == "failed", name
         assert "epipole inside image" in m["error"], (name, m["error"])
     page = open(os.path.join(out, "index.html")).read()

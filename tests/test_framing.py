@@ -49,5 +49,6 @@ def test_demo_default_framing_on_books():
     s = json.load(open(os.path.join(out, "summary.json")))
     for name, m in s["methods"].items():
         assert m["status"] == "ok", (name, m["error"])
-        assert m["frame"] == "valid" and m["inliers_outside"] == 0, (name, m)
+        assert m["inliers_outside"] == 0, (name, m)
+        assert name == "polar" or m["frame"] == "valid", (name, m)
         assert min(m["valid_fraction"]) >= 0.4, (name, m["valid_fraction"])

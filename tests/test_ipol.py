@@ -122,17 +122,17 @@ def test_ddl_is_ipol_shaped():
         assert "$" + i in DDL["run"], i
     methods = next(p for p in DDL["params"] if p["id"] == "method")["values"].values()
     assert set(methods) == {"all", "hartley", "loop_zhang", "gluckman", "quasi_euclidean",
-                            "calibrated"}
+                            "polar", "calibrated"}
     for r in DDL["results"]:
         assert r["type"] in ("gallery", "html_file", "text_file", "file_download", "message")
     assert any(r["type"] == "message" for r in DDL["results"])
 
 
 def test_replay_default_pair_every_method():
-    for method in ("all", "hartley", "loop_zhang", "gluckman", "quasi_euclidean"):
+    for method in ("all", "hartley", "loop_zhang", "gluckman", "quasi_euclidean", "polar"):
         work, code, info, params, err = replay(BOOKS, {"method": method})
         check_success(work, code, info, params, err)
-        for m in ("hartley", "loop_zhang", "gluckman", "quasi_euclidean"):
+        for m in ("hartley", "loop_zhang", "gluckman", "quasi_euclidean", "polar"):
             want = "1" if method in ("all", m) else "0"
             assert info[m + "_ok"] == want, (method, m, info)
         assert info["calibrated_ok"] == "0"
@@ -185,7 +185,9 @@ def test_replay_epipole_inside():
     assert not os.path.exists(os.path.join(w, "demo_failure.txt"))
     for m in ("hartley", "loop_zhang", "gluckman", "quasi_euclidean"):
         assert info[m + "_ok"] == "0", info
+    assert info["polar_ok"] == "1", info
     assert "epipole inside image" in info["message"], info["message"]
+    assert "polar rectification is shown" in info["message"], info["message"]
     for f in named_files(info, params):
         assert os.path.isfile(os.path.join(w, f)), f
     shutil.rmtree(w)

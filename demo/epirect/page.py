@@ -6,7 +6,8 @@ import os
 import string
 
 TITLES = {"hartley": "Hartley", "loop_zhang": "Loop-Zhang", "gluckman": "Gluckman-Nayar",
-          "quasi_euclidean": "Quasi-Euclidean", "calibrated": "Calibrated (Fusiello-Trucco-Verri)"}
+          "quasi_euclidean": "Quasi-Euclidean", "calibrated": "Calibrated (Fusiello-Trucco-Verri)",
+          "polar": "Polar (Pollefeys-Koch-Van Gool)"}
 
 # The comparison table: (title, value of a method, printf format); lower is better.
 COLUMNS = [
@@ -49,6 +50,10 @@ def _pair(d, a, b, alt):
 def render(out, summary, lines):
     """The page's HTML for the summary of a run written into out."""
     methods = summary["methods"]
+    homog_ok = [n for n, m in methods.items() if m["status"] == "ok" and n != "polar"]
+    if "polar" in methods and not homog_ok:  # the only result: shown first
+        methods = dict([("polar", methods["polar"])] +
+                       [(n, m) for n, m in methods.items() if n != "polar"])
     ok = [n for n, m in methods.items() if m["status"] == "ok"]
     best = _best(summary, ok)
     s = summary
@@ -63,9 +68,10 @@ def render(out, summary, lines):
     if os.path.exists(os.path.join(out, "inputs_matches.png")):
         b.append("<h2>Input pair and matches (inliers green, outliers red)</h2>"
                  "<img src='inputs_matches.png' alt='input pair'>")
-    if ok:
-        b.append("<h2>Original pair with epipolar lines (%s)</h2>" % _e(TITLES[ok[0]]))
-        b.append(_pair(ok[0], "original_0.png", "original_1.png", "original"))
+    shown = [n for n in ok if methods[n].get("kind") != "polar"]
+    if shown:
+        b.append("<h2>Original pair with epipolar lines (%s)</h2>" % _e(TITLES[shown[0]]))
+        b.append(_pair(shown[0], "original_0.png", "original_1.png", "original"))
     b.append("<h2>Comparison</h2><table><tr><th>method</th>%s</tr>" %
              "".join("<th>%s</th>" % _e(c[0]) for c in COLUMNS))
     for n, m in methods.items():
@@ -86,6 +92,20 @@ def render(out, summary, lines):
             continue
         for w in m.get("warnings", []):
             b.append("<p class='warning'>Warning: %s</p>" % _e(w))
+        if m.get("kind") == "polar":
+            vf = m.get("valid_fraction") or [float("nan")] * 2
+            b.append("<p>Polar rectification: each row is one pair of corresponding epipolar "
+                     "half-lines, each column a distance to the epipole (%dx%d and %dx%d; %.0f%% "
+                     "and %.0f%% image; minimum local scale %.2f: no pixel compressed; inlier "
+                     "row error %s px in the original, %s output rows).  Maps back to the "
+                     "originals: <a href='%s/map0.txt'>map0.txt</a>, "
+                     "<a href='%s/map1.txt'>map1.txt</a>.</p>"
+                     % (m["output_size"][0], m["output_size"][1], m["output_size1"][0],
+                        m["output_size1"][1], 100 * vf[0], 100 * vf[1], m["min_local_scale"],
+                        _num(m.get("rect_error_input_rms_px"), "%.3f"),
+                        _num(m["rect_error_px"]["rms"], "%.3f"), n, n))
+            b.append("<img src='%s/composite.png' alt='%s composite'>" % (n, n))
+            continue
         vf = m.get("valid_fraction") or [float("nan")] * 2
         b.append("<p>Rectified pair (%dx%d each, framing '%s': %.0f%% and %.0f%% of the "
                  "canvases covered by the images, %d inliers outside; image 1 moved by %s px "

@@ -104,6 +104,14 @@ class Tools:
         self._opt(a, "margin", margin)
         return self.run("rectify_" + method, *(a + [im0, im1, F, inliers, H0, H1]))
 
+    def rectify_polar(self, im0, im1, F, inliers, out0, out1, map0=None, map1=None, lines=None,
+                      interp=None):
+        a = []
+        self._opt(a, "lines", lines)
+        self._opt(a, "interp", interp)
+        files = [im0, im1, F, inliers, out0, out1] + ([map0, map1] if map0 else [])
+        return self.run("rectify_polar", *(a + files))
+
     def rectify_calibrated(self, im0, im1, P0, P1, H0, H1, Pn0=None, Pn1=None, frame=None,
                            matches=None, raw=False, paper_typo=False, shift_u0=None):
         a = []

@@ -57,9 +57,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     long valid;
     er_interp interp;
     (void)npos;
-    interp = strcmp(o->interp, "bilinear") == 0 ? ER_INTERP_BILINEAR
-                     : strcmp(o->interp, "bicubic") == 0 ? ER_INTERP_BICUBIC
-                                                          : ER_INTERP_SPLINE;
+    interp = er_interp_named(o->interp);
     if (er_matrix_read(H, 3, 3, pos[1], err) != ER_OK)
         return ER_ERR;
     er_mat3_normalize(H); /* any scale: 1e300 H is H */

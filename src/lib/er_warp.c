@@ -382,3 +382,23 @@ long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
     }
     return valid;
 }
+
+int er_warp_sample(float *out, const er_image *prepared, double u, double v, er_interp interp,
+                   float fill)
+{
+    int k;
+    if (!(u >= -0.5 && u <= prepared->w - 0.5 && v >= -0.5 && v <= prepared->h - 0.5)) {
+        for (k = 0; k < prepared->c; k++)
+            out[k] = fill;
+        return 0;
+    }
+    sample(out, prepared, u, v, interp);
+    return 1;
+}
+
+er_interp er_interp_named(const char *name)
+{
+    return strcmp(name, "bilinear") == 0  ? ER_INTERP_BILINEAR
+           : strcmp(name, "bicubic") == 0 ? ER_INTERP_BICUBIC
+                                          : ER_INTERP_SPLINE;
+}

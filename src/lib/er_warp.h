@@ -34,6 +34,10 @@
 
 typedef enum { ER_INTERP_BILINEAR, ER_INTERP_BICUBIC, ER_INTERP_SPLINE } er_interp;
 
+/* The interpolation of a name: "bilinear", "bicubic", anything else spline
+ * (the option tables of the executables list the three). */
+er_interp er_interp_named(const char *name);
+
 /* Prepare the input for sampling, in place: the B-spline prefilter for
  * ER_INTERP_SPLINE (nothing for the others). */
 int er_warp_prepare(er_image *in, er_interp interp, er_error *err);
@@ -55,5 +59,11 @@ long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
                       int H, const er_image *prepared, const double *Hinv,
                       er_interp interp, float fill, int antialias, int nthreads,
                       int *max_samples);
+
+/* The value at the point (u, v) of a prepared input (its c channels into
+ * out), for maps other than homographies (polar rectification); 'fill'
+ * outside the input domain.  Returns 1 inside, 0 outside. */
+int er_warp_sample(float *out, const er_image *prepared, double u, double v, er_interp interp,
+                   float fill);
 
 #endif

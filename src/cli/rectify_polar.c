@@ -1,0 +1,223 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* rectify_polar - polar rectification of a pair (Pollefeys, Koch, Van Gool,
+ * ICCV 1999): one output row per pair of corresponding epipolar half-lines,
+ * for any geometry, epipoles inside the images included (er_polar.h).
+ * Resampling as warp_epipolar's (no pixel is compressed: no anti-aliasing
+ * needed), every N-th row drawn and the inliers marked; the map of each
+ * output image back to its original written on request. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "er_cli.h"
+#include "er_draw.h"
+#include "er_linalg.h"
+#include "er_io.h"
+#include "er_png.h"
+#include "er_polar.h"
+#include "er_rect_cli.h"
+#include "er_rectify.h"
+#include "er_warp.h"
+
+#define PROG "rectify_polar"
+
+typedef struct {
+    int lines, level, max_rows;
+    const char *interp;
+} opts_t;
+
+/* The resampled image k, with its overlays, written to path. */
+static int resample(const char *path, er_image *in, const er_polar *p, int k,
+                    const er_match *m, int n, const opts_t *o, er_interp interp, double *valid,
+                    er_error *err)
+{
+    int W = p->width[k], H = p->rows, i, j, r;
+    long inside = 0;
+    er_canvas *cv = er_canvas_new(W, H, err);
+    float *row = malloc(sizeof *row * (size_t)W * in->c);
+    if (!cv || !row) {
+        er_canvas_delete(cv);
+        free(row);
+        return cv ? er_fail(err, ER_ERR_ALLOC, "out of memory") : ER_ERR;
+    }
+    for (i = 0; i < H; i++) {
+        for (j = 0; j < W; j++) {
+            double x, y;
+            er_polar_point(p, k, i, j, &x, &y);
+            inside += er_warp_sample(row + (size_t)in->c * j, in, x, y, interp, 0);
+        }
+        er_canvas_set_row(cv, i, row, in->c);
+    }
+    for (i = 0; i < o->lines; i++) {
+        double y = (i + 0.5) * H / o->lines;
+        er_canvas_line(cv, -1, y, W, y, ER_LINE_COLOURS[i % ER_NLINE_COLOURS]);
+    }
+    for (i = 0; i < n; i++) {
+        double rr, cc;
+        if (er_polar_locate(p, k, k ? m[i].x1 : m[i].x0, k ? m[i].y1 : m[i].y0, &rr, &cc))
+            er_canvas_cross(cv, cc, rr, 4, ER_INLIER_COLOUR);
+    }
+    r = er_png_write8(path, cv->rgb, W, H, 3, o->level, err);
+    *valid = (double)inside / ((double)W * H);
+    er_canvas_delete(cv);
+    free(row);
+    return r;
+}
+
+static int write_map(const char *path, const er_polar *p, int k, er_error *err)
+{
+    er_atomic a;
+    FILE *f = er_atomic_open(&a, path, err);
+    int i;
+    if (!f)
+        return ER_ERR;
+    fprintf(f, "# polar rectification map of image %d (rectify_polar)\n"
+               "# output pixel (row i, column j) <- the point e + (r0_i + j) (cos theta_i, "
+               "sin theta_i) of image %d\n", k, k);
+    fprintf(f, "epipole %.17g %.17g\nrows %d\ncolumns %d\n# theta_i r0_i\n", p->e[k][0],
+            p->e[k][1], p->rows, p->width[k]);
+    for (i = 0; i < p->rows; i++)
+        fprintf(f, "%.17g %.17g\n", p->theta[k][i], p->r0[k][i]);
+    return er_atomic_commit(&a, err);
+}
+
+/* The angle of image 0 at a fractional row. */
+static double theta_at(const er_polar *p, double row)
+{
+    int i = (int)floor(row);
+    if (i < 0)
+        i = 0;
+    if (i >= p->rows - 1)
+        i = p->rows - 2;
+    return p->theta[0][i] + (row - i) * (p->theta[0][i + 1] - p->theta[0][i]);
+}
+
+/* The inliers in both outputs.  The rectification error of an inlier: the
+ * angle between the half-line of x0 and the line paired with that of x1,
+ * taken modulo pi (a point within a few pixels of an epipole can fall on
+ * the opposite half-line: counted as an orientation conflict), in output
+ * rows at x0's row and in pixels of image 0 at x0's radius; the disparity:
+ * column of image 1 minus column of image 0. */
+static void figures(const er_polar *p, const er_match *m, int n)
+{
+    double s = 0, worst = 0, si = 0;
+    er_match *cols = malloc(sizeof *cols * (size_t)(n ? n : 1));
+    int i, k = 0, conflicts = 0;
+    er_disparity dr;
+    double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    for (i = 0; i < n && cols; i++) {
+        double r0, c0, r1, c1, a0, dt, step, rows, rad;
+        int i0;
+        if (!er_polar_locate(p, 0, m[i].x0, m[i].y0, &r0, &c0) ||
+            !er_polar_locate(p, 1, m[i].x1, m[i].y1, &r1, &c1))
+            continue;
+        a0 = theta_at(p, r0);
+        dt = remainder(a0 - theta_at(p, r1), 2 * 3.14159265358979323846);
+        if (fabs(dt) > 0.5 * 3.14159265358979323846) {
+            conflicts++;
+            dt = remainder(dt, 3.14159265358979323846);
+        }
+        i0 = (int)floor(r0) < p->rows - 1 ? (int)floor(r0) : p->rows - 2;
+        step = fabs(p->theta[0][i0 + 1] - p->theta[0][i0]);
+        rows = step > 0 ? fabs(dt) / step : 0;
+        rad = hypot(m[i].x0 - p->e[0][0], m[i].y0 - p->e[0][1]);
+        s += rows * rows;
+        worst = fmax(worst, rows);
+        si += (sin(dt) * rad) * (sin(dt) * rad);
+        cols[k].x0 = c0;
+        cols[k].y0 = r0;
+        cols[k].x1 = c1;
+        cols[k].y1 = r1;
+        k++;
+    }
+    printf("inliers_located=%d\norientation_conflicts=%d\n", k, conflicts);
+    printf("rect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n", k ? sqrt(s / k) : 0, worst);
+    printf("rect_error_input_rms_px=%.6g\n", k ? sqrt(si / k) : 0);
+    if (k && er_disparity_range(&dr, I, I, cols, k) == ER_OK)
+        er_rect_cli_print_disparity(&dr);
+    free(cols);
+}
+
+static int run(char **pos, int npos, void *ctx, er_error *err)
+{
+    const opts_t *o = ctx;
+    er_image *im[2] = {NULL, NULL};
+    er_match *m = NULL;
+    er_polar p;
+    double F[9], valid[2];
+    int n = 0, k, r = ER_ERR;
+    er_interp interp = er_interp_named(o->interp);
+    memset(&p, 0, sizeof p);
+    for (k = 0; k < 2; k++)
+        if (er_png_read(&im[k], pos[k], err) != ER_OK)
+            goto done;
+    if (er_matrix_read(F, 3, 3, pos[2], err) != ER_OK ||
+        er_matches_read(&m, NULL, &n, pos[3], err) != ER_OK)
+        goto done;
+    if ((k = er_matches_check(m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h)) >= 0) {
+        er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[3], k + 1);
+        goto done;
+    }
+    er_mat3_normalize(F);
+    if (n > 0 && er_rect_check_inliers(F, m, n, err) != ER_OK)
+        goto done;
+    if (er_polar_build(&p, F, m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h, o->max_rows,
+                       err) != ER_OK)
+        goto done;
+    for (k = 0; k < 2; k++)
+        if (er_warp_prepare(im[k], interp, err) != ER_OK ||
+            resample(pos[4 + k], im[k], &p, k, m, n, o, interp, &valid[k], err) != ER_OK)
+            goto done;
+    if (npos == 8 && (write_map(pos[6], &p, 0, err) != ER_OK ||
+                      write_map(pos[7], &p, 1, err) != ER_OK))
+        goto done;
+    printf("output_size0=%d %d\noutput_size1=%d %d\nrows=%d\n", p.width[0], p.rows,
+           p.width[1], p.rows, p.rows);
+    printf("min_local_scale=%.6g\nvalid_fraction=%.4f %.4f\n", p.min_scale, valid[0],
+           valid[1]);
+    printf("epipole0=%.6g %.6g\nepipole1=%.6g %.6g\n", p.e[0][0], p.e[0][1], p.e[1][0],
+           p.e[1][1]);
+    printf("orientation=%d\norientation_votes=%d\n", p.sign, p.oriented_by);
+    figures(&p, m, n);
+    r = ER_OK;
+done:
+    er_polar_free(&p);
+    er_image_delete(im[0]);
+    er_image_delete(im[1]);
+    free(m);
+    return r;
+}
+
+int main(int argc, char **argv)
+{
+    opts_t o;
+    const er_opt opts[] = {
+        {"interp", ER_OPT_CHOICE, &o.interp, "bicubic", 0, 0, "bilinear|bicubic|spline", NULL,
+         "interpolation (as warp_epipolar)", 0},
+        {"lines", ER_OPT_INT, &o.lines, "12", 0, 10000, NULL, "N",
+         "draw N evenly spaced rows (corresponding epipolar lines)", 0},
+        {"max-rows", ER_OPT_INT, &o.max_rows, "40000", 2, 1e7, NULL, "R",
+         "refuse an output of more than R rows", 0},
+        {"compression", ER_OPT_INT, &o.level, "1", 0, 9, NULL, "L",
+         "PNG (zlib) compression level", 0},
+    };
+    const er_cli cli = {
+        PROG, "im0.png im1.png F.txt inliers.txt out0.png out1.png [map0.txt map1.txt]",
+        "Polar rectification (Pollefeys, Koch, Van Gool 1999): any epipolar geometry, "
+        "epipoles inside the images included.",
+        "  im0.png, im1.png   the pair; F.txt with x1^T F x0 = 0\n"
+        "  inliers.txt        x0 y0 x1 y1 per line: orient the half-lines, drawn as crosses\n"
+        "  out0.png, out1.png the rectified images: row i of both is one pair of\n"
+        "                     corresponding epipolar half-lines, column j the radius\n"
+        "  map0.txt, map1.txt optional: the map back to the originals (format in\n"
+        "                     README.txt: epipole, then theta_i r0_i per row; output\n"
+        "                     pixel (i, j) <- e + (r0_i + j) (cos theta_i, sin theta_i))\n"
+        "stdout: output_size0=, output_size1=, rows=, min_local_scale= (>= 1: no pixel\n"
+        "  compressed), valid_fraction= (of each canvas covered by its image), epipole0=, epipole1=, orientation=, orientation_votes=,\n"
+        "  inliers_located=, orientation_conflicts=, rect_error_rms_px=, rect_error_max_px=\n"
+        "  (the inliers' row difference, output rows), rect_error_input_rms_px= (the same in\n"
+        "  pixels of image 0), disparity_min=, disparity_max= (column of image 1 minus image 0)\n",
+        opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo"};
+    return er_cli_run(&cli, argc, argv, run, &o);
+}

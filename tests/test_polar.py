@@ -1,0 +1,213 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
+"""Polar rectification: a synthetic forward motion along a textured
+corridor (the inside of a box, rendered here from two camera positions,
+the epipole inside both images; exact correspondences from the 3-D
+geometry), with the true F and with ORSA's; the real corridor of
+../shared/data/polarect; the books pair (epipole near); the map files;
+refusals."""
+import math
+import os
+
+from testlib import assert_error, kv, read_matches, run, shared, tmpdir, write_png
+
+W = H = 256
+FOCAL = 220.0
+BOX = (-2.0, 2.0, -1.5, 1.5, 14.0)   # x range, y range, far wall z
+
+
+def rot_y(a):
+    c, s = math.cos(a), math.sin(a)
+    return [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+
+
+# camera 1: moved forward (and a little sideways), turned by 2 degrees
+C1 = (0.15, 0.08, 1.2)
+R1 = rot_y(math.radians(2.0))
+
+
+def noise(u, v):
+    """Smooth value noise, two octaves: a texture SIFT can match."""
+    def lattice(i, j):
+        h = (i * 374761393 + j * 668265263) & 0xffffffff
+        h = ((h ^ (h >> 13)) * 1274126177) & 0xffffffff
+        return (h & 0xffff) / 65535.0
+
+    def octave(x, y):
+        i, j = math.floor(x), math.floor(y)
+        fx, fy = x - i, y - j
+        fx, fy = fx * fx * (3 - 2 * fx), fy * fy * (3 - 2 * fy)
+        a, b = lattice(i, j), lattice(i + 1, j)
+        c, d = lattice(i, j + 1), lattice(i + 1, j + 1)
+        return (a + (b - a) * fx) + ((c + (d - c) * fx) - (a + (b - a) * fx)) * fy
+    return 0.65 * octave(2.5 * u, 2.5 * v) + 0.35 * octave(7 * u + 11, 7 * v + 5)
+
+
+def hit(o, d):
+    """The first point of the box's walls on the ray o + t d (o inside)."""
+    x0, x1, y0, y1, zf = BOX
+    best, face = None, None
+    for axis, val, name in ((0, x0, "left"), (0, x1, "right"), (1, y0, "top"),
+                            (1, y1, "bottom"), (2, zf, "far")):
+        if abs(d[axis]) < 1e-12:
+            continue
+        t = (val - o[axis]) / d[axis]
+        if t > 1e-9 and (best is None or t < best):
+            best, face = t, name
+    p = [o[k] + best * d[k] for k in range(3)]
+    return p, face
+
+
+def shade(p, face):
+    u, v = {"left": (p[2], p[1]), "right": (p[2], p[1]), "top": (p[0], p[2]),
+            "bottom": (p[0], p[2]), "far": (p[0], p[1])}[face]
+    base = {"left": 60, "right": 90, "top": 120, "bottom": 40, "far": 150}[face]
+    return max(0, min(255, int(base + 150 * noise(u + 3 * len(face), v))))
+
+
+def project(p, cam):
+    """Pixel of the 3-D point p in camera 0 (cam 0) or 1."""
+    q = list(p)
+    if cam == 1:
+        q = [p[k] - C1[k] for k in range(3)]
+        q = [sum(R1[j][k] * q[j] for j in range(3)) for k in range(3)]  # R1^T (p - C1)
+    if q[2] <= 1e-9:
+        return None
+    return (FOCAL * q[0] / q[2] + (W - 1) / 2.0, FOCAL * q[1] / q[2] + (H - 1) / 2.0)
+
+
+def ray(cam, x, y):
+    d = [(x - (W - 1) / 2.0) / FOCAL, (y - (H - 1) / 2.0) / FOCAL, 1.0]
+    if cam == 0:
+        return (0.0, 0.0, 0.0), d
+    return C1, [sum(R1[j][k] * d[k] for k in range(3)) for j in range(3)]
+
+
+_scene = {}
+
+
+def scene():
+    """Both images (PNG paths), the exact correspondences, the true F."""
+    if _scene:
+        return _scene
+    d = tmpdir()
+    for cam in (0, 1):
+        px = []
+        for y in range(H):
+            for x in range(W):
+                o, dr = ray(cam, x, y)
+                px.append(shade(*hit(o, dr)))
+        write_png(os.path.join(d, "im%d.png" % cam), W, H, px)
+    dense = []
+    for y in range(2, H - 2, 6):
+        for x in range(2, W - 2, 6):
+            p, _ = hit(*ray(0, x, y))
+            q = project(p, 1)
+            if q and 0 <= q[0] <= W - 1 and 0 <= q[1] <= H - 1:
+                dense.append((x, y, q[0], q[1]))
+    # F = K^-T [t]x R K^-1 for x1 = K R1^T (X - C1): with X = K^-1 x0 depth-free,
+    # x1 ~ K R1^T (K^-1 x0 z - C1): E = R1^T [C1]x (x1^T E x0 = 0 in normalized coords)
+    C = C1
+    Cx = [[0, -C[2], C[1]], [C[2], 0, -C[0]], [-C[1], C[0], 0]]
+    Rt = [[R1[j][i] for j in range(3)] for i in range(3)]
+    E = [[sum(Rt[i][k] * Cx[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    Ki = [[1 / FOCAL, 0, -(W - 1) / 2.0 / FOCAL], [0, 1 / FOCAL, -(H - 1) / 2.0 / FOCAL],
+          [0, 0, 1]]
+    KiT = [[Ki[j][i] for j in range(3)] for i in range(3)]
+    F = [[sum(KiT[i][a] * sum(E[a][b] * Ki[b][j] for b in range(3)) for a in range(3))
+          for j in range(3)] for i in range(3)]
+    Fp = os.path.join(d, "F_true.txt")
+    with open(Fp, "w") as f:
+        f.write("\n".join(" ".join("%.17g" % v for v in r) for r in F) + "\n")
+    Dp = os.path.join(d, "dense.txt")
+    with open(Dp, "w") as f:
+        f.write("\n".join("%.9f %.9f %.9f %.9f" % m for m in dense) + "\n")
+    _scene.update(dir=d, im0=os.path.join(d, "im0.png"), im1=os.path.join(d, "im1.png"),
+                  F=Fp, dense=Dp, n=len(dense))
+    return _scene
+
+
+def polar(im0, im1, F, inl, d, *extra):
+    o0, o1 = os.path.join(d, "p0.png"), os.path.join(d, "p1.png")
+    return kv(run("rectify_polar", *extra, im0, im1, F, inl, o0, o1, check=0).stdout)
+
+
+def test_true_F_is_exact():
+    s = scene()
+    # the true F fits the exact correspondences (the rig is as built)
+    for x0, y0, x1, y1 in read_matches(s["dense"])[:50]:
+        F = [[float(v) for v in l.split()] for l in open(s["F"])]
+        l = [F[i][0] * x0 + F[i][1] * y0 + F[i][2] for i in range(3)]
+        assert abs(x1 * l[0] + y1 * l[1] + l[2]) / math.hypot(l[0], l[1]) < 1e-6
+    k = polar(s["im0"], s["im1"], s["F"], s["dense"], tmpdir())
+    e0 = [float(v) for v in k["epipole0"].split()]
+    assert 0 <= e0[0] < W and 0 <= e0[1] < H, "the epipole must be inside image 0: %s" % e0
+    assert int(k["inliers_located"]) >= 0.98 * s["n"], k
+    assert int(k["orientation_conflicts"]) == 0, k
+    assert float(k["rect_error_rms_px"]) <= 0.2, k           # dense, output rows
+    assert float(k["rect_error_input_rms_px"]) <= 0.2, k
+    assert float(k["min_local_scale"]) >= 1 - 1e-9, k
+    w, h = (int(v) for v in k["output_size0"].split())
+    assert w * h <= 4 * W * H, k
+
+
+def test_orsa_F_on_rendered_pair():
+    s = scene()
+    d = tmpdir()
+    m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "i.txt"))
+    run("sift_match", "--ratio", 0.8, s["im0"], s["im1"], m, check=0)
+    p = run("orsa_fundamental", s["im0"], s["im1"], m, F, inl)
+    assert p.returncode == 0, p.stderr
+    k = polar(s["im0"], s["im1"], F, s["dense"], d)   # dense ground truth as the test set
+    assert float(k["rect_error_input_rms_px"]) <= 0.3, k
+    assert int(k["inliers_located"]) >= 0.95 * s["n"], k
+
+
+def test_corridor_and_books_and_maps():
+    d = tmpdir()
+    ims = []
+    for n in ("corridor0", "corridor1"):
+        dst = os.path.join(d, n + ".png")
+        run("to_png", shared("polarect", n + ".jpg"), dst, check=0)
+        ims.append(dst)
+    m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "i.txt"))
+    run("sift_match", "--ratio", 0.8, ims[0], ims[1], m, check=0)
+    run("orsa_fundamental", ims[0], ims[1], m, F, inl, check=0)
+    maps = [os.path.join(d, "map%d.txt" % k) for k in (0, 1)]
+    k = polar(ims[0], ims[1], F, inl, d, "--lines", 8)
+    k = kv(run("rectify_polar", ims[0], ims[1], F, inl, os.path.join(d, "p0.png"),
+               os.path.join(d, "p1.png"), *maps, check=0).stdout)
+    w, h = (int(v) for v in k["output_size0"].split())
+    assert float(k["min_local_scale"]) >= 1 - 1e-9 and w * h <= 4 * 512 * 512, k
+    assert int(k["inliers_located"]) == len(read_matches(inl)), k
+    # the inliers' own epipolar error (ORSA's ~1.2 px RMS) is what remains
+    assert float(k["rect_error_input_rms_px"]) <= 1.5, k
+    # the map: output pixel (i, j) <- e + (r0_i + j) (cos theta_i, sin theta_i)
+    lines = [l for l in open(maps[0]) if not l.startswith("#")]
+    e = [float(v) for v in lines[0].split()[1:]]
+    assert int(lines[1].split()[1]) == h and len(lines) == 3 + h
+    th, r0 = (float(v) for v in lines[3 + h // 2].split())
+    assert math.hypot(e[0] - float(k["epipole0"].split()[0]), 0) < 1e-3
+    x, y = e[0] + (r0 + 10) * math.cos(th), e[1] + (r0 + 10) * math.sin(th)
+    assert -0.5 <= x <= 511.5 and -0.5 <= y <= 511.5
+    # books: epipole near image 0; every inlier kept, canvases mostly image
+    from testlib import DEMO_DATA
+    L, R = (os.path.join(DEMO_DATA, "books", n) for n in ("left.png", "right.png"))
+    run("sift_match", "--ratio", 0.8, L, R, m, check=0)
+    run("orsa_fundamental", L, R, m, F, inl, check=0)
+    k = polar(L, R, F, inl, d)
+    assert int(k["inliers_located"]) == len(read_matches(inl)), k
+    assert min(float(v) for v in k["valid_fraction"].split()) >= 0.4, k
+
+
+def test_refusals():
+    d = tmpdir()
+    im = os.path.join(d, "a.png")
+    write_png(im, 40, 30, [100] * 1200)
+    inl = os.path.join(d, "i.txt")
+    open(inl, "w").write("")
+    F = os.path.join(d, "F.txt")
+    open(F, "w").write("0 0 0\n0 0 -1\n0 1 0\n")   # rectified already: epipoles at infinity
+    p = run("rectify_polar", im, im, F, inl, os.path.join(d, "o0.png"),
+            os.path.join(d, "o1.png"))
+    assert_error(p, "rectify_polar", part="at infinity")
+    assert not os.path.exists(os.path.join(d, "o0.png"))
