@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
-"""Benchmark: orsa_fundamental (whole process, 10000 iterations) on 300 and
+"""Benchmark: orsa_fundamental (whole process, the exhaustive schedule: 10000 iterations) on 300 and
 3000 synthetic matches (30% outliers) and on the 330 carcassonne matches,
 against OpenCV's findFundamentalMat USAC_MAGSAC (in-process, same matches),
 as ratios of medians.
@@ -50,7 +50,7 @@ def main():
         tc, tm = [], []
         for _ in range(a.runs):
             t0 = time.perf_counter()
-            p = subprocess.run([EXE, "--iterations", "10000", i0, i1, mp,
+            p = subprocess.run([EXE, "--exhaustive", "--iterations", "10000", i0, i1, mp,
                                 os.path.join(d, "F.txt"), os.path.join(d, "i.txt")],
                                capture_output=True, text=True)
             tc.append(time.perf_counter() - t0)

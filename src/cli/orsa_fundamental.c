@@ -104,7 +104,7 @@ done:
 
 typedef struct {
     double precision, ransac;
-    int iterations, seed, refine, allowdeg;
+    int iterations, seed, refine, allowdeg, exhaustive;
 } opts_t;
 
 static int body(char **pos, int npos, void *ctx, er_error *err)
@@ -116,6 +116,7 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     p.precision = o->precision;
     p.ransac_threshold = o->ransac;
     p.iterations = o->iterations;
+    p.exhaustive = o->exhaustive;
     p.seed = o->seed ? (unsigned)o->seed : (unsigned)time(NULL);
     p.refine = o->refine ? er_fund_refine_sampson : NULL;
     p.check_degenerate = !o->allowdeg;
@@ -130,6 +131,10 @@ int main(int argc, char **argv)
          "cap on the inlier threshold, pixels (0 = automatic, the ORSA way)", 0},
         {"ransac", ER_OPT_DOUBLE, &o.ransac, "0", 0, 1e6, NULL, "T",
          "plain RANSAC with fixed threshold T pixels instead of ORSA (0 = off)", 0},
+        {"exhaustive", ER_OPT_FLAG, &o.exhaustive, NULL, 0, 0, NULL, NULL,
+         "draw 90% of the samples over all the matches, then 10% among the best inliers "
+         "(default: the published IPOL schedule, which moves to the inliers of the first "
+         "meaningful model and stops after the 10% reserve)", 0},
         {"iterations", ER_OPT_INT, &o.iterations, "10000", 1, 1e8, NULL, "N",
          "number of random samples", 0},
         {"seed", ER_OPT_INT, &o.seed, "42", 0, 2147483647, NULL, "S",

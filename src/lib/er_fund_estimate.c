@@ -15,6 +15,7 @@
 void er_fund_params_default(er_fund_params *p)
 {
     p->iterations = 10000;
+    p->exhaustive = 0;
     p->precision = 0;
     p->ransac_threshold = 0;
     p->seed = 42;
@@ -229,6 +230,7 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
     pb.ctx = &fp;
     er_rng_seed(&rng, p->seed);
     op.iterations = p->iterations;
+    op.schedule = p->exhaustive ? ER_ORSA_EXHAUSTIVE : ER_ORSA_IPOL;
     op.precision = p->precision;
     op.ransac_threshold = p->ransac_threshold;
     op.rng = &rng;

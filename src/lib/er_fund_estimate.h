@@ -19,7 +19,9 @@
 typedef int (*er_fund_refiner)(double *F, const er_match *m, int n, er_error *err);
 
 typedef struct {
-    int iterations;          /* ORSA samples, 10000 suggested */
+    int iterations;          /* ORSA samples at most, 10000 suggested */
+    int exhaustive;          /* 1: the exhaustive schedule of er_orsa.h; 0
+                                (suggested): the published IPOL schedule */
     double precision;        /* cap on the ORSA threshold, px; 0 = automatic */
     double ransac_threshold; /* > 0: plain RANSAC with this threshold, px */
     uint64_t seed;           /* random seed */

@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_orsa.c - see er_orsa.h.  The loop follows Moisan, Moulon, Monasse, IPOL
- * 2016, Algorithm 1: 'iterations' samples, of which the last 10% are drawn
- * among the inliers of the best model once a meaningful one exists. */
+ * 2016, Algorithm 1, with the schedule of its published code (or the
+ * exhaustive one): at most 'iterations' samples, 10% of them drawn among
+ * the inliers of the best meaningful model. */
 #include "er_orsa.h"
 
 #include <math.h>
@@ -287,7 +288,7 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
     niter -= reserve;
     res->ninliers = 0;
     for (it = 0; it < niter; it++) {
-        int nm, j;
+        int nm, j, better = 0;
         total++;
         if (refine)
             draw(sample, s, inl_pool, ninl_pool, par->rng);
@@ -309,7 +310,7 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
             }
             if (k > 0 && v < best) {
                 best = v;
-                found = 1;
+                found = better = 1;
                 memcpy(res->model, M, (size_t)pb->model_size * sizeof(double));
                 res->ninliers = 0;
                 for (i = 0; i < n; i++) {
@@ -331,18 +332,22 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
                 }
             }
         }
-        /* last 10%: sample among the inliers of the best meaningful model */
-        if (it + 1 == niter && reserve > 0 && found && best < 0 &&
-            res->ninliers > s) {
+        /* focused sampling: among the inliers of the best meaningful model -
+         * at once and on every better one (IPOL's schedule), or for the
+         * reserve after the main samples (exhaustive) */
+        if (!ransac && found && best < 0 && res->ninliers > s &&
+            ((par->schedule == ER_ORSA_IPOL && better) ||
+             (it + 1 == niter && reserve > 0))) {
             int i;
             ninl_pool = 0;
             for (i = 0; i < n; i++)
                 if (res->inlier[i])
                     inl_pool[ninl_pool++] = i;
             refine = 1;
-            niter = reserve;
-            reserve = 0;
-            it = -1;
+            if (reserve > 0) {
+                niter = it + 1 + reserve; /* the reserve, and no more */
+                reserve = 0;
+            }
         }
     }
     res->iterations = total;

@@ -48,8 +48,19 @@ typedef struct {
     void *ctx;
 } er_orsa_problem;
 
+/* How the samples are spent (both draw at most 'iterations'):
+ *   ER_ORSA_IPOL (suggested): the schedule of the published code (IPOL
+ *     2016.147, orsa.cpp): 10% of the samples are held in reserve; the first
+ *     time a meaningful model improves on the best, sampling moves to its
+ *     inliers (and to those of every later better model) and the run stops
+ *     after the reserve - about 1,000 samples when a good model comes early;
+ *   ER_ORSA_EXHAUSTIVE: 90% of the samples over all the data, then the
+ *     reserve among the inliers of the best meaningful model. */
+typedef enum { ER_ORSA_IPOL, ER_ORSA_EXHAUSTIVE } er_orsa_schedule;
+
 typedef struct {
-    int iterations;          /* samples drawn, 10000 suggested */
+    int iterations;          /* samples drawn at most, 10000 suggested */
+    er_orsa_schedule schedule;
     double precision;        /* cap on the inlier threshold e_k, pixels; 0: none */
     double ransac_threshold; /* > 0: plain RANSAC with this fixed threshold */
     er_rng *rng;
