@@ -53,8 +53,12 @@ def test_layers_include_downwards():
 def test_plain_c_program_links_the_library():
     exe = os.path.join(BUILD, "test_lib_plain")
     assert os.path.exists(exe), "make builds it with cc and -lm only"
-    p = subprocess.run(["ldd", exe], capture_output=True, text=True)
+    # the libraries the program itself names (a sanitizer build adds its
+    # runtimes, whose own dependencies ldd would list too)
+    p = subprocess.run(["readelf", "-d", exe], capture_output=True, text=True)
+    needed = [l for l in p.stdout.splitlines() if "(NEEDED)" in l]
+    assert needed, p.stdout + p.stderr
     for lib in ("ceres", "glog", "opencv", "png", "stdc++"):
-        assert lib not in p.stdout, (lib, p.stdout)
+        assert not [l for l in needed if lib in l], (lib, needed)
     p = subprocess.run([exe], capture_output=True, text=True)
     assert p.returncode == 0, p.stdout
