@@ -149,8 +149,9 @@ def test_bad_input():
 
 
 def test_antialiasing():
-    """Shrinking a 1-pixel stripe pattern by 2.7: with the anti-aliasing the
-    result is nearly uniform grey; without it, the stripes alias."""
+    """Shrinking a 1-pixel stripe pattern by 2.7: with the anti-aliasing (the
+    prefiltered levels, or the n x n supersampling) the result is nearly
+    uniform grey; without it, the stripes alias."""
     d = tmpdir()
     w, h = 120, 60
     src = os.path.join(d, "stripes.png")
@@ -158,16 +159,57 @@ def test_antialiasing():
     Hm = os.path.join(d, "S.txt")
     write_matrix(Hm, [[1 / 2.7, 0, 0.3], [0, 1 / 2.7, 0.1], [0, 0, 1]])
     outs = {}
-    for flag in ([], ["--no-antialias"]):
-        out = os.path.join(d, "o%d.png" % len(flag))
+    for name, flag in (("levels", []), ("supersample", ["--supersample"]),
+                       ("none", ["--no-antialias"])):
+        out = os.path.join(d, name + ".png")
         k = kv(run(PROG, "--size", 40, 20, "--interp", "bilinear", *flag, src, Hm, out,
                    check=0).stdout)
         _, _, _, px = read_png(out)
         vals = [px[y * 40 + x] for y in range(3, 17) for x in range(3, 37)]
         mean = sum(vals) / len(vals)
-        outs[bool(flag)] = (float(k["antialias_samples"]),
-                            math.sqrt(sum((v - mean) ** 2 for v in vals) / len(vals)))
-    assert outs[False][0] == 10, outs  # n = ceil(2 x 1.96 sqrt(2.7^2 - 1))
-    assert outs[True][0] == 1
-    assert outs[False][1] < 3, outs    # filtered: grey
-    assert outs[True][1] > 30, outs    # aliased stripes
+        outs[name] = (float(k["antialias_samples"]),
+                      math.sqrt(sum((v - mean) ** 2 for v in vals) / len(vals)))
+    assert outs["levels"][0] == 2, outs        # two levels blended
+    assert outs["supersample"][0] == 10, outs  # n = ceil(2 x 1.96 sqrt(2.7^2 - 1))
+    assert outs["none"][0] == 1
+    assert outs["levels"][1] < 3 and outs["supersample"][1] < 3, outs   # filtered: grey
+    assert outs["none"][1] > 30, outs          # aliased stripes
+
+
+def test_antialiasing_quality():
+    """Against the analytic answer - a sum of sinusoids (up to 0.47 cycles per
+    pixel) shrunk by s after the Gaussian of IPOL's rule, sigma = 0.8
+    sqrt(s^2 - 1), i.e. each wave attenuated by exp(-2 pi^2 sigma^2 |f|^2) -
+    the prefiltered levels are at least as close as the n x n supersampling
+    (PSNR, dB), at every scale; without anti-aliasing, far from it."""
+    d = tmpdir()
+    w, h = 420, 300
+    waves = [(0.05, 0.02, 40, 0.3), (0.13, -0.07, 30, 1.1), (0.27, 0.11, 25, 2.0),
+             (0.41, 0.23, 20, 0.7), (-0.2, 0.33, 25, 1.7)]
+
+    def val(x, y, sig):
+        v = 128.0
+        for fx, fy, a, ph in waves:
+            att = math.exp(-2 * math.pi ** 2 * sig * sig * (fx * fx + fy * fy))
+            v += a * att * math.cos(2 * math.pi * (fx * x + fy * y) + ph)
+        return v
+    src = os.path.join(d, "waves.png")
+    write_png(src, w, h, [max(0, min(255, int(round(val(x, y, 0)))))
+                          for y in range(h) for x in range(w)])
+    for s in (1.3, 2.0, 3.1, 5.0):
+        Hm = os.path.join(d, "H.txt")
+        write_matrix(Hm, [[1 / s, 0, 0], [0, 1 / s, 0], [0, 0, 1]])
+        W, Hh = int(w / s) - 2, int(h / s) - 2
+        sig = 0.8 * math.sqrt(s * s - 1)
+        ref = [val(x * s, y * s, sig) for y in range(Hh) for x in range(W)]
+        psnr = {}
+        for name, flag in (("levels", []), ("supersample", ["--supersample"]),
+                           ("none", ["--no-antialias"])):
+            out = os.path.join(d, "o.png")
+            run(PROG, "--size", W, Hh, *flag, src, Hm, out, check=0)
+            _, _, _, o = read_png(out)
+            err = [(o[i] - ref[i]) ** 2 for i in range(len(ref))
+                   if 8 <= i % W < W - 8 and 8 <= i // W < Hh - 8]
+            psnr[name] = 10 * math.log10(255 ** 2 / (sum(err) / len(err)))
+        assert psnr["levels"] >= psnr["supersample"] - 0.1, (s, psnr)
+        assert psnr["levels"] > 40 and psnr["none"] < 30, (s, psnr)

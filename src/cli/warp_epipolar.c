@@ -22,7 +22,7 @@
 #define PROG "warp_epipolar"
 
 typedef struct {
-    int size[2], lines, side, noaa, level, threads;
+    int size[2], lines, side, noaa, supersample, level, threads;
     double fill;
     const char *interp, *mask, *matches, *inliers, *original;
 } opts_t;
@@ -55,6 +55,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     int nsamples = 1;
     int W, Hh, y, nm = 0, ni = 0, npts, k, r = ER_ERR, overlay;
     long valid;
+    er_warp_levels levels = {0, {NULL}};
     er_interp interp;
     (void)npos;
     interp = er_interp_named(o->interp);
@@ -84,6 +85,11 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         for (y = 0; y < in->h; y++)
             er_canvas_set_row(orig, y, in->data + (size_t)y * in->w * in->c, in->c);
     }
+    /* the prefiltered levels (before the input is prepared: they are made
+     * from its samples, not from its spline coefficients) */
+    if (!o->noaa && !o->supersample &&
+        er_warp_levels_build(&levels, in, interp, er_warp_max_scale(Hi, W, Hh), err) != ER_OK)
+        goto done;
     if (er_warp_prepare(in, interp, err) != ER_OK)
         goto done;
     if (o->mask)
@@ -96,8 +102,12 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         er_fail(err, ER_ERR_ALLOC, "out of memory for a %dx%d output", W, Hh);
         goto done;
     }
-    valid = er_warp_to_bytes(cv ? cv->rgb : grey, cv ? 3 : 1, mask, W, Hh, in, Hi,
-                             interp, (float)o->fill, !o->noaa, o->threads, &nsamples);
+    if (!o->noaa && !o->supersample)
+        valid = er_warp_levels_to_bytes(cv ? cv->rgb : grey, cv ? 3 : 1, mask, W, Hh, &levels,
+                                        Hi, interp, (float)o->fill, o->threads, &nsamples);
+    else
+        valid = er_warp_to_bytes(cv ? cv->rgb : grey, cv ? 3 : 1, mask, W, Hh, in, Hi, interp,
+                                 (float)o->fill, !o->noaa, o->threads, &nsamples);
     if (valid < 0) {
         er_fail(err, ER_ERR_ALLOC, "out of memory");
         goto done;
@@ -134,6 +144,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     printf("output_size=%d %d\nvalid_fraction=%.6g\nantialias_samples=%d\n", W, Hh,
            (double)valid / ((double)W * Hh), nsamples);
 done:
+    er_warp_levels_free(&levels);
     er_image_delete(in);
     er_canvas_delete(cv);
     er_canvas_delete(orig);
@@ -157,6 +168,9 @@ int main(int argc, char **argv)
          "value of the pixels that map outside the input", 0},
         {"mask", ER_OPT_STRING, &o.mask, NULL, 0, 0, NULL, "FILE",
          "also write the validity mask (255 inside the input, 0 outside)", 'o'},
+        {"supersample", ER_OPT_FLAG, &o.supersample, NULL, 0, 0, NULL, NULL,
+         "anti-aliasing by n x n supersampling (the reference; default: prefiltered "
+         "levels, two samples per pixel)", 0},
         {"no-antialias", ER_OPT_FLAG, &o.noaa, NULL, 0, 0, NULL, NULL,
          "no anti-aliasing where H shrinks the image (one sample per pixel)", 0},
         {"lines", ER_OPT_INT, &o.lines, "0", 0, 10000, NULL, "N",

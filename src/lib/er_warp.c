@@ -214,9 +214,47 @@ static inline int inverse_map(double *u, double *v, const double *Hi, double x, 
     return *u >= -0.5 && *u <= w - 0.5 && *v >= -0.5 && *v <= h - 0.5;
 }
 
+/* The value at (u, v) of the input seen at the local scale ls, from the
+ * prefiltered levels: level t = 2 log2(ls), blended between its two
+ * neighbours (coordinates of octave o: u / 2^o, v / 2^o). */
+static void sample_levels(float *o, const er_warp_levels *L, double u, double v, double ls,
+                          er_interp interp)
+{
+    double t = 2 * log2(ls), w;
+    int k = (int)floor(t), c = L->level[0]->c, i;
+    float o2[4];
+    if (k >= L->n - 1) {
+        k = L->n - 1;
+        w = 0;
+    } else {
+        w = t - k;
+    }
+    {
+        double f = ldexp(1.0, -(k / 2));
+        sample(o, L->level[k], u * f, v * f, interp);
+    }
+    if (w > 0) {
+        double f = ldexp(1.0, -((k + 1) / 2));
+        sample(o2, L->level[k + 1], u * f, v * f, interp);
+        for (i = 0; i < c; i++)
+            o[i] = (float)((1 - w) * o[i] + w * o2[i]);
+    }
+}
+
+static int row_impl(float *row, unsigned char *mask, int W, int y, const er_image *in,
+                    const er_warp_levels *L, const double *Hi, er_interp interp, float fill,
+                    int antialias, int *max_samples);
+
 int er_warp_row(float *row, unsigned char *mask, int W, int y, const er_image *in,
                 const double *Hi, er_interp interp, float fill, int antialias,
                 int *max_samples)
+{
+    return row_impl(row, mask, W, y, in, NULL, Hi, interp, fill, antialias, max_samples);
+}
+
+static int row_impl(float *row, unsigned char *mask, int W, int y, const er_image *in,
+                    const er_warp_levels *L, const double *Hi, er_interp interp, float fill,
+                    int antialias, int *max_samples)
 {
     const int c = in->c;
     int x, k, valid = 0;
@@ -235,7 +273,15 @@ int er_warp_row(float *row, unsigned char *mask, int W, int y, const er_image *i
         valid++;
         if (mask)
             mask[x] = 255;
-        if (antialias) {
+        if (antialias && L) {
+            double ls = local_scale(Hi, x, y);
+            if (ls > 1.068 && L->n > 1) { /* sigma >= 0.3 px: see below */
+                sample_levels(o, L, u, v, ls, interp);
+                if (max_samples && 2 > *max_samples)
+                    *max_samples = 2;
+                continue;
+            }
+        } else if (antialias) {
             /* s input pixels per output pixel; the blur an alias-free
              * sampling needs is a Gaussian of sigma 0.8 sqrt(s^2 - 1) input
              * pixels (IPOL's homography tool), here a tent of the same
@@ -281,6 +327,7 @@ typedef struct {
     unsigned char *out, *mask;
     int c_out, W, H, y0, step, antialias, max_samples;
     const er_image *in;
+    const er_warp_levels *levels;
     const double *Hi;
     er_interp interp;
     float fill;
@@ -300,9 +347,9 @@ static void *warp_rows(void *arg)
     }
     for (y = j->y0; y < j->H; y += j->step) {
         unsigned char *o = j->out + (size_t)j->W * j->c_out * y;
-        j->valid += er_warp_row(row, j->mask ? j->mask + (size_t)j->W * y : NULL,
-                                j->W, y, j->in, j->Hi, j->interp, j->fill, j->antialias,
-                                &j->max_samples);
+        j->valid += row_impl(row, j->mask ? j->mask + (size_t)j->W * y : NULL,
+                             j->W, y, j->in, j->levels, j->Hi, j->interp, j->fill,
+                             j->antialias, &j->max_samples);
         for (x = 0; x < j->W; x++)
             for (k = 0; k < j->c_out; k++) {
                 float v = row[(size_t)c * x + (c == 1 ? 0 : k)] + 0.5f;
@@ -314,10 +361,44 @@ static void *warp_rows(void *arg)
     return NULL;
 }
 
+static long to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
+                     const er_image *in, const er_warp_levels *levels, const double *Hi,
+                     er_interp interp, float fill, int antialias, int nthreads,
+                     int *max_samples);
+
 long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
                       int H, const er_image *in, const double *Hi,
                       er_interp interp, float fill, int antialias, int nthreads,
                       int *max_samples)
+{
+    return to_bytes(out, c_out, mask, W, H, in, NULL, Hi, interp, fill, antialias, nthreads,
+                    max_samples);
+}
+
+long er_warp_levels_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
+                             const er_warp_levels *levels, const double *Hi, er_interp interp,
+                             float fill, int nthreads, int *max_samples)
+{
+    return to_bytes(out, c_out, mask, W, H, levels->level[0], levels, Hi, interp, fill, 1,
+                    nthreads, max_samples);
+}
+
+double er_warp_max_scale(const double *Hi, int W, int H)
+{
+    double smax = 0;
+    int i, j;
+    for (j = 0; j <= 32; j++)
+        for (i = 0; i <= 32; i++) {
+            double ls = local_scale(Hi, (W - 1) * i / 32.0, (H - 1) * j / 32.0);
+            smax = isfinite(ls) ? fmax(smax, ls) : HUGE_VAL;
+        }
+    return smax;
+}
+
+static long to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
+                     const er_image *in, const er_warp_levels *levels, const double *Hi,
+                     er_interp interp, float fill, int antialias, int nthreads,
+                     int *max_samples)
 {
     warp_job jobs[16];
     pthread_t th[16];
@@ -327,20 +408,11 @@ long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
         nthreads = 1;
     if (nthreads > 16)
         nthreads = 16;
-    if (antialias) {
-        /* the local scale of a homography varies smoothly: when it stays
-         * below 1.06 on a 33 x 33 grid of the output (no filter is used
-         * below 1.068), no pixel needs anti-aliasing: skip the test */
-        double smax = 0;
-        int i, j;
-        for (j = 0; j <= 32; j++)
-            for (i = 0; i <= 32; i++) {
-                double ls = local_scale(Hi, (W - 1) * i / 32.0, (H - 1) * j / 32.0);
-                smax = isfinite(ls) ? fmax(smax, ls) : HUGE_VAL;
-            }
-        if (smax < 1.06)
-            antialias = 0;
-    }
+    /* the local scale of a homography varies smoothly: when it stays below
+     * 1.06 on a 33 x 33 grid of the output (no filter is used below 1.068),
+     * no pixel needs anti-aliasing: skip the test */
+    if (antialias && er_warp_max_scale(Hi, W, H) < 1.06)
+        antialias = 0;
     /* one job per thread: the same task, rows t, t + nthreads, ... */
     memset(&jobs[0], 0, sizeof jobs[0]);
     jobs[0].out = out;
@@ -350,6 +422,7 @@ long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
     jobs[0].H = H;
     jobs[0].step = nthreads;
     jobs[0].in = in;
+    jobs[0].levels = levels;
     jobs[0].Hi = Hi;
     jobs[0].interp = interp;
     jobs[0].fill = fill;
@@ -401,4 +474,132 @@ er_interp er_interp_named(const char *name)
     return strcmp(name, "bilinear") == 0  ? ER_INTERP_BILINEAR
            : strcmp(name, "bicubic") == 0 ? ER_INTERP_BICUBIC
                                           : ER_INTERP_SPLINE;
+}
+
+/* In place: a separable Gaussian blur of standard deviation sigma pixels
+ * (mirrored borders, radius 3 sigma); rows then columns, the columns as
+ * whole rows at a time (cache), the interior without mirror tests. */
+static int blur(er_image *im, double sigma)
+{
+    int r = (int)ceil(3 * sigma), c = im->c, w = im->w, h = im->h, x, y, i;
+    size_t rs = (size_t)c * w, n = rs > (size_t)h ? rs : (size_t)h;
+    float *g = malloc(sizeof *g * (size_t)(2 * r + 1)), *line = malloc(sizeof *line * (n + 1));
+    float *acc = malloc(sizeof *acc * rs), *tmp = malloc(sizeof *tmp * rs * (size_t)h);
+    double sum = 0;
+    if (!g || !line || !acc || !tmp) {
+        free(g);
+        free(line);
+        free(acc);
+        free(tmp);
+        return 0;
+    }
+    for (i = -r; i <= r; i++)
+        sum += exp(-0.5 * i * i / (sigma * sigma));
+    for (i = -r; i <= r; i++)
+        g[i + r] = (float)(exp(-0.5 * i * i / (sigma * sigma)) / sum);
+    for (y = 0; y < h; y++) { /* rows, into tmp */
+        const float *p = im->data + rs * y;
+        float *o = tmp + rs * y;
+        int k;
+        for (x = 0; x < w; x++)
+            for (k = 0; k < c; k++) {
+                float a = 0;
+                if (x - r >= 0 && x + r < w)
+                    for (i = -r; i <= r; i++)
+                        a += g[i + r] * p[(size_t)c * (x + i) + k];
+                else
+                    for (i = -r; i <= r; i++)
+                        a += g[i + r] * p[(size_t)c * mirror(x + i, w) + k];
+                o[(size_t)c * x + k] = a;
+            }
+    }
+    for (y = 0; y < h; y++) { /* columns: output row y from rows y - r .. y + r */
+        float *o = im->data + rs * y;
+        size_t j;
+        memset(acc, 0, sizeof *acc * rs);
+        for (i = -r; i <= r; i++) {
+            const float *q = tmp + rs * (size_t)mirror(y + i, h);
+            float gi = g[i + r];
+            for (j = 0; j < rs; j++)
+                acc[j] += gi * q[j];
+        }
+        memcpy(o, acc, sizeof *acc * rs);
+    }
+    free(g);
+    free(line);
+    free(acc);
+    free(tmp);
+    return 1;
+}
+
+/* A new image of half the size: every other pixel of im (already blurred
+ * for it), pixel x' of the result at x = 2 x' of im. */
+static er_image *halve(const er_image *im, er_error *err)
+{
+    int w = (im->w + 1) / 2, h = (im->h + 1) / 2, c = im->c, x, y, k;
+    er_image *o = er_image_new(w, h, c, err);
+    if (!o)
+        return NULL;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++)
+            for (k = 0; k < c; k++)
+                o->data[k + (size_t)c * (x + (size_t)w * y)] =
+                    im->data[k + (size_t)c * (2 * x + (size_t)im->w * 2 * y)];
+    return o;
+}
+
+int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double max_scale,
+                         er_error *err)
+{
+    double prev = 0; /* the blur of the previous level, input pixels */
+    int k, n = 1;
+    memset(L, 0, sizeof *L);
+    L->level[0] = in;
+    L->n = 1;
+    if (max_scale > 1.068 && isfinite(max_scale))
+        n = (int)ceil(2 * log2(max_scale)) + 2;
+    if (n > ER_WARP_LEVELS)
+        n = ER_WARP_LEVELS;
+    for (k = 1; k < n; k++) {
+        const er_image *src = L->level[k - 1];
+        double s = pow(2.0, 0.5 * k), want = 0.8 * sqrt(s * s - 1), f = ldexp(1.0, (k - 1) / 2);
+        double add2 = want * want - prev * prev;
+        int decimate = k / 2 > (k - 1) / 2;
+        er_image *im;
+        im = er_image_new(src->w, src->h, src->c, err);
+        if (!im)
+            goto fail;
+        memcpy(im->data, src->data, sizeof(float) * (size_t)src->w * src->h * src->c);
+        if (add2 > 0 && !blur(im, sqrt(add2) / f)) {
+            er_image_delete(im);
+            er_fail(err, ER_ERR_ALLOC, "out of memory");
+            goto fail;
+        }
+        if (decimate) {
+            er_image *h = halve(im, err);
+            er_image_delete(im);
+            if (!h)
+                goto fail;
+            im = h;
+        }
+        L->level[k] = im;
+        L->n = k + 1;
+        prev = want;
+    }
+    /* the spline's coefficients of every level but 0 (the caller's) */
+    for (k = 1; k < L->n; k++)
+        if (er_warp_prepare(L->level[k], interp, err) != ER_OK)
+            goto fail;
+    return ER_OK;
+fail:
+    er_warp_levels_free(L);
+    return ER_ERR;
+}
+
+void er_warp_levels_free(er_warp_levels *L)
+{
+    int k;
+    for (k = 1; k < L->n; k++)
+        er_image_delete(L->level[k]);
+    L->n = 0;
 }

@@ -34,6 +34,37 @@
 
 typedef enum { ER_INTERP_BILINEAR, ER_INTERP_BICUBIC, ER_INTERP_SPLINE } er_interp;
 
+/* Prefiltered levels for anti-aliasing (the default of warp_epipolar):
+ * level k is the input blurred by IPOL's rule for a zoom-out by
+ * s_k = 2^(k/2), sigma_k = 0.8 sqrt(s_k^2 - 1) input pixels, and kept at the
+ * resolution of its octave (every other pixel kept every two levels: the
+ * blur is already that of the zoom-out by 2, and pixel x' of octave o sits
+ * at x = 2^o x').  An output pixel of local scale s > 1.068
+ * takes the level t = 2 log2(s), blended linearly between its two
+ * neighbours: two samples per pixel whatever the shrink, where the n x n
+ * supersampling of er_warp_row takes up to 256.  Memory: about 2.7 times
+ * the input.  Level 0 is the caller's input (prepared by the caller after
+ * the levels are built). */
+#define ER_WARP_LEVELS 16
+typedef struct {
+    int n;
+    er_image *level[ER_WARP_LEVELS];
+} er_warp_levels;
+
+/* Build the levels needed up to max_scale (er_warp_max_scale) from the
+ * input in, not yet prepared; levels 1.. are owned by L (er_warp_levels_free). */
+int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double max_scale,
+                         er_error *err);
+void er_warp_levels_free(er_warp_levels *L);
+
+/* The largest local scale of H^-1 over a 33 x 33 grid of the W x H output. */
+double er_warp_max_scale(const double *Hinv, int W, int H);
+
+/* er_warp_to_bytes with the levels' anti-aliasing. */
+long er_warp_levels_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
+                             const er_warp_levels *levels, const double *Hinv, er_interp interp,
+                             float fill, int nthreads, int *max_samples);
+
 /* The interpolation of a name: "bilinear", "bicubic", anything else spline
  * (the option tables of the executables list the three). */
 er_interp er_interp_named(const char *name);
