@@ -131,92 +131,95 @@ static void spread(double *smin, double *smax, const double *x, int n)
     *smin = sqrt(fmax(0, tr / 2 - disc));
 }
 
-int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
-                     const er_match *m, int n, int w0, int h0, int w1, int h1,
-                     const er_fund_params *p, er_error *err)
+/* The work of er_fund_estimate, stage by stage (IPOL 2016.147's pipeline:
+ * checks, ORSA, refit; then what real matches need: duplicates and
+ * ambiguous matches, degeneracy). */
+typedef struct {
+    const er_match *m;
+    int n;
+    unsigned char *kind; /* per match: 0 duplicate, 1 kept, 2 ambiguous */
+    int *idx, *scratch;
+    er_match *d;         /* the kept matches ... */
+    int *orig, nd;       /* ... and their indices in m */
+    unsigned char *din;  /* ORSA's flags over d */
+    er_match *inl;       /* the inliers */
+    int k;
+    er_rng rng;
+} fund_work;
+
+/* Duplicates fake consensus: the first occurrence of each match is kept.  A
+ * point matched to several distinct points of the other image: at most one
+ * of these matches is right, and a model whose epipole falls on the point
+ * fits them all exactly: all are set aside (kind 2). */
+static int stage_classify(fund_work *w, er_fund_result *res, er_error *err)
 {
-    int *idx = NULL, *tmp = NULL, *orig = NULL, nd = 0, i, k, r = ER_ERR;
-    er_match *d = NULL, *inl = NULL;
-    unsigned char *din = NULL;
+    const er_match *m = w->m;
+    int i, k, n = w->n;
+    for (i = 0; i < n; i++)
+        w->idx[i] = i;
+    sort_idx(w->idx, w->scratch, n, m, ER_KEY_ALL);
+    for (i = 0; i < n; i++)
+        w->kind[i] = 1;
+    for (i = 1; i < n; i++) {
+        const er_match *a = &m[w->idx[i]], *b = &m[w->idx[i - 1]];
+        if (a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1)
+            w->kind[w->idx[i]] = 0;
+    }
+    for (k = 0; k < 2; k++) {
+        int j = 0;
+        for (i = 0; i < n; i++)
+            if (w->kind[i])
+                w->idx[j++] = i;
+        sort_idx(w->idx, w->scratch, j, m, k ? ER_KEY_P1 : ER_KEY_P0);
+        for (i = 0; i + 1 < j; i++)
+            if (k ? m[w->idx[i]].x1 == m[w->idx[i + 1]].x1 && m[w->idx[i]].y1 == m[w->idx[i + 1]].y1
+                  : m[w->idx[i]].x0 == m[w->idx[i + 1]].x0 && m[w->idx[i]].y0 == m[w->idx[i + 1]].y0)
+                w->kind[w->idx[i]] = w->kind[w->idx[i + 1]] = 2;
+    }
+    for (i = 0; i < n; i++) {
+        if (w->kind[i] == 1) {
+            w->orig[w->nd] = i;
+            w->d[w->nd++] = m[i];
+        } else if (w->kind[i] == 2) {
+            res->n_ambiguous++;
+        }
+    }
+    res->n_distinct = w->nd + res->n_ambiguous;
+    if (w->nd >= 8)
+        return ER_OK;
+    if (res->n_ambiguous)
+        return er_fail(err, ER_ERR, "only %d distinct unambiguous matches (%d more pair one "
+                       "point with several): at least 8 are needed", w->nd, res->n_ambiguous);
+    return er_fail(err, ER_ERR, "only %d distinct matches: at least 8 are needed", w->nd);
+}
+
+/* All matches on a line of one image: F is not determined. */
+static int stage_spread(const fund_work *w, er_error *err)
+{
+    double smin, smax;
+    int k;
+    for (k = 0; k < 2; k++) {
+        spread(&smin, &smax, k ? &w->d[0].x1 : &w->d[0].x0, w->nd);
+        if (smin < 0.5 || smin < 0.01 * smax)
+            return er_fail(err, ER_ERR, "degenerate configuration: all matches lie on a "
+                           "line in image %d, F is not determined", k);
+    }
+    return ER_OK;
+}
+
+/* ORSA (or RANSAC) with the 7-point solver; its inliers into w->inl. */
+static int stage_orsa(fund_work *w, er_fund_result *res, unsigned char *inlier, int w0, int h0,
+                      int w1, int h1, const er_fund_params *p, er_error *err)
+{
     fprob fp;
     er_orsa_problem pb;
     er_orsa_params op;
     er_orsa_result orr;
-    er_rng rng;
-    double smin, smax;
-
-    memset(res, 0, sizeof *res);
+    int i;
     memset(&fp, 0, sizeof fp);
-    if (n > 0)
-        memset(inlier, 0, (size_t)n);
-    if (er_matches_check(m, n, w0, h0, w1, h1) >= 0)
-        return er_fail(err, ER_ERR, "match %d is outside the images or not finite",
-                       er_matches_check(m, n, w0, h0, w1, h1) + 1);
-    if (n < 8)
-        return er_fail(err, ER_ERR, "only %d matches: at least 8 distinct matches are needed", n);
-    idx = malloc((size_t)n * sizeof *idx);
-    tmp = malloc((size_t)n * sizeof *tmp);
-    orig = malloc((size_t)n * sizeof *orig);
-    d = malloc((size_t)n * sizeof *d);
-    din = malloc((size_t)n);
-    inl = malloc((size_t)n * sizeof *inl);
-    if (!idx || !tmp || !orig || !d || !din || !inl) {
-        er_fail(err, ER_ERR_ALLOC, "out of memory");
-        goto done;
-    }
-    /* duplicates fake consensus: keep the first occurrence of each match */
-    for (i = 0; i < n; i++)
-        idx[i] = i;
-    sort_idx(idx, tmp, n, m, ER_KEY_ALL);
-    for (i = 0; i < n; i++)
-        tmp[i] = 1;
-    for (i = 1; i < n; i++) {
-        const er_match *a = &m[idx[i]], *b = &m[idx[i - 1]];
-        if (a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1)
-            tmp[idx[i]] = 0;
-    }
-    /* a point matched to several distinct points of the other image: at most
-     * one of these matches is right, and a model whose epipole falls on the
-     * point fits them all exactly: all are set aside */
-    for (k = 0; k < 2; k++) {
-        int j = 0;
-        for (i = 0; i < n; i++)
-            if (tmp[i])
-                idx[j++] = i;
-        sort_idx(idx, orig, j, m, k ? ER_KEY_P1 : ER_KEY_P0); /* orig: scratch */
-        for (i = 0; i + 1 < j; i++)
-            if (k ? m[idx[i]].x1 == m[idx[i + 1]].x1 && m[idx[i]].y1 == m[idx[i + 1]].y1
-                  : m[idx[i]].x0 == m[idx[i + 1]].x0 && m[idx[i]].y0 == m[idx[i + 1]].y0)
-                tmp[idx[i]] = tmp[idx[i + 1]] = 2; /* ambiguous */
-    }
-    for (i = 0; i < n; i++) {
-        if (tmp[i] == 1) {
-            orig[nd] = i;
-            d[nd++] = m[i];
-        } else if (tmp[i] == 2) {
-            res->n_ambiguous++;
-        }
-    }
-    res->n_distinct = nd + res->n_ambiguous;
-    if (nd < 8) {
-        if (res->n_ambiguous)
-            er_fail(err, ER_ERR, "only %d distinct unambiguous matches (%d more pair one "
-                    "point with several): at least 8 are needed", nd, res->n_ambiguous);
-        else
-            er_fail(err, ER_ERR, "only %d distinct matches: at least 8 are needed", nd);
-        goto done;
-    }
-    for (k = 0; k < 2; k++) {
-        spread(&smin, &smax, k ? &d[0].x1 : &d[0].x0, nd);
-        if (smin < 0.5 || smin < 0.01 * smax) {
-            er_fail(err, ER_ERR, "degenerate configuration: all matches lie on a "
-                    "line in image %d, F is not determined", k);
-            goto done;
-        }
-    }
-    fp.m = d;
-    fp.n = nd;
-    pb.n = nd;
+    fp.m = w->d;
+    fp.n = w->nd;
+    pb.n = w->nd;
     pb.sample_size = 7;
     pb.max_models = 3;
     pb.model_size = 9;
@@ -228,118 +231,170 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
     pb.errors = f_errors;
     pb.refit = f_refit;
     pb.ctx = &fp;
-    er_rng_seed(&rng, p->seed);
     op.iterations = p->iterations;
     op.schedule = p->exhaustive ? ER_ORSA_EXHAUSTIVE : ER_ORSA_IPOL;
     op.precision = p->precision;
     op.ransac_threshold = p->ransac_threshold;
-    op.rng = &rng;
+    op.rng = &w->rng;
     orr.model = res->F;
-    orr.inlier = din;
+    orr.inlier = w->din;
     if (er_orsa(&orr, &pb, &op, err) != ER_OK) {
         if (err && err->code == ER_ERR)
             er_fail(err, ER_ERR, "degenerate configuration: no 7 matches determine "
                     "a fundamental matrix (identical images or no camera motion?)");
-        goto done;
+        return ER_ERR;
     }
     res->iterations = orr.iterations;
     res->log10_nfa = orr.log10_nfa;
     res->precision = orr.precision;
-    if (p->ransac_threshold <= 0 && !(orr.log10_nfa < 0)) {
-        er_fail(err, ER_ERR, "no meaningful fundamental matrix (best log10 NFA = %.1f)",
-                orr.log10_nfa);
-        goto done;
-    }
-    for (i = 0, k = 0; i < nd; i++)
-        if (din[i]) {
-            inl[k++] = d[i];
-            inlier[orig[i]] = 1;
+    if (p->ransac_threshold <= 0 && !(orr.log10_nfa < 0))
+        return er_fail(err, ER_ERR, "no meaningful fundamental matrix (best log10 NFA = %.1f)",
+                       orr.log10_nfa);
+    for (i = 0, w->k = 0; i < w->nd; i++)
+        if (w->din[i]) {
+            w->inl[w->k++] = w->d[i];
+            inlier[w->orig[i]] = 1;
         }
-    res->ninliers = k;
-    if (k < 8) {
-        er_fail(err, ER_ERR, "only %d inliers: at least 8 are needed", k);
-        goto done;
-    }
-    /* refit on all inliers: normalized 8-point, then Sampson refinement */
-    {
-        double F8[9];
-        if (er_fund_8point(F8, inl, k, 1, err) != ER_OK)
-            goto done;
-        memcpy(res->F, F8, sizeof F8);
-        if (p->refine && p->refine(res->F, inl, k, err) != ER_OK)
-            goto done;
-    }
-    /* the ambiguous matches, set aside, are classified by the final F: the
-     * best of each group (smallest error, below the ORSA threshold), whose
-     * points no inlier uses yet, joins the inliers */
-    if (res->n_ambiguous > 0) {
-        int na = 0, a, b;
-        int *amb = malloc((size_t)n * sizeof *amb);
-        double *ae = malloc((size_t)n * sizeof *ae);
-        if (!amb || !ae) {
-            free(amb);
-            free(ae);
-            er_fail(err, ER_ERR_ALLOC, "out of memory");
-            goto done;
-        }
-        for (i = 0; i < n; i++)
-            if (tmp[i] == 2) {
-                double d0, d1;
-                er_fund_distances(&d0, &d1, res->F, &m[i]);
-                amb[na] = i;
-                ae[na++] = d0 > d1 ? d0 : d1;
-            }
-        for (a = 1; a < na; a++) { /* by increasing error */
-            int ia = amb[a];
-            double ea = ae[a];
-            for (b = a; b > 0 && ae[b - 1] > ea; b--) {
-                amb[b] = amb[b - 1];
-                ae[b] = ae[b - 1];
-            }
-            amb[b] = ia;
-            ae[b] = ea;
-        }
-        for (a = 0; a < na && ae[a] <= res->precision; a++) {
-            const er_match *c = &m[amb[a]];
-            int used = 0;
-            for (i = 0; i < n && !used; i++)
-                used = inlier[i] && ((m[i].x0 == c->x0 && m[i].y0 == c->y0) ||
-                                     (m[i].x1 == c->x1 && m[i].y1 == c->y1));
-            if (!used) {
-                inlier[amb[a]] = 1;
-                inl[k++] = *c;
-            }
-        }
-        res->ninliers = k;
+    res->ninliers = w->k;
+    if (w->k < 8)
+        return er_fail(err, ER_ERR, "only %d inliers: at least 8 are needed", w->k);
+    return ER_OK;
+}
+
+/* Refit on all inliers: normalized 8-point, then the optional refinement. */
+static int stage_refit(fund_work *w, er_fund_result *res, const er_fund_params *p,
+                       er_error *err)
+{
+    double F8[9];
+    if (er_fund_8point(F8, w->inl, w->k, 1, err) != ER_OK)
+        return ER_ERR;
+    memcpy(res->F, F8, sizeof F8);
+    if (p->refine && p->refine(res->F, w->inl, w->k, err) != ER_OK)
+        return ER_ERR;
+    return ER_OK;
+}
+
+/* The ambiguous matches, set aside, classified by the final F: the best of
+ * each group (smallest error, below the ORSA threshold), whose points no
+ * inlier uses yet, joins the inliers. */
+static int stage_readmit(fund_work *w, er_fund_result *res, unsigned char *inlier,
+                         er_error *err)
+{
+    const er_match *m = w->m;
+    int na = 0, a, b, i, n = w->n;
+    int *amb;
+    double *ae;
+    if (res->n_ambiguous == 0)
+        return ER_OK;
+    amb = malloc((size_t)n * sizeof *amb);
+    ae = malloc((size_t)n * sizeof *ae);
+    if (!amb || !ae) {
         free(amb);
         free(ae);
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
     }
-    {
-        double s2 = 0, mx = 0;
-        for (i = 0; i < k; i++) {
-            double d0, d1, e;
-            er_fund_distances(&d0, &d1, res->F, &inl[i]);
-            e = d0 > d1 ? d0 : d1;
-            s2 += e * e;
-            if (e > mx)
-                mx = e;
+    for (i = 0; i < n; i++)
+        if (w->kind[i] == 2) {
+            double d0, d1;
+            er_fund_distances(&d0, &d1, res->F, &m[i]);
+            amb[na] = i;
+            ae[na++] = d0 > d1 ? d0 : d1;
         }
-        res->rms_error = sqrt(s2 / k);
-        res->max_error = mx;
+    for (a = 1; a < na; a++) { /* by increasing error */
+        int ia = amb[a];
+        double ea = ae[a];
+        for (b = a; b > 0 && ae[b - 1] > ea; b--) {
+            amb[b] = amb[b - 1];
+            ae[b] = ae[b - 1];
+        }
+        amb[b] = ia;
+        ae[b] = ea;
     }
-    /* planar scene or pure rotation: one homography explains the inliers */
-    {
-        double H[9], t = fmax(2 * res->precision, 1.0);
-        int c = er_homog_ransac(H, inl, k, t, 500, &rng);
-        res->homography_fraction = (double)c / k;
-        if (p->check_degenerate && res->homography_fraction >= p->degenerate_fraction) {
-            er_fail(err, ER_ERR, "degenerate configuration: %d of the %d inliers "
-                    "(%.0f%%) fit one homography within %.2f px (planar scene or "
-                    "pure rotation), F is not determined", c, k,
-                    100 * res->homography_fraction, t);
-            goto done;
+    for (a = 0; a < na && ae[a] <= res->precision; a++) {
+        const er_match *c = &m[amb[a]];
+        int used = 0;
+        for (i = 0; i < n && !used; i++)
+            used = inlier[i] && ((m[i].x0 == c->x0 && m[i].y0 == c->y0) ||
+                                 (m[i].x1 == c->x1 && m[i].y1 == c->y1));
+        if (!used) {
+            inlier[amb[a]] = 1;
+            w->inl[w->k++] = *c;
         }
     }
+    res->ninliers = w->k;
+    free(amb);
+    free(ae);
+    return ER_OK;
+}
+
+/* RMS and max of the larger of the two epipolar distances of the inliers. */
+static void stage_errors(const fund_work *w, er_fund_result *res)
+{
+    double s2 = 0, mx = 0;
+    int i;
+    for (i = 0; i < w->k; i++) {
+        double d0, d1, e;
+        er_fund_distances(&d0, &d1, res->F, &w->inl[i]);
+        e = d0 > d1 ? d0 : d1;
+        s2 += e * e;
+        if (e > mx)
+            mx = e;
+    }
+    res->rms_error = sqrt(s2 / w->k);
+    res->max_error = mx;
+}
+
+/* Planar scene or pure rotation: one homography explains the inliers. */
+static int stage_degeneracy(fund_work *w, er_fund_result *res, const er_fund_params *p,
+                            er_error *err)
+{
+    double H[9], t = fmax(2 * res->precision, 1.0);
+    int c = er_homog_ransac(H, w->inl, w->k, t, 500, &w->rng);
+    res->homography_fraction = (double)c / w->k;
+    if (p->check_degenerate && res->homography_fraction >= p->degenerate_fraction)
+        return er_fail(err, ER_ERR, "degenerate configuration: %d of the %d inliers "
+                       "(%.0f%%) fit one homography within %.2f px (planar scene or "
+                       "pure rotation), F is not determined", c, w->k,
+                       100 * res->homography_fraction, t);
+    return ER_OK;
+}
+
+int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
+                     const er_match *m, int n, int w0, int h0, int w1, int h1,
+                     const er_fund_params *p, er_error *err)
+{
+    fund_work w;
+    int r = ER_ERR;
+    memset(res, 0, sizeof *res);
+    memset(&w, 0, sizeof w);
+    if (n > 0)
+        memset(inlier, 0, (size_t)n);
+    if (er_matches_check(m, n, w0, h0, w1, h1) >= 0)
+        return er_fail(err, ER_ERR, "match %d is outside the images or not finite",
+                       er_matches_check(m, n, w0, h0, w1, h1) + 1);
+    if (n < 8)
+        return er_fail(err, ER_ERR, "only %d matches: at least 8 distinct matches are needed", n);
+    w.m = m;
+    w.n = n;
+    w.kind = malloc((size_t)n);
+    w.idx = malloc((size_t)n * sizeof *w.idx);
+    w.scratch = malloc((size_t)n * sizeof *w.scratch);
+    w.orig = malloc((size_t)n * sizeof *w.orig);
+    w.d = malloc((size_t)n * sizeof *w.d);
+    w.din = malloc((size_t)n);
+    w.inl = malloc((size_t)n * sizeof *w.inl);
+    if (!w.kind || !w.idx || !w.scratch || !w.orig || !w.d || !w.din || !w.inl) {
+        er_fail(err, ER_ERR_ALLOC, "out of memory");
+        goto done;
+    }
+    er_rng_seed(&w.rng, p->seed);
+    if (stage_classify(&w, res, err) != ER_OK || stage_spread(&w, err) != ER_OK ||
+        stage_orsa(&w, res, inlier, w0, h0, w1, h1, p, err) != ER_OK ||
+        stage_refit(&w, res, p, err) != ER_OK || stage_readmit(&w, res, inlier, err) != ER_OK)
+        goto done;
+    stage_errors(&w, res);
+    if (stage_degeneracy(&w, res, p, err) != ER_OK)
+        goto done;
     if (!er_fund_epipoles(res->e0, res->e1, res->F)) {
         er_fail(err, ER_ERR, "cannot compute the epipoles");
         goto done;
@@ -348,11 +403,12 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
 done:
     if (r != ER_OK && n > 0)
         memset(inlier, 0, (size_t)n);
-    free(idx);
-    free(tmp);
-    free(orig);
-    free(d);
-    free(din);
-    free(inl);
+    free(w.kind);
+    free(w.idx);
+    free(w.scratch);
+    free(w.orig);
+    free(w.d);
+    free(w.din);
+    free(w.inl);
     return r;
 }
