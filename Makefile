@@ -141,7 +141,7 @@ $(B)/test_lib_plain: tests/test_lib_plain.c tests/*.h $(B)/liber.a | $(B)
 	$(CC) $(CFLAGS) $(INC_LIB) -Itests $< $(B)/liber.a -lm -pthread -o $@
 
 $(B)/test_%: tests/test_%.c tests/*.h $$(GLUE_test_$$*) $(LIBS_A) | $(B)
-	$(CC) $(CFLAGS) $(PNG_CFLAGS) $(INC_ALL) -Itests -c $< -o $@.o
+	$(CC) $(CFLAGS) $(PNG_CFLAGS) $(INC_ALL) -Itests -DER_TESTS_DIR=\"$(CURDIR)/tests\" -c $< -o $@.o
 	$(if $(GLUE_test_$*),$(CXX),$(CC)) $(LDFLAGS) $@.o $(GLUE_test_$*) $(LIBS_A) $(PNG_LIBS) \
 	    $(if $(GLUE_test_$*),$(CERES_LIBS)) -lz -pthread -o $@
 

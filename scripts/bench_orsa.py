@@ -19,7 +19,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from figures import blank_png, synthetic_matches  # noqa: E402
+from benchlib import blank_png, synthetic_matches  # noqa: E402
 
 EXE = os.path.join(ROOT, "bin", "orsa_fundamental")
 CARC = os.path.join(os.path.dirname(ROOT), "shared", "data", "ipol-orsa", "carcassonne_all.txt")

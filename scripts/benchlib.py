@@ -1,9 +1,29 @@
 # SPDX-License-Identifier: BSD-2-Clause
-"""Helpers shared by the benchmark scripts (numpy): the dense ground-truth
-errors of ../shared/data/gt-warped, and running an executable."""
+"""Helpers shared by the benchmark and figure scripts (numpy): the dense
+ground-truth errors of ../shared/data/gt-warped, running an executable,
+synthetic two-view matches, small image and matrix files."""
+import math
+import os
+import shutil
+import struct
 import subprocess
+import sys
+import tempfile
+import zlib
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                "demo"))
+import epirect  # noqa: E402
+
+_TOOLS = []
+
+
+def _tools():
+    if not _TOOLS:
+        _TOOLS.append(epirect.Tools())
+    return _TOOLS[0]
 
 
 def run(*args):
@@ -37,3 +57,77 @@ def epi_rms(F, g):
     d1 = r / np.hypot(l1[:, 0], l1[:, 1])
     d0 = r / np.hypot(l0[:, 0], l0[:, 1])
     return float(np.sqrt(np.mean(np.r_[d0, d1] ** 2)))
+
+
+def blank_png(path, w, h):
+    raw = b"".join(b"\x00" + bytes(w) for _ in range(h))
+
+    def chunk(t, data):
+        return struct.pack(">I", len(data)) + t + data + struct.pack(
+            ">I", zlib.crc32(t + data) & 0xffffffff)
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0))
+                + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def save_matrix(path, M):
+    np.savetxt(path, np.asarray(M), fmt="%.17g")
+
+
+def project(P, X):
+    q = np.c_[X, np.ones(len(X))] @ np.asarray(P).T
+    return q[:, :2] / q[:, 2:3]
+
+
+def rot(axis, deg):
+    a = math.radians(deg)
+    c, s = math.cos(a), math.sin(a)
+    if axis == "x":
+        return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    if axis == "y":
+        return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+# ----------------------------------------------------------------- seed 001
+
+
+def F_of(P0, P1):
+    """F of two cameras, x1^T F x0 = 0, as rectify_calibrated computes it
+    (its camera_F= line): one implementation, in src/lib/er_calibrated.c."""
+    tmp = tempfile.mkdtemp(prefix="er_fig_F_")
+    try:
+        f = lambda n: os.path.join(tmp, n)  # noqa: E731
+        save_matrix(f("P0.txt"), P0)
+        save_matrix(f("P1.txt"), P1)
+        im = os.path.join(tmp, "blank.png")
+        blank_png(im, 8, 8)
+        k = _tools().rectify_calibrated(im, im, f("P0.txt"), f("P1.txt"), f("H0.txt"),
+                                        f("H1.txt"), raw=True)
+        return np.array([float(v) for v in k["camera_F"].split()]).reshape(3, 3)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def synthetic_matches(rng, n, sigma, outliers=0):
+    R = rot("y", 8) @ rot("x", 3)
+    Kc = np.array([[700.0, 0, 319.5], [0, 700.0, 239.5], [0, 0, 1]])
+    P0 = Kc @ np.c_[np.eye(3), np.zeros(3)]
+    P1 = Kc @ np.c_[R, [-1.0, 0.1, 0.05]]
+    X = []
+    while len(X) < n:
+        z = rng.uniform(4, 10)
+        p = np.array([(rng.uniform(0, 639) - 319.5) * z / 700, (rng.uniform(0, 479) - 239.5) * z / 700, z])
+        b = project(P1, p[None])[0]
+        if 0 <= b[0] <= 639 and 0 <= b[1] <= 479:
+            X.append(p)
+    X = np.array(X)
+    clean = np.c_[project(P0, X), project(P1, X)]
+    noisy = clean + sigma * rng.standard_normal(clean.shape)
+    noisy[:, [0, 2]] = np.clip(noisy[:, [0, 2]], 0, 639)
+    noisy[:, [1, 3]] = np.clip(noisy[:, [1, 3]], 0, 479)
+    if outliers:
+        out = np.c_[rng.uniform(0, 639, outliers), rng.uniform(0, 479, outliers),
+                    rng.uniform(0, 639, outliers), rng.uniform(0, 479, outliers)]
+        noisy = np.r_[noisy, out]
+    return clean, noisy, F_of(P0, P1)

@@ -21,14 +21,14 @@ import argparse
 import json
 import math
 import os
-import struct
 import sys
 import shutil
 import tempfile
 import time
-import zlib
 
 import numpy as np
+
+from benchlib import F_of, blank_png, project, rot, save_matrix, synthetic_matches  # noqa: E402
 import matplotlib
 
 matplotlib.use("Agg")
@@ -68,21 +68,6 @@ class Report:
             json.dump(self.results, f, indent=1)
 
 
-def blank_png(path, w, h):
-    raw = b"".join(b"\x00" + bytes(w) for _ in range(h))
-
-    def chunk(t, data):
-        return struct.pack(">I", len(data)) + t + data + struct.pack(
-            ">I", zlib.crc32(t + data) & 0xffffffff)
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0))
-                + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
-
-
-def save_matrix(path, M):
-    np.savetxt(path, np.asarray(M), fmt="%.17g")
-
-
 def load(path):
     return np.array(epirect.read_matrix(path))
 
@@ -91,23 +76,6 @@ def hom(H, pts):
     q = np.c_[pts, np.ones(len(pts))] @ np.asarray(H).T
     return q[:, :2] / q[:, 2:3]
 
-
-def project(P, X):
-    q = np.c_[X, np.ones(len(X))] @ np.asarray(P).T
-    return q[:, :2] / q[:, 2:3]
-
-
-def rot(axis, deg):
-    a = math.radians(deg)
-    c, s = math.cos(a), math.sin(a)
-    if axis == "x":
-        return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-    if axis == "y":
-        return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
-
-# ----------------------------------------------------------------- seed 001
 
 W, H = 640, 480
 K = np.array([[500.0, 0, 319.5], [0, 500.0, 239.5], [0, 0, 1]])
@@ -140,21 +108,7 @@ def cloud(P0, P1, n, rng):
     return np.array(X)
 
 
-def F_of(P0, P1):
-    """F of two cameras, x1^T F x0 = 0, as rectify_calibrated computes it
-    (its camera_F= line): one implementation, in src/lib/er_calibrated.c."""
-    tmp = tempfile.mkdtemp(prefix="er_fig_F_")
-    try:
-        f = lambda n: os.path.join(tmp, n)  # noqa: E731
-        save_matrix(f("P0.txt"), P0)
-        save_matrix(f("P1.txt"), P1)
-        im = tmp_png(tmp, 8, 8)
-        k = T.rectify_calibrated(im, im, f("P0.txt"), f("P1.txt"), f("H0.txt"), f("H1.txt"),
-                                 raw=True)
-        return np.array([float(v) for v in k["camera_F"].split()]).reshape(3, 3)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-        _blank.pop((tmp, 8, 8), None)
+
 
 
 def rectify_cameras(tmp, P0, P1, raw=False, typo=False, du0=None, name="r"):
@@ -388,16 +342,10 @@ def fig_reconstruction(rep, tmp, quick):
     rep.cmd("python3 scripts/figures.py   # section seed001_fig8_9")
 
 
-SPORT = {
-    "Po1": [[9.765e+2, 5.382e+1, -2.398e+2, 3.875e+5], [9.849e+1, 9.333e+2, 1.574e+2, 2.428e+5],
-            [5.790e-1, 1.108e-1, 8.077e-1, 1.118e+3]],
-    "Po2": [[9.767e+2, 5.376e+1, -2.400e+2, 4.003e+4], [9.868e+1, 9.310e+2, 1.567e+2, 2.517e+5],
-            [5.766e-1, 1.141e-1, 8.089e-1, 1.174e+3]],
-    "Pn1": [[1.043e+3, 7.452e+1, -2.585e+2, 4.124e+5], [1.165e+2, 9.338e+2, 1.410e+2, 2.388e+5],
-            [6.855e-1, 1.139e-1, 7.190e-1, 1.102e+3]],
-    "Pn2": [[1.043e+3, 7.452e+1, -2.585e+2, 4.069e+4], [1.165e+2, 9.338e+2, 1.410e+2, 2.388e+5],
-            [6.855e-1, 1.139e-1, 7.190e-1, 1.102e+3]],
-}
+# seed 001 §6.1, as printed: the one copy, tests/data/sport/
+SPORT_DIR = os.path.join(ROOT, "tests", "data", "sport")
+SPORT = {k: epirect.read_matrix(os.path.join(SPORT_DIR, k + ".txt"))
+         for k in ("Po1", "Po2", "Pn1", "Pn2")}
 
 
 def sport_table(rep, tmp):
@@ -595,30 +543,6 @@ def fig6_and_comparison(rep, tmp, quick):
             "rectifier on every available pair")
     rep.cmd("for each pair: bin/sift_match --ratio 0.8; bin/orsa_fundamental; "
             "bin/rectify_X; bin/rectify_metrics im0.png im1.png H0.txt H1.txt inliers.txt")
-
-
-def synthetic_matches(rng, n, sigma, outliers=0):
-    R = rot("y", 8) @ rot("x", 3)
-    Kc = np.array([[700.0, 0, 319.5], [0, 700.0, 239.5], [0, 0, 1]])
-    P0 = Kc @ np.c_[np.eye(3), np.zeros(3)]
-    P1 = Kc @ np.c_[R, [-1.0, 0.1, 0.05]]
-    X = []
-    while len(X) < n:
-        z = rng.uniform(4, 10)
-        p = np.array([(rng.uniform(0, 639) - 319.5) * z / 700, (rng.uniform(0, 479) - 239.5) * z / 700, z])
-        b = project(P1, p[None])[0]
-        if 0 <= b[0] <= 639 and 0 <= b[1] <= 479:
-            X.append(p)
-    X = np.array(X)
-    clean = np.c_[project(P0, X), project(P1, X)]
-    noisy = clean + sigma * rng.standard_normal(clean.shape)
-    noisy[:, [0, 2]] = np.clip(noisy[:, [0, 2]], 0, 639)
-    noisy[:, [1, 3]] = np.clip(noisy[:, [1, 3]], 0, 479)
-    if outliers:
-        out = np.c_[rng.uniform(0, 639, outliers), rng.uniform(0, 479, outliers),
-                    rng.uniform(0, 639, outliers), rng.uniform(0, 479, outliers)]
-        noisy = np.r_[noisy, out]
-    return clean, noisy, F_of(P0, P1)
 
 
 def epi_rms(F, m):

@@ -9,22 +9,30 @@
 
 #include "check.h"
 #include "er_calibrated.h"
+#include "er_io.h"
 #include "er_linalg.h"
 #include "synth.h"
 
-/* §6.1, printed to 4 significant digits */
-static const double Po1[12] = {9.765e+2, 5.382e+1, -2.398e+2, 3.875e+5,
-                               9.849e+1, 9.333e+2, 1.574e+2, 2.428e+5,
-                               5.790e-1, 1.108e-1, 8.077e-1, 1.118e+3};
-static const double Po2[12] = {9.767e+2, 5.376e+1, -2.400e+2, 4.003e+4,
-                               9.868e+1, 9.310e+2, 1.567e+2, 2.517e+5,
-                               5.766e-1, 1.141e-1, 8.089e-1, 1.174e+3};
-static const double Pn1p[12] = {1.043e+3, 7.452e+1, -2.585e+2, 4.124e+5,
-                                1.165e+2, 9.338e+2, 1.410e+2, 2.388e+5,
-                                6.855e-1, 1.139e-1, 7.190e-1, 1.102e+3};
-static const double Pn2p[12] = {1.043e+3, 7.452e+1, -2.585e+2, 4.069e+4,
-                                1.165e+2, 9.338e+2, 1.410e+2, 2.388e+5,
-                                6.855e-1, 1.139e-1, 7.190e-1, 1.102e+3};
+/* §6.1, printed to 4 significant digits: tests/data/sport/ (the one copy,
+ * read by this test, tests/test_rectify_calibrated.py and the figures) */
+static double Po1[12], Po2[12], Pn1p[12], Pn2p[12];
+
+static int read_sport(void)
+{
+    static const char *names[4] = {"Po1", "Po2", "Pn1", "Pn2"};
+    double *dst[4] = {Po1, Po2, Pn1p, Pn2p};
+    char path[1024];
+    er_error err;
+    int k;
+    for (k = 0; k < 4; k++) {
+        snprintf(path, sizeof path, "%s/data/sport/%s.txt", ER_TESTS_DIR, names[k]);
+        if (er_matrix_read(dst[k], 3, 4, path, &err) != ER_OK) {
+            printf("%s\n", err.msg);
+            return 0;
+        }
+    }
+    return 1;
+}
 
 /* Largest difference to the printed entries, relative to the scale of the
  * terms that make each entry: its own value, except for the fourth column,
@@ -107,6 +115,8 @@ static void rig(const char *name, const double *t, double roll, double pitch, do
 
 int main(void)
 {
+    if (!read_sport())
+        return 1;
     double T1[9], T2[9], Pn1[12], Pn2[12], A[9], R[9], t[3];
     er_calib_options typo = {1, 160}, fixed = {0, 160};
     double dt, df;

@@ -3,7 +3,7 @@
 mirrored, the Sport table through the command line, bad input."""
 import os
 
-from testlib import (DEMO_DATA, apply_h, assert_error, kv, read_matrix, run,
+from testlib import (DEMO_DATA, ROOT, apply_h, assert_error, kv, read_matrix, run,
                      tmpdir, write_png)
 
 PROG = "rectify_calibrated"
@@ -38,12 +38,8 @@ def test_chessboard_rows():
                 assert abs(A[i][j] - B[i][j]) <= 1e-9 * (abs(A[i][j]) + 1)
 
 
-SPORT_PO1 = [[9.765e+2, 5.382e+1, -2.398e+2, 3.875e+5], [9.849e+1, 9.333e+2, 1.574e+2, 2.428e+5],
-             [5.790e-1, 1.108e-1, 8.077e-1, 1.118e+3]]
-SPORT_PO2 = [[9.767e+2, 5.376e+1, -2.400e+2, 4.003e+4], [9.868e+1, 9.310e+2, 1.567e+2, 2.517e+5],
-             [5.766e-1, 1.141e-1, 8.089e-1, 1.174e+3]]
-SPORT_PN1 = [[1.043e+3, 7.452e+1, -2.585e+2, 4.124e+5], [1.165e+2, 9.338e+2, 1.410e+2, 2.388e+5],
-             [6.855e-1, 1.139e-1, 7.190e-1, 1.102e+3]]
+SPORT = os.path.join(ROOT, "tests", "data", "sport")   # seed 001 §6.1, as printed
+SPORT_PN1 = read_matrix(os.path.join(SPORT, "Pn1.txt"))
 
 
 def write34(path, M):
@@ -56,9 +52,7 @@ def test_sport_table_command_line():
     d = tmpdir()
     im = os.path.join(d, "sport.png")
     write_png(im, 768, 576, [0] * (768 * 576))
-    P1, P2 = os.path.join(d, "Po1.txt"), os.path.join(d, "Po2.txt")
-    write34(P1, SPORT_PO1)
-    write34(P2, SPORT_PO2)
+    P1, P2 = os.path.join(SPORT, "Po1.txt"), os.path.join(SPORT, "Po2.txt")
     outs = [os.path.join(d, n) for n in ("T1", "T2", "Pn1", "Pn2")]
     run(PROG, "--raw", "--paper-typo", "--shift-u0", "160", im, im, P1, P2, *outs, check=0)
     Pn1 = read_matrix(outs[2])
