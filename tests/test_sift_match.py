@@ -172,3 +172,28 @@ def test_max_pixels_reduced_matching():
     same = os.path.join(d, "same.txt")
     run("sift_match", "--max-pixels", 1e7, LEFT, RIGHT, same, check=0)
     assert filecmp.cmp(full, same, shallow=False)
+
+
+def test_flann_agrees_with_exhaustive():
+    """FLANN (kd-trees, 256 checks) finds >= 99% of the exhaustive matches
+    (ratio test unchanged) on the test pairs."""
+    from testlib import SHARED
+    pairs = [(LEFT, RIGHT)]
+    for p in ("cones_dev", "moto_dev"):
+        g = os.path.join(SHARED, "gt-warped", p)
+        if os.path.isdir(g):
+            pairs.append((os.path.join(g, "im0.png"), os.path.join(g, "im1.png")))
+    d = tmpdir()
+    for a, b in pairs:
+        out = {}
+        for m in ("exact", "flann"):
+            f = os.path.join(d, m + ".txt")
+            k = kv(run("sift_match", "--matcher", m, "--ratio", 0.8, a, b, f, check=0).stdout)
+            assert k["matcher"] == m
+            out[m] = set(read_matches(f))
+        same = len(out["exact"] & out["flann"]) / len(out["exact"])
+        assert same >= 0.99, (a, same, len(out["exact"]), len(out["flann"]))
+        assert abs(len(out["flann"]) - len(out["exact"])) <= 0.02 * len(out["exact"])
+    # auto: exhaustive below 5000 keypoints
+    k = kv(run("sift_match", LEFT, RIGHT, os.path.join(d, "a.txt"), check=0).stdout)
+    assert k["matcher"] == "exact"

@@ -7,11 +7,13 @@
  */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "er_cli.h"
 #include "er_image.h"
 #include "er_io.h"
 #include "er_nn.h"
+#include "er_flann.h"
 #include "er_png.h"
 #include "er_reduce.h"
 #include "er_sift.h"
@@ -41,8 +43,13 @@ static er_image *load_grey(const char *path, double max_pixels, double *sx, doub
     return r;
 }
 
+/* Exhaustive search up to this many keypoints in both images, FLANN above
+ * ('auto'): 5000 x 5000 exhaustive pairs take about 0.2 s. */
+#define AUTO_EXACT_MAX 5000
+
 static int run(const char *in0, const char *in1, const char *out, double ratio,
-               int mutual, int max_features, double max_pixels, er_error *err)
+               int mutual, int max_features, double max_pixels, const char *matcher,
+               int checks, er_error *err)
 {
     double sx[2] = {1, 1}, sy[2] = {1, 1};
     const char *in[2] = {in0, in1};
@@ -71,8 +78,15 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
             f[k]->kp[i].y = (float)er_reduce_to_full(f[k]->kp[i].y, sy[k]);
             f[k]->kp[i].scale *= (float)(0.5 * (sx[k] + sy[k]));
         }
-    if (er_nn_match(&m, &n, f[0], f[1], ratio, mutual, err) != ER_OK)
-        goto done;
+    {
+        int flann = strcmp(matcher, "flann") == 0 ||
+                    (strcmp(matcher, "auto") == 0 && f[0]->n > AUTO_EXACT_MAX &&
+                     f[1]->n > AUTO_EXACT_MAX);
+        if ((flann ? er_flann_match(&m, &n, f[0], f[1], ratio, mutual, 4, checks, err)
+                   : er_nn_match(&m, &n, f[0], f[1], ratio, mutual, err)) != ER_OK)
+            goto done;
+        printf("matcher=%s\n", flann ? "flann" : "exact");
+    }
     if (er_matches_write(out, m, n, err) != ER_OK)
         goto done;
     printf("keypoints0=%d\nkeypoints1=%d\nmatches=%d\n", f[0]->n, f[1]->n, n);
@@ -89,8 +103,9 @@ done:
 
 typedef struct {
     double ratio;
-    int mutual, max_features;
+    int mutual, max_features, checks;
     double max_pixels;
+    const char *matcher;
 } opts_t;
 
 static int body(char **pos, int npos, void *ctx, er_error *err)
@@ -98,7 +113,7 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     const opts_t *o = ctx;
     (void)npos;
     return run(pos[0], pos[1], pos[2], o->ratio, o->mutual, o->max_features, o->max_pixels,
-               err);
+               o->matcher, o->checks, err);
 }
 
 int main(int argc, char **argv)
@@ -111,6 +126,11 @@ int main(int argc, char **argv)
          "keep only mutual nearest neighbours", 0},
         {"max-features", ER_OPT_INT, &o.max_features, "0", 0, 1e9, NULL, "N",
          "keep the N strongest keypoints per image (0 = all)", 0},
+        {"matcher", ER_OPT_CHOICE, &o.matcher, "auto", 0, 0, "auto|exact|flann", NULL,
+         "nearest neighbours: exhaustive, FLANN's kd-trees, or auto (FLANN above 5000 "
+         "keypoints in both images)", 0},
+        {"flann-checks", ER_OPT_INT, &o.checks, "256", 1, 100000, NULL, "C",
+         "leaves FLANN visits per query (more: closer to exhaustive)", 0},
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
          "match on copies reduced to at most P pixels (Gaussian prefilter), the match "
          "coordinates taken back to the full images (0 = full size)", 0},

@@ -3,6 +3,8 @@
 // sift_match does not load imgcodecs and its hundred libraries, about 80 ms
 // at every start).  Exceptions never cross the extern "C" boundary.
 #include "er_sift.h"
+#include "er_flann.h"
+#include "er_nn.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -13,6 +15,7 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+#include <opencv2/flann.hpp>
 
 extern "C" int er_sift_detect(er_features **out, const er_image *grey,
                               int max_features, er_error *err)
@@ -109,4 +112,83 @@ extern "C" int er_sift_detect_pair(er_features **out0, er_features **out1,
                        r0 != ER_OK ? e0.msg : e1.msg);
     }
     return ER_OK;
+}
+
+// ---- approximate matching (er_flann.h) ----
+
+namespace {
+
+cv::Mat as_float(const er_features *f)
+{
+    cv::Mat m(f->n, ER_SIFT_DIM, CV_32F);
+    for (int i = 0; i < f->n; i++) {
+        float *d = m.ptr<float>(i);
+        const unsigned char *s = f->desc + (size_t)i * ER_SIFT_DIM;
+        for (int k = 0; k < ER_SIFT_DIM; k++)
+            d[k] = s[k];
+    }
+    return m;
+}
+
+// The queries in two halves, one thread each (the index is only read).
+void knn_two_threads(cv::flann::Index &index, const cv::Mat &q, cv::Mat &idx, cv::Mat &dist,
+                     int k, int checks)
+{
+    const int half = q.rows / 2;
+    idx.create(q.rows, k, CV_32S);
+    dist.create(q.rows, k, CV_32F);
+    if (half < 1000) {
+        index.knnSearch(q, idx, dist, k, cv::flann::SearchParams(checks));
+        return;
+    }
+    cv::Mat i0 = idx.rowRange(0, half), i1 = idx.rowRange(half, q.rows);
+    cv::Mat d0 = dist.rowRange(0, half), d1 = dist.rowRange(half, q.rows);
+    cv::Mat r0, r1, s0, s1;
+    std::thread t([&] {
+        index.knnSearch(q.rowRange(0, half), r0, s0, k, cv::flann::SearchParams(checks));
+    });
+    index.knnSearch(q.rowRange(half, q.rows), r1, s1, k, cv::flann::SearchParams(checks));
+    t.join();
+    r0.copyTo(i0);
+    s0.copyTo(d0);
+    r1.copyTo(i1);
+    s1.copyTo(d1);
+}
+
+} // namespace
+
+extern "C" int er_flann_match(er_match **out, int *n, const er_features *f0,
+                              const er_features *f1, double ratio, int mutual, int trees,
+                              int checks, er_error *err)
+{
+    *out = nullptr;
+    *n = 0;
+    if (!(ratio > 0.0 && ratio <= 1.0))
+        return er_fail(err, ER_ERR, "er_flann_match: 'ratio' must be in (0, 1]");
+    if (f0->n == 0 || f1->n < 2)
+        return ER_OK;
+    try {
+        cv::Mat d0 = as_float(f0), d1 = as_float(f1), idx, dist;
+        cv::flann::Index index(d1, cv::flann::KDTreeIndexParams(trees));
+        knn_two_threads(index, d0, idx, dist, 2, checks);
+        std::vector<int> best(f0->n), back;
+        std::vector<double> rat(f0->n);
+        for (int i = 0; i < f0->n; i++) {
+            float a = dist.at<float>(i, 0), b = dist.at<float>(i, 1); // squared L2
+            best[i] = idx.at<int>(i, 0);
+            rat[i] = b > 0 ? a / b : 1.0;
+        }
+        if (mutual) {
+            cv::Mat ridx, rdist;
+            cv::flann::Index rindex(d0, cv::flann::KDTreeIndexParams(trees));
+            knn_two_threads(rindex, d1, ridx, rdist, 1, checks);
+            back.resize(f1->n);
+            for (int j = 0; j < f1->n; j++)
+                back[j] = ridx.at<int>(j, 0);
+        }
+        return er_nn_select(out, n, f0, f1, best.data(), rat.data(),
+                            mutual ? back.data() : nullptr, ratio, err);
+    } catch (const std::exception &e) {
+        return er_fail(err, ER_ERR, "FLANN failed: %s", e.what());
+    }
 }

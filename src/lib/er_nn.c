@@ -20,10 +20,9 @@ static int dist2(const unsigned char *a, const unsigned char *b)
 int er_nn_match(er_match **out, int *n, const er_features *f0,
                 const er_features *f1, double ratio, int mutual, er_error *err)
 {
-    int i, j, cnt = 0;
+    int i, j;
     int *best1 = NULL, *col_best = NULL, *col_arg = NULL;
     double *rat = NULL;
-    er_match *m = NULL;
 
     *out = NULL;
     *n = 0;
@@ -35,9 +34,8 @@ int er_nn_match(er_match **out, int *n, const er_features *f0,
     rat = malloc((size_t)f0->n * sizeof *rat);
     col_best = malloc((size_t)f1->n * sizeof *col_best);
     col_arg = malloc((size_t)f1->n * sizeof *col_arg);
-    m = malloc((size_t)f0->n * sizeof *m);
-    if (!best1 || !rat || !col_best || !col_arg || !m) {
-        free(best1); free(rat); free(col_best); free(col_arg); free(m);
+    if (!best1 || !rat || !col_best || !col_arg) {
+        free(best1); free(rat); free(col_best); free(col_arg);
         return er_fail(err, ER_ERR_ALLOC, "out of memory matching descriptors");
     }
     for (j = 0; j < f1->n; j++) {
@@ -65,13 +63,29 @@ int er_nn_match(er_match **out, int *n, const er_features *f0,
         /* d1 < ratio d2  <=>  d1^2 < ratio^2 d2^2 */
         rat[i] = d2 > 0 ? (double)d1 / (double)d2 : 1.0;
     }
+    j = er_nn_select(out, n, f0, f1, best1, rat, mutual ? col_arg : NULL, ratio, err);
+    free(best1); free(rat); free(col_best); free(col_arg);
+    return j;
+}
+
+int er_nn_select(er_match **out, int *n, const er_features *f0, const er_features *f1,
+                 const int *best1, const double *rat2, const int *back, double ratio,
+                 er_error *err)
+{
+    er_match *m;
+    int i, j, cnt = 0;
+    *out = NULL;
+    *n = 0;
+    m = malloc((size_t)(f0->n ? f0->n : 1) * sizeof *m);
+    if (!m)
+        return er_fail(err, ER_ERR_ALLOC, "out of memory matching descriptors");
     for (i = 0; i < f0->n; i++) {
         int k, dup = 0;
         er_match c;
         j = best1[i];
-        if (!(rat[i] < ratio * ratio))
+        if (j < 0 || !(rat2[i] < ratio * ratio))
             continue;
-        if (mutual && col_arg[j] != i)
+        if (back && back[j] != i)
             continue;
         c.x0 = f0->kp[i].x;
         c.y0 = f0->kp[i].y;
@@ -84,7 +98,6 @@ int er_nn_match(er_match **out, int *n, const er_features *f0,
         if (!dup)
             m[cnt++] = c;
     }
-    free(best1); free(rat); free(col_best); free(col_arg);
     *out = m;
     *n = cnt;
     return ER_OK;

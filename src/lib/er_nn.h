@@ -16,8 +16,26 @@
 #include "er_error.h"
 #include "er_features.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* *out (owned by the caller, free()) receives *n matches. */
 int er_nn_match(er_match **out, int *n, const er_features *f0,
                 const er_features *f1, double ratio, int mutual, er_error *err);
+
+/* The matches from nearest neighbours found by any search (exhaustive
+ * above, approximate in glue/er_flann.h): best1[i] the nearest keypoint of
+ * image 1 to keypoint i of image 0 (-1: none), rat2[i] the ratio of the
+ * squared distances to the nearest and the second nearest, back[j] (NULL:
+ * no mutual test) the nearest keypoint of image 0 to keypoint j.  The ratio
+ * test, the mutual test and the removal of repeats of er_nn_match. */
+int er_nn_select(er_match **out, int *n, const er_features *f0, const er_features *f1,
+                 const int *best1, const double *rat2, const int *back, double ratio,
+                 er_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
