@@ -48,108 +48,98 @@ class ToolError(RuntimeError):
 
 
 class Tools:
-    """The executables of one bin/ folder."""
+    """The executables of one bin/ folder.  Command lines are built from each
+    executable's own declaration of its options (`program --help-options`,
+    read once): an option the executable does not declare is refused here,
+    so that the wrapper and the binaries cannot disagree."""
 
     def __init__(self, bin_dir=None):
         self.bin_dir = bin_dir or default_bin_dir()
+        self._decl = {}
 
-    def run(self, program, *args):
-        """Run bin/program with args; returns its key=value output."""
+    def _exe(self, program):
         exe = os.path.join(self.bin_dir, program)
         if not os.path.exists(exe):
             raise ToolError(program, -1, "%s: not built (run make)" % exe)
-        p = subprocess.run([exe] + [str(a) for a in args], capture_output=True, text=True)
+        return exe
+
+    def options(self, program):
+        """{name: (type, values, default)} as the executable declares them."""
+        if program not in self._decl:
+            p = subprocess.run([self._exe(program), "--help-options"], capture_output=True,
+                               text=True)
+            table = {}
+            for line in p.stdout.splitlines():
+                f = line.split("\t")
+                if line.startswith("#") or len(f) < 5 or f[0] == "positional":
+                    continue
+                table[f[0]] = (f[1], f[2], f[3])
+            self._decl[program] = table
+        return self._decl[program]
+
+    def run(self, program, *args):
+        """Run bin/program with args; returns its key=value output."""
+        p = subprocess.run([self._exe(program)] + [str(a) for a in args], capture_output=True,
+                           text=True)
         if p.returncode != 0:
             lines = p.stderr.strip().splitlines()
             raise ToolError(program, p.returncode, lines[0] if lines else
                             "%s failed with status %d" % (program, p.returncode))
         return parse_kv(p.stdout)
 
-    @staticmethod
-    def _opt(args, name, value, default=None):
-        if value is not None and value is not False and value != default:
-            args.append("--" + name)
-            if value is not True:
-                if isinstance(value, (list, tuple)):
-                    args.extend(value)
-                else:
-                    args.append(value)
+    def call(self, program, *files, **options):
+        """Run program with options (keyword names with '_' for '-'; None or
+        False: not given; True: a flag; a list or tuple: several values) and
+        the positional files; "--" separates them."""
+        decl = self.options(program)
+        args = []
+        for key, value in options.items():
+            name = key.replace("_", "-")
+            if name not in decl:
+                raise ValueError("%s has no option --%s (it declares: %s)" % (
+                    program, name, ", ".join(sorted(decl))))
+            if value is None or value is False:
+                continue
+            kind = decl[name][0]
+            if kind == "flag":
+                if value is not True:
+                    raise ValueError("--%s of %s is a flag" % (name, program))
+                args.append("--" + name)
+            else:
+                args.append("--" + name)
+                args.extend(value if isinstance(value, (list, tuple)) else [value])
+        return self.run(program, *(args + ["--"] + [f for f in files if f is not None]))
 
-    def sift_match(self, im0, im1, matches, ratio=None, mutual=False, max_features=None,
-                   max_pixels=None):
-        a = []
-        self._opt(a, "max-pixels", max_pixels)
-        self._opt(a, "ratio", ratio)
-        self._opt(a, "mutual", mutual)
-        self._opt(a, "max-features", max_features)
-        return self.run("sift_match", *(a + [im0, im1, matches]))
+    def sift_match(self, im0, im1, matches, **options):
+        return self.call("sift_match", im0, im1, matches, **options)
 
-    def orsa_fundamental(self, im0, im1, matches, F, inliers, precision=None, ransac=None,
-                         iterations=None, seed=None, refine=False, allow_degenerate=False):
-        a = []
-        self._opt(a, "precision", precision)
-        self._opt(a, "ransac", ransac)
-        self._opt(a, "iterations", iterations)
-        self._opt(a, "seed", seed)
-        self._opt(a, "refine", refine)
-        self._opt(a, "allow-degenerate", allow_degenerate)
-        return self.run("orsa_fundamental", *(a + [im0, im1, matches, F, inliers]))
+    def orsa_fundamental(self, im0, im1, matches, F, inliers, **options):
+        return self.call("orsa_fundamental", im0, im1, matches, F, inliers, **options)
 
-    def rectify(self, method, im0, im1, F, inliers, H0, H1, frame=None, margin=None):
+    def rectify(self, method, im0, im1, F, inliers, H0, H1, **options):
         """method: one of METHODS."""
         if method not in METHODS:
             raise ValueError("unknown method %r (one of %s)" % (method, ", ".join(METHODS)))
-        a = []
-        self._opt(a, "frame", frame)
-        self._opt(a, "margin", margin)
-        return self.run("rectify_" + method, *(a + [im0, im1, F, inliers, H0, H1]))
+        return self.call("rectify_" + method, im0, im1, F, inliers, H0, H1, **options)
 
-    def rectify_polar(self, im0, im1, F, inliers, out0, out1, map0=None, map1=None, lines=None,
-                      interp=None):
-        a = []
-        self._opt(a, "lines", lines)
-        self._opt(a, "interp", interp)
-        files = [im0, im1, F, inliers, out0, out1] + ([map0, map1] if map0 else [])
-        return self.run("rectify_polar", *(a + files))
+    def rectify_polar(self, im0, im1, F, inliers, out0, out1, map0=None, map1=None, **options):
+        return self.call("rectify_polar", im0, im1, F, inliers, out0, out1, map0, map1,
+                         **options)
 
-    def rectify_calibrated(self, im0, im1, P0, P1, H0, H1, Pn0=None, Pn1=None, frame=None,
-                           matches=None, raw=False, paper_typo=False, shift_u0=None):
-        a = []
-        self._opt(a, "frame", frame)
-        self._opt(a, "matches", matches)
-        self._opt(a, "raw", raw)
-        self._opt(a, "paper-typo", paper_typo)
-        self._opt(a, "shift-u0", shift_u0)
-        files = [im0, im1, P0, P1, H0, H1] + ([Pn0, Pn1] if Pn0 else [])
-        return self.run("rectify_calibrated", *(a + files))
+    def rectify_calibrated(self, im0, im1, P0, P1, H0, H1, Pn0=None, Pn1=None, **options):
+        return self.call("rectify_calibrated", im0, im1, P0, P1, H0, H1, Pn0, Pn1, **options)
 
     def rectify_metrics(self, im0, im1, H0, H1, inliers):
-        return self.run("rectify_metrics", im0, im1, H0, H1, inliers)
+        return self.call("rectify_metrics", im0, im1, H0, H1, inliers)
 
-    def warp_epipolar(self, im, H, out, size=None, interp=None, lines=None, matches=None,
-                      inliers=None, side=None, original=None, mask=None, fill=None):
-        a = []
-        self._opt(a, "size", size)
-        self._opt(a, "interp", interp)
-        self._opt(a, "lines", lines)
-        self._opt(a, "matches", matches)
-        self._opt(a, "inliers", inliers)
-        self._opt(a, "side", side)
-        self._opt(a, "original", original)
-        self._opt(a, "mask", mask)
-        self._opt(a, "fill", fill)
-        return self.run("warp_epipolar", *(a + [im, H, out]))
+    def warp_epipolar(self, im, H, out, **options):
+        return self.call("warp_epipolar", im, H, out, **options)
 
-    def compose_pair(self, left, right, out, lines=None, gap=None, max_pixels=None):
-        a = []
-        self._opt(a, "max-pixels", max_pixels)
-        self._opt(a, "lines", lines)
-        self._opt(a, "gap", gap)
-        return self.run("compose_pair", *(a + [left, right, out]))
+    def compose_pair(self, left, right, out, **options):
+        return self.call("compose_pair", left, right, out, **options)
 
     def fit_fundamental(self, matches, F, normalization=True):
-        a = [] if normalization else ["--no-normalization"]
-        return self.run("fit_fundamental", *(a + [matches, F]))
+        return self.call("fit_fundamental", matches, F, no_normalization=not normalization)
 
     def to_png(self, src, out):
-        return self.run("to_png", src, out)
+        return self.call("to_png", src, out)

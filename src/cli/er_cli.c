@@ -108,6 +108,8 @@ int er_cli_parse(const er_cli *cli, int argc, char **argv, char **pos, int *npos
             only_pos = 1;
             continue;
         }
+        if (strcmp(a, "--help-options") == 0)
+            return 2;
         if (strcmp(a, "--help") == 0)
             return 1;
         eq = strchr(a + 2, '=');
@@ -176,6 +178,11 @@ static int cli_main(const er_cli *cli, int argc, char **argv, char **pos, int *n
     int r;
     er_error_clear(&err);
     r = er_cli_parse(cli, argc, argv, pos, npos, &err);
+    if (r == 2) {
+        er_cli_options(cli, stdout);
+        *exit_code = 0;
+        return 1;
+    }
     if (r == 1) {
         er_cli_usage(cli, stdout);
         *exit_code = 0;
@@ -259,4 +266,19 @@ int er_cli_run(const er_cli *cli, int argc, char **argv, er_cli_body body, void 
         return 2;
     }
     return 1;
+}
+
+void er_cli_options(const er_cli *cli, FILE *f)
+{
+    static const char *types[] = {"flag", "int", "double", "string", "choice", "int2"};
+    int k;
+    fprintf(f, "# %s: name type values default file (tab-separated; '-' none)\n", cli->prog);
+    fprintf(f, "positional\t%s\t%d\t%d\t%s\n", cli->synopsis, cli->npos_min, cli->npos_max,
+            cli->roles ? cli->roles : "-");
+    for (k = 0; k < cli->nopts; k++) {
+        const er_opt *o = &cli->opts[k];
+        fprintf(f, "%s\t%s\t%s\t%s\t%c\n", o->name, types[o->type],
+                o->type == ER_OPT_CHOICE ? o->choices : o->type == ER_OPT_FLAG ? "-" :
+                o->metavar ? o->metavar : "-", o->def ? o->def : "-", o->file ? o->file : '-');
+    }
 }

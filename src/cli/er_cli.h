@@ -51,10 +51,16 @@ typedef struct {
 
 /* Parse argv.  Positional arguments are moved to the front of pos (size
  * argc), their number in *npos.  Returns ER_OK, 1 when --help was given, or
- * ER_ERR with a message (unknown option, bad value, out of range, wrong
- * number of positional arguments). */
+ * 2 when --help-options was given, or ER_ERR with a message (unknown
+ * option, bad value, out of range, wrong number of positional arguments). */
 int er_cli_parse(const er_cli *cli, int argc, char **argv, char **pos, int *npos,
                  er_error *err);
+
+/* The declaration in a machine-readable form (--help-options): a line
+ * "positional<TAB>synopsis<TAB>min<TAB>max<TAB>roles", then one line per
+ * option "name<TAB>type<TAB>values<TAB>default<TAB>file role", '-' for none.
+ * The Python wrapper builds its command lines from it. */
+void er_cli_options(const er_cli *cli, FILE *f);
 
 /* Print the usage text generated from the declaration. */
 void er_cli_usage(const er_cli *cli, FILE *f);
