@@ -29,7 +29,11 @@ int main(void)
     er_rng_seed(&r, 1);
     synth_make_rig(&g, 700, 720, 640, 480, ang, t);
     synth_matches(m, 60, &g, 640, 480, &r);
-    check(er_fund_8point(in.F, m, 60, 1, &err) == ER_OK, "8-point");
+    {
+        double F[9];
+        check(er_fund_8point(F, m, 60, 1, &err) == ER_OK && er_rect_input_set_F(&in, F),
+              "8-point");
+    }
     in.m = m;
     in.n = 60;
     in.w0 = in.w1 = 640;

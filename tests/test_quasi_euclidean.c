@@ -60,7 +60,7 @@ int main(void)
         memcpy(g.K1, K, sizeof K);
         synth_rig_finish(&g);
         synth_matches(m, 100, &g, 640, 480, &rng);
-        memcpy(in.F, g.F, sizeof g.F);
+        er_rect_input_set_F(&in, g.F);
         in.m = m;
         in.n = 100;
         in.w0 = in.w1 = 640;

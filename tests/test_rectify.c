@@ -55,12 +55,12 @@ static void pair(const char *label, const double *ang, const double *t, double r
         synth_rig_finish(&g);
     }
     synth_matches(m, 80, &g, 640, 480, &rng);
-    memcpy(in.F, g.F, sizeof g.F);
+    er_rect_input_set_F(&in, g.F);
     in.m = m;
     in.n = 80;
     in.w0 = in.w1 = 640;
     in.h0 = in.h1 = 480;
-    check(er_rect_check_epipoles(in.F, 640, 480, 640, 480, 0.02, NULL) == ER_OK,
+    check(er_rect_check_epipoles(&in, 0.02, NULL) == ER_OK,
           "%s: epipoles outside", label);
     for (k = 0; k < 3; k++) {
         double H0[9], H1[9], J[4], maxdy = 0;
@@ -185,17 +185,17 @@ int main(void)
         er_rng_seed(&rng, 3);
         synth_make_rig(&g, 800, 800, 640, 480, a, t);
         synth_matches(m, 40, &g, 640, 480, &rng);
-        memcpy(in.F, g.F, sizeof g.F);
+        er_rect_input_set_F(&in, g.F);
         in.m = m;
         in.n = 40;
         in.w0 = in.w1 = 640;
         in.h0 = in.h1 = 480;
         in.report = NULL;
         /* refused by the default margin (2% of the diagonal) ... */
-        check(er_rect_check_epipoles(in.F, 640, 480, 640, 480, 0.02, &err) != ER_OK &&
+        check(er_rect_check_epipoles(&in, 0.02, &err) != ER_OK &&
               strstr(err.msg, "too close to image"), "margin: %s", err.msg);
         /* ... and, with no margin, by the framing */
-        r = er_rect_check_epipoles(in.F, 640, 480, 640, 480, 0, &err);
+        r = er_rect_check_epipoles(&in, 0, &err);
         check(r == ER_OK, "epipole outside: %s", err.msg);
         if (r == ER_OK) {
             er_rectify_hartley(H0, H1, &in, &err);
@@ -215,8 +215,13 @@ int main(void)
         double a[3] = {0.01, 0.02, 0}, t[3] = {0.05, 0.02, -1};
         synth_rig g;
         er_error err;
+        er_rect_input fin;
         synth_make_rig(&g, 800, 800, 640, 480, a, t);
-        check(er_rect_check_epipoles(g.F, 640, 480, 640, 480, 0.02, &err) != ER_OK &&
+        memset(&fin, 0, sizeof fin);
+        fin.w0 = fin.w1 = 640;
+        fin.h0 = fin.h1 = 480;
+        er_rect_input_set_F(&fin, g.F);
+        check(er_rect_check_epipoles(&fin, 0.02, &err) != ER_OK &&
               strstr(err.msg, "epipole inside image 0"), "forward motion: %s", err.msg);
     }
     return check_report("test_rectify");

@@ -26,7 +26,7 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
 {
     er_rect_input in;
     er_match *m = NULL;
-    double H0[9], H1[9], e0[3], e1[3], cond;
+    double H0[9], H1[9], cond;
     int r = ER_ERR, bad;
     char report[ER_REPORT_SIZE] = "";
     er_frame_options fo;
@@ -40,7 +40,7 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
     in.m = m;
     in.report = report;
     er_mat3_normalize(in.F); /* any scale: 1e300 F is F */
-    if (!(er_mat3_norm(in.F) > 0) || !er_fund_epipoles(e0, e1, in.F)) {
+    if (!(er_mat3_norm(in.F) > 0) || !er_rect_input_set_F(&in, in.F)) {
         er_fail(err, ER_ERR, "%s: not a fundamental matrix", pos[2]);
         goto done;
     }
@@ -65,7 +65,7 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
         er_fail(err, ER_ERR, "%.200s: %.300s", pos[3], msg);
         goto done;
     }
-    if (er_rect_check_epipoles(in.F, in.w0, in.h0, in.w1, in.h1, margin, err) != ER_OK ||
+    if (er_rect_check_epipoles(&in, margin, err) != ER_OK ||
         method(H0, H1, &in, err) != ER_OK)
         goto done;
     cond = er_rect_condition(in.F, H0, H1);
@@ -88,8 +88,8 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
         goto done;
     er_rect_cli_print(&fr, H0, H1, m, in.n);
     printf("condition_residual=%.3g\n", cond);
-    print_epipole("epipole0", e0);
-    print_epipole("epipole1", e1);
+    print_epipole("epipole0", in.e0);
+    print_epipole("epipole1", in.e1);
     fputs(report, stdout);
     {
         /* the check of the result: strong distortions are said, not hidden */

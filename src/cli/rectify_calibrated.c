@@ -56,7 +56,11 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     opt.du0 = du0;
     if (er_calib_rectify(T[0], T[1], Pn[0], Pn[1], Po[0], Po[1], &opt, err) != ER_OK)
         goto done;
-    er_calib_fundamental(in.F, Po[0], Po[1]);
+    {
+        double Fc[9];
+        er_calib_fundamental(Fc, Po[0], Po[1]);
+        er_rect_input_set_F(&in, Fc);
+    }
     in.m = m;
     in.n = n;
     fo.mode = mode;

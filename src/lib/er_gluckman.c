@@ -98,8 +98,8 @@ int er_rectify_gluckman(double *H0, double *H1, const er_rect_input *in, er_erro
     gn_problem p;
     int i, j, k;
     const double *F = in->F;
-    if (!er_fund_epipoles(e0, e1, F))
-        return er_fail(err, ER_ERR, "Gluckman-Nayar: cannot compute the epipoles");
+    memcpy(e0, in->e0, sizeof e0); /* computed once, by the caller */
+    memcpy(e1, in->e1, sizeof e1);
     c0x = 0.5 * (in->w0 - 1);
     c0y = 0.5 * (in->h0 - 1);
     c1x = 0.5 * (in->w1 - 1);

@@ -27,8 +27,8 @@ int er_rectify_hartley(double *H0, double *H1, const er_rect_input *in, er_error
     int i, j;
     if (in->n < 3)
         return er_fail(err, ER_ERR, "Hartley: at least 3 inliers are needed");
-    if (!er_fund_epipoles(e0, e1, in->F))
-        return er_fail(err, ER_ERR, "Hartley: cannot compute the epipoles");
+    memcpy(e0, in->e0, sizeof e0); /* computed once, by the caller */
+    memcpy(e1, in->e1, sizeof e1);
     T[2] = -0.5 * (in->w1 - 1);
     T[5] = -0.5 * (in->h1 - 1);
     er_mat3_apply(e, T, e1);

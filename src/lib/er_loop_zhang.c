@@ -125,8 +125,8 @@ int er_rectify_loop_zhang(double *H0, double *H1, const er_rect_input *in, er_er
     const double *F = in->F;
     lz_forms f[2];
     int i;
-    if (!er_fund_epipoles(e0, e1, F))
-        return er_fail(err, ER_ERR, "Loop-Zhang: cannot compute the epipoles");
+    memcpy(e0, in->e0, sizeof e0); /* computed once, by the caller */
+    memcpy(e1, in->e1, sizeof e1);
     er_mat3_cross(E, e0);
     forms(&f[0], E, in->w0, in->h0);
     forms(&f[1], F, in->w1, in->h1);

@@ -28,15 +28,18 @@ double er_rect_condition(const double *F, const double *H0, const double *H1)
     return fmin(dp, dm);
 }
 
-int er_rect_check_epipoles(const double *F, int w0, int h0, int w1, int h1,
-                           double margin, er_error *err)
+int er_rect_input_set_F(er_rect_input *in, const double *F)
 {
-    double e[2][3];
+    memcpy(in->F, F, sizeof in->F);
+    return er_fund_epipoles(in->e0, in->e1, in->F);
+}
+
+int er_rect_check_epipoles(const er_rect_input *in, double margin, er_error *err)
+{
+    const double *e[2] = {in->e0, in->e1};
     int k;
-    if (!er_fund_epipoles(e[0], e[1], F))
-        return er_fail(err, ER_ERR, "cannot compute the epipoles of F");
     for (k = 0; k < 2; k++) {
-        int w = k ? w1 : w0, h = k ? h1 : h0;
+        int w = k ? in->w1 : in->w0, h = k ? in->h1 : in->h0;
         double m = margin * hypot(w, h), x, y, n = hypot(e[k][0], e[k][1]);
         if (fabs(e[k][2]) <= 1e-12 * n)
             continue; /* at infinity */

@@ -28,6 +28,8 @@ typedef enum { ER_FRAME_FULL, ER_FRAME_VALID, ER_FRAME_INPUT } er_frame;
 /* The problem every rectifier receives. */
 typedef struct {
     double F[9];            /* x1^T F x0 = 0 */
+    double e0[3], e1[3];    /* its epipoles (F e0 = 0, F^T e1 = 0), computed once
+                               by er_rect_input_set_F and handed on */
     const er_match *m;      /* inliers */
     int n;
     int w0, h0, w1, h1;     /* image sizes */
@@ -36,6 +38,9 @@ typedef struct {
 } er_rect_input;
 
 #define ER_REPORT_SIZE 1024
+
+/* Set in->F (copied) and its epipoles; 0 when F has none (not rank 2). */
+int er_rect_input_set_F(er_rect_input *in, const double *F);
 
 /* A rectifier: (H0, H1) with F ~ H1^T [i]_x H0 exactly, before framing. */
 typedef int (*er_rectifier)(double *H0, double *H1, const er_rect_input *in,
@@ -49,8 +54,7 @@ double er_rect_condition(const double *F, const double *H0, const double *H1);
  * the diagonal of its border: no homography can rectify it (the line at
  * infinity would cross the image).  Message: "epipole inside image k at
  * (x, y): this pair cannot be rectified by a homography". */
-int er_rect_check_epipoles(const double *F, int w0, int h0, int w1, int h1,
-                           double margin, er_error *err);
+int er_rect_check_epipoles(const er_rect_input *in, double margin, er_error *err);
 
 /* Make (H0, H1) keep the orientation of the originals, without breaking the
  * rectification: the third rows are signed so that the homogeneous weight
