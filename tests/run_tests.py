@@ -40,9 +40,10 @@ def main():
     # what the suite's own programs would leave if they ignored TMPDIR (other
     # processes of the machine may create files there meanwhile: not counted)
     own = ("er_", "test_", "tmp", ".org.chromium", "demo")
-    # (er_suite_*: the root of another run of this suite, which removes it)
+    # (er_suite_*, er_fuzz_*: the root of another run of this suite, the
+    # file of a running fuzzer - each removes its own)
     left = sorted(n for n in set(os.listdir(system_tmp)) - before
-                  if n.startswith(own) and not n.startswith("er_suite_"))
+                  if n.startswith(own) and not n.startswith(("er_suite_", "er_fuzz_")))
     if left:
         print("FAIL the suite left files in %s: %s" % (system_tmp, " ".join(left[:10])))
         status = 1
