@@ -7,6 +7,7 @@
 
 #include "er_fundamental.h"
 #include "er_linalg.h"
+#include "er_orsa.h"
 
 int er_homog_dlt(double *H, const er_match *m, int n)
 {
@@ -74,36 +75,73 @@ static int consensus(const double *H, const er_match *m, int n, double t,
     return c;
 }
 
+/* The RANSAC problem of er_orsa.h: samples of 4, the normalized DLT, the
+ * symmetric transfer error. */
+typedef struct {
+    const er_match *m;
+    int n;
+} hprob;
+
+static int h_fit(void *ctx, const int *sample, double *models)
+{
+    const hprob *p = ctx;
+    er_match s[4];
+    int k;
+    for (k = 0; k < 4; k++)
+        s[k] = p->m[sample[k]];
+    return er_homog_dlt(models, s, 4);
+}
+
+static void h_errors(void *ctx, const double *H, float *err, unsigned char *side)
+{
+    const hprob *p = ctx;
+    double Hi[9];
+    int i, ok = er_mat3_inverse(Hi, H);
+    for (i = 0; i < p->n; i++) {
+        err[i] = ok ? (float)er_homog_error(H, Hi, &p->m[i]) : HUGE_VALF;
+        side[i] = 0;
+    }
+}
+
 int er_homog_ransac(double *H, const er_match *m, int n, double threshold,
                     int iters, er_rng *rng)
 {
-    er_match s[4], *keep;
+    hprob hp;
+    er_orsa_problem pb;
+    er_orsa_params op;
+    er_orsa_result res;
+    er_match *keep;
+    unsigned char *flags;
     double Hk[9];
-    int it, best = 0, k;
-    if (n < 4)
+    int best, k;
+    if (n < 5)
         return 0;
     keep = malloc((size_t)n * sizeof *keep);
-    if (!keep)
+    flags = malloc((size_t)n);
+    if (!keep || !flags) {
+        free(keep);
+        free(flags);
         return 0;
-    for (it = 0; it < iters; it++) {
-        int idx[4], j, c;
-        for (k = 0; k < 4; k++) {
-            do {
-                idx[k] = (int)er_rng_below(rng, (uint32_t)n);
-                for (j = 0; j < k && idx[j] != idx[k]; j++)
-                    ;
-            } while (j < k);
-            s[k] = m[idx[k]];
-        }
-        if (!er_homog_dlt(Hk, s, 4))
-            continue;
-        c = consensus(Hk, m, n, threshold, NULL);
-        if (c > best) {
-            best = c;
-            for (k = 0; k < 9; k++)
-                H[k] = Hk[k];
-        }
     }
+    hp.m = m;
+    hp.n = n;
+    pb.n = n;
+    pb.sample_size = 4;
+    pb.max_models = 1;
+    pb.model_size = 9;
+    pb.logalpha0[0] = pb.logalpha0[1] = 0;
+    pb.fit = h_fit;
+    pb.errors = h_errors;
+    pb.refit = NULL;
+    pb.ctx = &hp;
+    op.iterations = iters;
+    op.schedule = ER_ORSA_IPOL;
+    op.precision = 0;
+    op.ransac_threshold = threshold; /* plain RANSAC, adaptive stop at 99% */
+    op.rng = rng;
+    res.model = H;
+    res.inlier = flags;
+    best = er_orsa(&res, &pb, &op, NULL) == ER_OK ? res.ninliers : 0;
     /* refit on the consensus, keep it if it does not lose support */
     if (best >= 4) {
         int c = consensus(H, m, n, threshold, keep);
@@ -117,5 +155,6 @@ int er_homog_ransac(double *H, const er_match *m, int n, double threshold,
         }
     }
     free(keep);
+    free(flags);
     return best;
 }

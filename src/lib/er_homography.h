@@ -16,9 +16,10 @@ int er_homog_dlt(double *H, const er_match *m, int n);
 /* Symmetric transfer error: max(|H x0 - x1|, |H^-1 x1 - x0|), pixels. */
 double er_homog_error(const double *H, const double *Hinv, const er_match *m);
 
-/* RANSAC for a homography among n matches: the largest set of matches with
- * error <= threshold (iters samples of 4, then a least-squares refit on the
- * consensus).  Returns the consensus size; H receives the model. */
+/* RANSAC for a homography among n >= 5 matches: the largest set of matches
+ * with error <= threshold (the plain RANSAC of er_orsa.h: at most iters
+ * samples of 4, adaptive stop at 99% confidence), then a least-squares refit
+ * on the consensus.  Returns the consensus size; H receives the model. */
 int er_homog_ransac(double *H, const er_match *m, int n, double threshold,
                     int iters, er_rng *rng);
 
