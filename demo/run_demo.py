@@ -28,6 +28,7 @@ original_1.png, composite.png), algo_info.txt (key=value lines, read by
 IPOL's results page), summary.json and index.html.
 """
 import argparse
+import concurrent.futures
 import json
 import os
 import shutil
@@ -45,6 +46,10 @@ LINES = 12
 # budget per image the matches are found on reduced copies (README.txt, LARGE
 # IMAGES, for what it costs in accuracy).
 MATCH_MAX_PIXELS = 3000000
+# The method chains run two at a time (two cores) on inputs up to this size;
+# above, one at a time (each warp already uses both cores, and memory).
+CHAINS_IN_PARALLEL = 2
+PARALLEL_MAX_PIXELS = 4000000
 # The composites are for the page: reduced to this many pixels at most.
 COMPOSITE_MAX_PIXELS = 16000000
 METHOD_FILES = ("H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "rectified_1.png",
@@ -344,9 +349,8 @@ def run(a, out):
     summary["log10_nfa"] = float(kf.get("log10_nfa", "nan"))
     if os.path.exists(f("inliers.txt")):
         draw_matches(t, prog, out)
-    for name in methods:
-        entry = {"status": "failed", "error": ""}
-        summary["methods"][name] = entry
+    def one(name):
+        entry = summary["methods"][name]
         try:
             if name == "polar":
                 rectify_polar(t, prog, out, entry)
@@ -354,6 +358,13 @@ def run(a, out):
                 rectify_one(t, prog, name, a, cameras, out, entry)
         except epirect.ToolError as e:
             entry["error"] = e.message
+
+    for name in methods:  # the order of the page, whatever finishes first
+        summary["methods"][name] = {"status": "failed", "error": ""}
+    pixels = max(summary["image%d" % k]["w"] * summary["image%d" % k]["h"] for k in (0, 1))
+    workers = CHAINS_IN_PARALLEL if pixels <= PARALLEL_MAX_PIXELS else 1
+    with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
+        list(pool.map(one, methods))
     messages = messages_of(summary)
     summary["messages"] = messages
     write_text(f("summary.json"), json.dumps(summary, indent=1, allow_nan=True) + "\n")
