@@ -44,115 +44,147 @@ static void draw_matches(er_canvas *cv, const double *H, const er_match *m, int 
     }
 }
 
-static int run(char **pos, int npos, void *ctx, er_error *err)
-{
-    const opts_t *o = ctx;
-    er_image *in = NULL;
-    er_canvas *cv = NULL, *orig = NULL;
-    unsigned char *grey = NULL, *mask = NULL;
-    er_match *m = NULL, *inl = NULL, *pts;
+/* What one run holds, stage to stage. */
+typedef struct {
+    const opts_t *o;
+    char **pos;
+    er_image *in;
+    er_canvas *cv, *orig;
+    unsigned char *grey, *mask;
+    er_match *m, *inl;
+    int nm, ni, W, Hh, nsamples;
     double H[9], Hi[9];
-    int nsamples = 1;
-    int W, Hh, y, nm = 0, ni = 0, npts, k, r = ER_ERR, overlay;
     long valid;
-    er_warp_levels levels = {0, {NULL}};
+    er_warp_levels levels;
     er_interp interp;
-    (void)npos;
-    interp = er_interp_named(o->interp);
-    if (er_matrix_read(H, 3, 3, pos[1], err) != ER_OK)
+} warp_run;
+
+/* The homography, the overlay files, the image, the output size. */
+static int stage_read(warp_run *r, er_error *err)
+{
+    const opts_t *o = r->o;
+    if (er_matrix_read(r->H, 3, 3, r->pos[1], err) != ER_OK)
         return ER_ERR;
-    er_mat3_normalize(H); /* any scale: 1e300 H is H */
-    if (!er_mat3_inverse(Hi, H))
-        return er_fail(err, ER_ERR, "%s: the homography is singular", pos[1]);
-    if (o->matches && er_matches_read(&m, NULL, &nm, o->matches, err) != ER_OK)
-        goto done;
-    if (o->inliers && er_matches_read(&inl, NULL, &ni, o->inliers, err) != ER_OK)
-        goto done;
-    if (er_png_read(&in, pos[0], err) != ER_OK)
-        goto done;
-    W = o->size[0] > 0 ? o->size[0] : in->w;
-    Hh = o->size[1] > 0 ? o->size[1] : in->h;
-    if (er_image_check_size(W, Hh, err) != ER_OK)
-        goto done;
-    overlay = o->lines > 0 || m || inl;
-    /* the list drawn: all matches (outliers red) or the inliers alone */
-    pts = m ? m : inl;
-    npts = m ? nm : ni;
-    if (o->original) {
-        orig = er_canvas_new(in->w, in->h, err);
-        if (!orig)
-            goto done;
-        for (y = 0; y < in->h; y++)
-            er_canvas_set_row(orig, y, in->data + (size_t)y * in->w * in->c, in->c);
+    er_mat3_normalize(r->H); /* any scale: 1e300 H is H */
+    if (!er_mat3_inverse(r->Hi, r->H))
+        return er_fail(err, ER_ERR, "%s: the homography is singular", r->pos[1]);
+    if ((o->matches && er_matches_read(&r->m, NULL, &r->nm, o->matches, err) != ER_OK) ||
+        (o->inliers && er_matches_read(&r->inl, NULL, &r->ni, o->inliers, err) != ER_OK) ||
+        er_png_read(&r->in, r->pos[0], err) != ER_OK)
+        return ER_ERR;
+    r->W = o->size[0] > 0 ? o->size[0] : r->in->w;
+    r->Hh = o->size[1] > 0 ? r->o->size[1] : r->in->h;
+    return er_image_check_size(r->W, r->Hh, err);
+}
+
+/* The resampling, with the anti-aliasing chosen (er_warp.h). */
+static int stage_warp(warp_run *r, er_error *err)
+{
+    const opts_t *o = r->o;
+    int y, levels = !o->noaa && !o->supersample;
+    if (o->original) { /* the original, for its overlays, before preparing */
+        r->orig = er_canvas_new(r->in->w, r->in->h, err);
+        if (!r->orig)
+            return ER_ERR;
+        for (y = 0; y < r->in->h; y++)
+            er_canvas_set_row(r->orig, y, r->in->data + (size_t)y * r->in->w * r->in->c,
+                              r->in->c);
     }
     /* the prefiltered levels (before the input is prepared: they are made
      * from its samples, not from its spline coefficients) */
-    if (!o->noaa && !o->supersample &&
-        er_warp_levels_build(&levels, in, interp, er_warp_max_scale(Hi, W, Hh), err) != ER_OK)
-        goto done;
-    if (er_warp_prepare(in, interp, err) != ER_OK)
-        goto done;
+    if (levels && er_warp_levels_build(&r->levels, r->in, r->interp,
+                                       er_warp_max_scale(r->Hi, r->W, r->Hh), err) != ER_OK)
+        return ER_ERR;
+    if (er_warp_prepare(r->in, r->interp, err) != ER_OK)
+        return ER_ERR;
     if (o->mask)
-        mask = malloc((size_t)W * Hh);
-    if (overlay || in->c == 3)
-        cv = er_canvas_new(W, Hh, err);
+        r->mask = malloc((size_t)r->W * r->Hh);
+    if (o->lines > 0 || r->m || r->inl || r->in->c == 3)
+        r->cv = er_canvas_new(r->W, r->Hh, err);
     else
-        grey = malloc((size_t)W * Hh);
-    if ((o->mask && !mask) || (!cv && !grey)) {
-        er_fail(err, ER_ERR_ALLOC, "out of memory for a %dx%d output", W, Hh);
-        goto done;
-    }
-    if (!o->noaa && !o->supersample)
-        valid = er_warp_levels_to_bytes(cv ? cv->rgb : grey, cv ? 3 : 1, mask, W, Hh, &levels,
-                                        Hi, interp, (float)o->fill, o->threads, &nsamples);
-    else
-        valid = er_warp_to_bytes(cv ? cv->rgb : grey, cv ? 3 : 1, mask, W, Hh, in, Hi, interp,
-                                 (float)o->fill, !o->noaa, o->threads, &nsamples);
-    if (valid < 0) {
-        er_fail(err, ER_ERR_ALLOC, "out of memory");
-        goto done;
-    }
-    if (valid == 0) {
-        er_fail(err, ER_ERR, "%s: the homography sends the whole image outside the "
-                "%dx%d output", pos[1], W, Hh);
-        goto done;
-    }
+        r->grey = malloc((size_t)r->W * r->Hh);
+    if ((o->mask && !r->mask) || (!r->cv && !r->grey))
+        return er_fail(err, ER_ERR_ALLOC, "out of memory for a %dx%d output", r->W, r->Hh);
+    r->valid = levels
+        ? er_warp_levels_to_bytes(r->cv ? r->cv->rgb : r->grey, r->cv ? 3 : 1, r->mask, r->W,
+                                  r->Hh, &r->levels, r->Hi, r->interp, (float)o->fill,
+                                  o->threads, &r->nsamples)
+        : er_warp_to_bytes(r->cv ? r->cv->rgb : r->grey, r->cv ? 3 : 1, r->mask, r->W, r->Hh,
+                           r->in, r->Hi, r->interp, (float)o->fill, !o->noaa, o->threads,
+                           &r->nsamples);
+    if (r->valid < 0)
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    if (r->valid == 0)
+        return er_fail(err, ER_ERR, "%s: the homography sends the whole image outside the "
+                       "%dx%d output", r->pos[1], r->W, r->Hh);
+    return ER_OK;
+}
+
+/* The lines (rows y_k of the output, l = H^T (0, 1, -y_k)^T on the original)
+ * and the crosses: all matches (outliers red) or the inliers alone. */
+static void stage_overlays(warp_run *r)
+{
+    const opts_t *o = r->o;
+    er_match *pts = r->m ? r->m : r->inl;
+    int k, npts = r->m ? r->nm : r->ni;
     for (k = 0; k < o->lines; k++) {
-        double yk = (k + 0.5) * Hh / o->lines;
+        double yk = (k + 0.5) * r->Hh / o->lines;
         const unsigned char *col = ER_LINE_COLOURS[k % ER_NLINE_COLOURS];
-        if (cv)
-            er_canvas_line(cv, -1, yk, W, yk, col);
-        if (orig) /* l = H^T (0, 1, -y)^T */
-            er_canvas_hline(orig, H[3] - yk * H[6], H[4] - yk * H[7], H[5] - yk * H[8], col);
+        const double *H = r->H;
+        if (r->cv)
+            er_canvas_line(r->cv, -1, yk, r->W, yk, col);
+        if (r->orig)
+            er_canvas_hline(r->orig, H[3] - yk * H[6], H[4] - yk * H[7], H[5] - yk * H[8], col);
     }
     if (pts) {
-        draw_matches(cv, H, pts, npts, m ? inl : NULL, m ? ni : 0, o->side);
-        if (orig)
-            draw_matches(orig, NULL, pts, npts, m ? inl : NULL, m ? ni : 0, o->side);
+        draw_matches(r->cv, r->H, pts, npts, r->m ? r->inl : NULL, r->m ? r->ni : 0, o->side);
+        if (r->orig)
+            draw_matches(r->orig, NULL, pts, npts, r->m ? r->inl : NULL, r->m ? r->ni : 0,
+                         o->side);
     }
-    if (cv)
-        r = er_png_write8(pos[2], cv->rgb, W, Hh, 3, o->level, err);
-    else
-        r = er_png_write8(pos[2], grey, W, Hh, 1, o->level, err);
-    if (r == ER_OK && mask && er_png_write8(o->mask, mask, W, Hh, 1, o->level, err) != ER_OK)
-        r = ER_ERR;
-    if (r == ER_OK && orig &&
-        er_png_write8(o->original, orig->rgb, orig->w, orig->h, 3, o->level, err) != ER_OK)
-        r = ER_ERR;
-    if (r != ER_OK) /* er_cli_run removes the whole set */
-        goto done;
-    printf("output_size=%d %d\nvalid_fraction=%.6g\nantialias_samples=%d\n", W, Hh,
-           (double)valid / ((double)W * Hh), nsamples);
-done:
-    er_warp_levels_free(&levels);
-    er_image_delete(in);
-    er_canvas_delete(cv);
-    er_canvas_delete(orig);
-    free(grey);
-    free(mask);
-    free(m);
-    free(inl);
-    return r;
+}
+
+/* The output, the mask, the original (er_cli_run commits them together). */
+static int stage_write(warp_run *r, er_error *err)
+{
+    const opts_t *o = r->o;
+    if ((r->cv ? er_png_write8(r->pos[2], r->cv->rgb, r->W, r->Hh, 3, o->level, err)
+               : er_png_write8(r->pos[2], r->grey, r->W, r->Hh, 1, o->level, err)) != ER_OK)
+        return ER_ERR;
+    if (r->mask && er_png_write8(o->mask, r->mask, r->W, r->Hh, 1, o->level, err) != ER_OK)
+        return ER_ERR;
+    if (r->orig && er_png_write8(o->original, r->orig->rgb, r->orig->w, r->orig->h, 3, o->level,
+                                 err) != ER_OK)
+        return ER_ERR;
+    return ER_OK;
+}
+
+static int run(char **pos, int npos, void *ctx, er_error *err)
+{
+    warp_run r;
+    int code = ER_ERR;
+    (void)npos;
+    memset(&r, 0, sizeof r);
+    r.o = ctx;
+    r.pos = pos;
+    r.nsamples = 1;
+    r.interp = er_interp_named(r.o->interp);
+    if (stage_read(&r, err) == ER_OK && stage_warp(&r, err) == ER_OK) {
+        stage_overlays(&r);
+        code = stage_write(&r, err);
+    }
+    if (code == ER_OK)
+        printf("output_size=%d %d\nvalid_fraction=%.6g\nantialias_samples=%d\n", r.W, r.Hh,
+               (double)r.valid / ((double)r.W * r.Hh), r.nsamples);
+    er_warp_levels_free(&r.levels);
+    er_image_delete(r.in);
+    er_canvas_delete(r.cv);
+    er_canvas_delete(r.orig);
+    free(r.grey);
+    free(r.mask);
+    free(r.m);
+    free(r.inl);
+    return code;
 }
 
 int main(int argc, char **argv)
