@@ -37,7 +37,7 @@ def _best(summary, ok):
         vals = [(fn(summary["methods"][n]), n) for n in ok
                 if not summary["methods"][n].get("warnings")]
         vals = [(v, n) for v, n in vals if v == v]
-        if vals:
+        if len(vals) >= 2:  # a best needs a comparison
             best[i] = min(vals)[1]
     return best
 
@@ -68,7 +68,8 @@ def render(out, summary, lines):
     if os.path.exists(os.path.join(out, "inputs_matches.png")):
         b.append("<h2>Input pair and matches (inliers green, outliers red)</h2>"
                  "<img src='inputs_matches.png' alt='input pair'>")
-    shown = [n for n in ok if methods[n].get("kind") != "polar"]
+    shown = sorted((n for n in ok if methods[n].get("kind") != "polar"),
+                   key=lambda n: bool(methods[n].get("warnings")))  # undistorted first
     if shown:
         b.append("<h2>Original pair with epipolar lines (%s)</h2>" % _e(TITLES[shown[0]]))
         b.append(_pair(shown[0], "original_0.png", "original_1.png", "original"))
@@ -83,8 +84,8 @@ def render(out, summary, lines):
                                            _num(fn(m), fmt))
                         for i, (_, fn, fmt) in enumerate(COLUMNS))
         b.append("<tr><td>%s</td>%s</tr>" % (_e(TITLES[n]), cells))
-    b.append("</table><p>Best value of each column in bold (among the results without a "
-             "distortion warning).</p>")
+    b.append("</table><p>Best value of each column in bold, among the results without a "
+             "distortion warning (when there are two at least).</p>")
     for n, m in methods.items():
         b.append("<h2>%s</h2>" % _e(TITLES[n]))
         if m["status"] != "ok":
