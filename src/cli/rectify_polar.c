@@ -6,6 +6,7 @@
  * needed), every N-th row drawn and the inliers marked; the map of each
  * output image back to its original written on request. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,27 +28,71 @@ typedef struct {
     const char *interp;
 } opts_t;
 
+/* Rows t, t + nt, ... of output image k (one thread's share). */
+typedef struct {
+    const er_polar *p;
+    const er_image *in;
+    er_canvas *cv;
+    er_interp interp;
+    int k, t, nt;
+    long inside;
+    int fail;
+} rows_job;
+
+static void *resample_rows(void *arg)
+{
+    rows_job *j = arg;
+    int W = j->p->width[j->k], i, x;
+    float *row = malloc(sizeof *row * (size_t)W * j->in->c);
+    if (!row) {
+        j->fail = 1;
+        return NULL;
+    }
+    for (i = j->t; i < j->p->rows; i += j->nt) {
+        for (x = 0; x < W; x++) {
+            double u, v;
+            er_polar_point(j->p, j->k, i, x, &u, &v);
+            j->inside += er_warp_sample(row + (size_t)j->in->c * x, j->in, u, v, j->interp, 0);
+        }
+        er_canvas_set_row(j->cv, i, row, j->in->c);
+    }
+    free(row);
+    return NULL;
+}
+
 /* The resampled image k, with its overlays, written to path. */
 static int resample(const char *path, er_image *in, const er_polar *p, int k,
                     const er_match *m, int n, const opts_t *o, er_interp interp, double *valid,
                     er_error *err)
 {
-    int W = p->width[k], H = p->rows, i, j, r;
+    int W = p->width[k], H = p->rows, i, r, started = 0;
     long inside = 0;
     er_canvas *cv = er_canvas_new(W, H, err);
-    float *row = malloc(sizeof *row * (size_t)W * in->c);
-    if (!cv || !row) {
-        er_canvas_delete(cv);
-        free(row);
-        return cv ? er_fail(err, ER_ERR_ALLOC, "out of memory") : ER_ERR;
+    rows_job jobs[2];
+    pthread_t th;
+    if (!cv)
+        return ER_ERR;
+    for (i = 0; i < 2; i++) { /* two threads: rows of one parity each */
+        jobs[i].p = p;
+        jobs[i].in = in;
+        jobs[i].cv = cv;
+        jobs[i].interp = interp;
+        jobs[i].k = k;
+        jobs[i].t = i;
+        jobs[i].nt = 2;
+        jobs[i].inside = 0;
+        jobs[i].fail = 0;
     }
-    for (i = 0; i < H; i++) {
-        for (j = 0; j < W; j++) {
-            double x, y;
-            er_polar_point(p, k, i, j, &x, &y);
-            inside += er_warp_sample(row + (size_t)in->c * j, in, x, y, interp, 0);
-        }
-        er_canvas_set_row(cv, i, row, in->c);
+    started = pthread_create(&th, NULL, resample_rows, &jobs[1]) == 0;
+    if (!started)
+        resample_rows(&jobs[1]);
+    resample_rows(&jobs[0]);
+    if (started)
+        pthread_join(th, NULL);
+    inside = jobs[0].inside + jobs[1].inside;
+    if (jobs[0].fail || jobs[1].fail) {
+        er_canvas_delete(cv);
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
     }
     for (i = 0; i < o->lines; i++) {
         double y = (i + 0.5) * H / o->lines;
@@ -61,7 +106,6 @@ static int resample(const char *path, er_image *in, const er_polar *p, int k,
     r = er_png_write8(path, cv->rgb, W, H, 3, o->level, err);
     *valid = (double)inside / ((double)W * H);
     er_canvas_delete(cv);
-    free(row);
     return r;
 }
 
