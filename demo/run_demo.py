@@ -56,7 +56,7 @@ METHOD_FILES = ("H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "re
                 "original_0.png", "original_1.png", "composite.png", "map0.txt", "map1.txt")
 TOP_FILES = ("input_0.png", "input_1.png", "matches.txt", "inliers.txt", "F.txt",
              "inputs_matches.png", "algo_info.txt", "summary.json", "index.html",
-             "demo_failure.txt", "_identity.txt", "_m0.png", "_m1.png")
+             "demo_failure.txt")
 
 
 class DemoFailure(Exception):
@@ -268,19 +268,9 @@ def match_and_fit(t, prog, a, out, summary, need_f):
 def draw_matches(t, prog, out):
     """The input pair with all matches (outliers red, inliers green)."""
     f = lambda n: os.path.join(out, n)  # noqa: E731
-    try:
-        with open(f("_identity.txt"), "w") as fh:
-            fh.write("1 0 0\n0 1 0\n0 0 1\n")
-        for side in (0, 1):
-            t.warp_epipolar(f("input_%d.png" % side), f("_identity.txt"), f("_m%d.png" % side),
-                            matches=f("matches.txt"), inliers=f("inliers.txt"), side=side,
-                            interp="bilinear")
-        prog.step("compose_pair (inputs)", t.compose_pair, f("_m0.png"), f("_m1.png"),
-                  f("inputs_matches.png"), max_pixels=COMPOSITE_MAX_PIXELS)
-    finally:
-        for n in ("_identity.txt", "_m0.png", "_m1.png"):
-            if os.path.exists(f(n)):
-                os.remove(f(n))
+    prog.step("compose_pair (inputs)", t.compose_pair, f("input_0.png"), f("input_1.png"),
+              f("inputs_matches.png"), matches=f("matches.txt"), inliers=f("inliers.txt"),
+              max_pixels=COMPOSITE_MAX_PIXELS)
 
 
 def algo_info(summary, messages):

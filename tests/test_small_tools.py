@@ -59,6 +59,34 @@ def test_compose_pair():
                  "cannot write")
 
 
+def test_compose_pair_matches():
+    """Crosses at both points of each match, at the reduced scale too:
+    inliers green, other matches red."""
+    d = tmpdir()
+    m, inl, out = (os.path.join(d, n) for n in ("m.txt", "i.txt", "c.png"))
+    with open(m, "w") as f:
+        f.write("100 50 200 80\n300 150 400 250\n")
+    with open(inl, "w") as f:
+        f.write("100 50 200 80\n")
+    for max_pixels in (0, 612 * 2 * 459 / 4):
+        k = kv(run("compose_pair", "--gap", 0, "--matches", m, "--inliers", inl,
+                   "--max-pixels", max_pixels, LEFT, RIGHT, out, check=0).stdout)
+        w, h, c, px = read_png(out)
+        s = 612.0 / (w // 2)  # the reduction factor
+        assert s == 1 if max_pixels == 0 else abs(s - 2) < 0.05, (s, w)
+
+        def at(x, y, side):
+            j = int(round(side * w // 2 + (x + 0.5) / s - 0.5))
+            i = int(round((y + 0.5) / s - 0.5))
+            return "".join("+" if v > 150 else "-" if v < 50 else "?"
+                           for v in px[3 * (i * w + j):3 * (i * w + j) + 3])
+        # (anti-aliased at a fractional centre)
+        assert at(100, 50, 0) == at(200, 80, 1) == "-+-", max_pixels
+        assert at(300, 150, 0) == at(400, 250, 1) == "+--", max_pixels
+    assert_error(run("compose_pair", "--matches", os.path.join(d, "none.txt"), LEFT, RIGHT,
+                     out), "compose_pair", 1, "cannot open")
+
+
 def test_fit_fundamental():
     inl = shared("ipol-orsa", "carcassonne_inliers.txt")
     d = tmpdir()

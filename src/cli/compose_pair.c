@@ -9,6 +9,7 @@
 
 #include "er_cli.h"
 #include "er_draw.h"
+#include "er_io.h"
 #include "er_png.h"
 #include "er_reduce.h"
 
@@ -17,7 +18,28 @@
 typedef struct {
     int lines, gap, level;
     double max_pixels;
+    const char *matches, *inliers;
 } opts_t;
+
+/* Crosses at both points of the matches (x0 y0 on the left image, x1 y1 on
+ * the right one, at column x0[1]), with the scales s[k] of the reduction:
+ * the inliers green, the other matches red (all green with one list). */
+static void draw_pairs(er_canvas *cv, const er_match *m, int nm, const er_match *inl, int ni,
+                       const double *sx, const double *sy, const int *x0)
+{
+    const er_match *pts = m ? m : inl;
+    int i, j, k, n = m ? nm : ni, r = cv->w > 2400 || cv->h > 1200 ? 6 : 4;
+    for (i = 0; i < n; i++) {
+        int is_in = !m || !inl;
+        for (j = 0; j < ni && !is_in; j++)
+            is_in = memcmp(&inl[j], &pts[i], sizeof *pts) == 0;
+        for (k = 0; k < 2; k++) {
+            double x = k ? pts[i].x1 : pts[i].x0, y = k ? pts[i].y1 : pts[i].y0;
+            er_canvas_cross(cv, x0[k] + (x + 0.5) / sx[k] - 0.5, (y + 0.5) / sy[k] - 0.5, r,
+                            is_in ? ER_INLIER_COLOUR : ER_OUTLIER_COLOUR);
+        }
+    }
+}
 
 /* Both images reduced by one factor (rows stay aligned) so that the
  * composite fits max_pixels (0: no limit). */
@@ -44,12 +66,24 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     const opts_t *o = ctx;
     er_image *im[2] = {NULL, NULL};
     er_canvas *cv = NULL;
-    int k, y, W, H, x0[2], r = ER_ERR;
-    for (k = 0; k < 2; k++)
+    er_match *m = NULL, *inl = NULL;
+    int k, y, W, H, x0[2], w0[2], h0[2], nm = 0, ni = 0, r = ER_ERR;
+    double sx[2], sy[2];
+    if ((o->matches && er_matches_read(&m, NULL, &nm, o->matches, err) != ER_OK) ||
+        (o->inliers && er_matches_read(&inl, NULL, &ni, o->inliers, err) != ER_OK))
+        goto done;
+    for (k = 0; k < 2; k++) {
         if (er_png_read(&im[k], pos[k], err) != ER_OK)
             goto done;
+        w0[k] = im[k]->w;
+        h0[k] = im[k]->h;
+    }
     if (fit(im, o->gap, o->max_pixels, err) != ER_OK)
         goto done;
+    for (k = 0; k < 2; k++) {
+        sx[k] = (double)w0[k] / im[k]->w;
+        sy[k] = (double)h0[k] / im[k]->h;
+    }
     W = im[0]->w + o->gap + im[1]->w;
     H = im[0]->h > im[1]->h ? im[0]->h : im[1]->h;
     cv = er_canvas_new(W, H, err);
@@ -71,6 +105,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         double yk = (k + 0.5) * H / o->lines;
         er_canvas_line(cv, -1, yk, W, yk, ER_LINE_COLOURS[k % ER_NLINE_COLOURS]);
     }
+    if (m || inl)
+        draw_pairs(cv, m, nm, inl, ni, sx, sy, x0);
     (void)npos;
     r = er_png_write8(pos[2], cv->rgb, W, H, 3, o->level, err);
     if (r == ER_OK)
@@ -79,6 +115,8 @@ done:
     er_image_delete(im[0]);
     er_image_delete(im[1]);
     er_canvas_delete(cv);
+    free(m);
+    free(inl);
     return r;
 }
 
@@ -92,6 +130,10 @@ int main(int argc, char **argv)
          "black columns between the images", 0},
         {"compression", ER_OPT_INT, &o.level, "1", 0, 9, NULL, "L",
          "PNG (zlib) compression level", 0},
+        {"matches", ER_OPT_STRING, &o.matches, NULL, 0, 0, NULL, "FILE",
+         "crosses at both points of these matches (x0 y0 x1 y1 of the two images)", 'i'},
+        {"inliers", ER_OPT_STRING, &o.inliers, NULL, 0, 0, NULL, "FILE",
+         "inliers: green crosses; with --matches the others are red", 'i'},
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
          "reduce both images by one factor (Gaussian prefilter) so that the composite "
          "has at most P pixels (0 = full size)", 0},
