@@ -2,14 +2,17 @@
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Benchmark: warp_epipolar against OpenCV (cv2.imread, cv2.warpPerspective,
 cv2.imwrite) on a 4000x3000 RGB PNG made from the default pair, for each
-interpolation, whole processes (reading and writing the PNG included), as
-ratios of medians; peak resident memory from GNU time -v.
+interpolation: whole processes (reading and writing the PNG included) and
+the resampling alone (warp_epipolar --timing against the time of
+cv2.warpPerspective in the same process, both on 2 threads), as ratios of
+medians; peak resident memory from GNU time -v.
 
     python scripts/bench_warp.py [--runs 5]     (a Python with cv2 and numpy)
 """
 import argparse
 import os
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -19,11 +22,14 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXE = os.path.join(ROOT, "bin", "warp_epipolar")
 CV_SCRIPT = r'''
-import sys, cv2, numpy as np
+import sys, time, cv2, numpy as np
+cv2.setNumThreads(2)
 H = np.loadtxt(sys.argv[2])
 im = cv2.imread(sys.argv[1], cv2.IMREAD_COLOR)
 flag = {"bilinear": cv2.INTER_LINEAR, "bicubic": cv2.INTER_CUBIC}[sys.argv[4]]
+t = time.perf_counter()
 out = cv2.warpPerspective(im, H, (im.shape[1], im.shape[0]), flags=flag)
+print("resample_seconds=%.6f" % (time.perf_counter() - t))
 cv2.imwrite(sys.argv[3], out)
 '''
 
@@ -35,14 +41,22 @@ def timed(cmd):
     if p.returncode != 0:
         raise RuntimeError(p.stderr)
     rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr).group(1))
-    return dt, rss / 1024.0
+    kernel = float(re.search(r"resample_seconds=(\S+)", p.stdout).group(1))
+    return dt, rss / 1024.0, kernel
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=5)
     a = ap.parse_args()
-    d = tempfile.mkdtemp()
+    d = tempfile.mkdtemp(prefix="bench_warp_")
+    try:
+        return bench(d, a.runs)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def bench(d, runs):
     big = os.path.join(d, "big.png")
     S = os.path.join(d, "S.txt")
     with open(S, "w") as f:  # 612x459 -> 4000x3000
@@ -60,22 +74,29 @@ def main():
     in_mb = 4000 * 3000 * 3 / 2**20
     print("input 4000x3000 RGB; input + output images = %.0f MiB (8-bit)" % (2 * in_mb))
     for interp in ("bilinear", "bicubic", "spline"):
-        tc, mc = [], 0
-        for _ in range(a.runs):
-            t, m = timed([EXE, "--interp", interp, big, Hr, os.path.join(d, "o.png")])
+        tc, kc, mc = [], [], 0
+        for _ in range(runs):
+            t, m, k = timed([EXE, "--timing", "--interp", interp, big, Hr,
+                             os.path.join(d, "o.png")])
             tc.append(t)
+            kc.append(k)
             mc = max(mc, m)
-        line = "%-8s warp_epipolar median %.3f s, peak RSS %.0f MiB (%.2fx in+out)" % (
-            interp, statistics.median(tc), mc, mc / (2 * in_mb))
+        line = ("%-8s warp_epipolar median %.3f s (resampling %.3f s), peak RSS %.0f MiB "
+                "(%.2fx in+out)" % (interp, statistics.median(tc), statistics.median(kc), mc,
+                                    mc / (2 * in_mb)))
         if interp != "spline":
-            tp, mp = [], 0
-            for _ in range(a.runs):
-                t, m = timed([sys.executable, script, big, Hr, os.path.join(d, "c.png"),
-                              interp])
+            tp, kp, mp = [], [], 0
+            for _ in range(runs):
+                t, m, k = timed([sys.executable, script, big, Hr, os.path.join(d, "c.png"),
+                                 interp])
                 tp.append(t)
+                kp.append(k)
                 mp = max(mp, m)
-            line += "; OpenCV median %.3f s, peak RSS %.0f MiB; ratio %.2f" % (
-                statistics.median(tp), mp, statistics.median(tc) / statistics.median(tp))
+            line += ("; OpenCV median %.3f s (warpPerspective %.3f s), peak RSS %.0f MiB; "
+                     "ratios %.2f whole, %.2f resampling" % (
+                         statistics.median(tp), statistics.median(kp), mp,
+                         statistics.median(tc) / statistics.median(tp),
+                         statistics.median(kc) / statistics.median(kp)))
         print(line)
     return 0
 

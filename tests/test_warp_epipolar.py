@@ -72,6 +72,21 @@ def test_round_trip():
     assert worst <= 2.0, worst
 
 
+def test_timing_flag():
+    """--timing adds resample_seconds= (positive, finite), the output unchanged."""
+    d = tmpdir()
+    src = make_smooth(d)
+    Hp = os.path.join(d, "H.txt")
+    write_matrix(Hp, [[0.5, 0.1, 3], [0, 0.6, 2], [1e-4, 0, 1]])
+    outs = [os.path.join(d, n) for n in ("a.png", "b.png")]
+    plain = kv(run(PROG, src, Hp, outs[0], check=0).stdout)
+    timed = kv(run(PROG, "--timing", src, Hp, outs[1], check=0).stdout)
+    assert "resample_seconds" not in plain
+    t = float(timed.pop("resample_seconds"))
+    assert 0 < t < 60 and timed == plain, (t, timed, plain)
+    assert read_png(outs[0]) == read_png(outs[1])
+
+
 def test_overlays_and_mask():
     d = tmpdir()
     left = os.path.join(DEMO_DATA, "books", "left.png")

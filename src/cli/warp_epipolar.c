@@ -7,10 +7,12 @@
  * as the lines l = H^T (0, 1, -y_k)^T (a point x of the original is on it iff
  * H x has ordinate y_k).  Seed 000, Fig. 6; seed 001, Figs. 4-7.
  */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime (--timing) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "er_cli.h"
 #include "er_draw.h"
@@ -22,7 +24,7 @@
 #define PROG "warp_epipolar"
 
 typedef struct {
-    int size[2], lines, side, noaa, supersample, level, threads;
+    int size[2], lines, side, noaa, supersample, level, threads, timing;
     double fill;
     const char *interp, *mask, *matches, *inliers, *original;
 } opts_t;
@@ -53,7 +55,7 @@ typedef struct {
     unsigned char *grey, *mask;
     er_match *m, *inl;
     int nm, ni, W, Hh, nsamples;
-    double H[9], Hi[9];
+    double H[9], Hi[9], seconds;
     long valid;
     er_warp_levels levels;
     er_interp interp;
@@ -77,11 +79,20 @@ static int stage_read(warp_run *r, er_error *err)
     return er_image_check_size(r->W, r->Hh, err);
 }
 
-/* The resampling, with the anti-aliasing chosen (er_warp.h). */
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The resampling, with the anti-aliasing chosen (er_warp.h); r->seconds:
+ * the wall time from the levels to the output samples (--timing). */
 static int stage_warp(warp_run *r, er_error *err)
 {
     const opts_t *o = r->o;
     int y, levels = !o->noaa && !o->supersample;
+    double t0;
     if (o->original) { /* the original, for its overlays, before preparing */
         r->orig = er_canvas_new(r->in->w, r->in->h, err);
         if (!r->orig)
@@ -90,6 +101,7 @@ static int stage_warp(warp_run *r, er_error *err)
             er_canvas_set_row(r->orig, y, r->in->data + (size_t)y * r->in->w * r->in->c,
                               r->in->c);
     }
+    t0 = now();
     /* the prefiltered levels (before the input is prepared: they are made
      * from its samples, not from its spline coefficients) */
     if (levels && er_warp_levels_build(&r->levels, r->in, r->interp,
@@ -112,6 +124,7 @@ static int stage_warp(warp_run *r, er_error *err)
         : er_warp_to_bytes(r->cv ? r->cv->rgb : r->grey, r->cv ? 3 : 1, r->mask, r->W, r->Hh,
                            r->in, r->Hi, r->interp, (float)o->fill, !o->noaa, o->threads,
                            &r->nsamples);
+    r->seconds = now() - t0;
     if (r->valid < 0)
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
     if (r->valid == 0)
@@ -176,6 +189,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     if (code == ER_OK)
         printf("output_size=%d %d\nvalid_fraction=%.6g\nantialias_samples=%d\n", r.W, r.Hh,
                (double)r.valid / ((double)r.W * r.Hh), r.nsamples);
+    if (code == ER_OK && r.o->timing)
+        printf("resample_seconds=%.6f\n", r.seconds);
     er_warp_levels_free(&r.levels);
     er_image_delete(r.in);
     er_canvas_delete(r.cv);
@@ -219,6 +234,8 @@ int main(int argc, char **argv)
          "PNG (zlib) compression level", 0},
         {"threads", ER_OPT_INT, &o.threads, "2", 1, 16, NULL, "T",
          "number of threads of the resampling", 0},
+        {"timing", ER_OPT_FLAG, &o.timing, NULL, 0, 0, NULL, NULL,
+         "also print resample_seconds= (wall time of the resampling alone)", 0},
     };
     const er_cli cli = {
         PROG, "im.png H.txt out.png",
@@ -227,7 +244,8 @@ int main(int argc, char **argv)
         "  H.txt    3x3 homography, original pixel coordinates -> output pixel coordinates\n"
         "  out.png  output image (8-bit; RGB when overlays are drawn)\n"
         "stdout: output_size=W H, valid_fraction=, antialias_samples= (largest n of\n"
-        "  the n x n anti-aliasing samples; 1: the image is nowhere shrunk)\n",
+        "  the n x n anti-aliasing samples; 1: the image is nowhere shrunk);\n"
+        "  with --timing, resample_seconds=\n",
         opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }
