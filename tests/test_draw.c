@@ -1,7 +1,9 @@
 /* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* test_draw - the canvas: rows set from float samples (grey replicated,
  * clamped); a horizontal line at y = 10 colours row 10 and leaves row 20; an
- * anti-aliased line between rows splits its weight; a cross is centred. */
+ * anti-aliased line between rows splits its weight; a cross is centred;
+ * match crosses at the side asked, through H, green for the inliers, red for
+ * the others, none for a point H sends to infinity. */
 #include <string.h>
 
 #include "check.h"
@@ -39,6 +41,28 @@ int main(void)
     check(cv->rgb[3 * (40 * 12 + 20)] == 255 || cv->rgb[3 * (40 * 12 + 23)] == 255 ||
           cv->rgb[3 * (40 * 15 + 23)] == 255, "cross not drawn at its centre");
     check(cv->rgb[3 * (40 * 2 + 5)] == 0, "cross far from its centre");
+    {
+        /* H: a shift by (+2, +1); the third match goes to infinity (z = 0
+         * at x = 30 for H[6] = -1/30) */
+        const er_match m[3] = {{5, 6, 10, 8}, {30, 20, 25, 22}, {1, 1, 30, 3}};
+        const double H[9] = {1, 0, 2, 0, 1, 1, 0, 0, 1};
+        const double Hinf[9] = {1, 0, 0, 0, 1, 0, -1.0 / 30, 0, 1};
+        const unsigned char *p;
+        memset(cv->rgb, 0, 3 * 40 * 30);
+        er_canvas_matches(cv, H, m, 2, m, 1, 1, 2); /* side 1, inlier: the first */
+        p = cv->rgb + 3 * (40 * 9 + 12);
+        check(p[0] == 0 && p[1] == 255, "inlier at (12, 9): %d %d", p[0], p[1]);
+        p = cv->rgb + 3 * (40 * 23 + 27);
+        check(p[0] == 255 && p[1] == 0, "outlier at (27, 23): %d %d", p[0], p[1]);
+        check(cv->rgb[3 * (40 * 7 + 7) + 1] == 0, "side 0 drawn");
+        memset(cv->rgb, 0, 3 * 40 * 30);
+        er_canvas_matches(cv, NULL, m, 1, NULL, 0, 0, 2); /* one list: green, as is */
+        check(cv->rgb[3 * (40 * 6 + 5) + 1] == 255, "match at (5, 6) not green");
+        memset(cv->rgb, 0, 3 * 40 * 30);
+        er_canvas_matches(cv, Hinf, m + 2, 1, NULL, 0, 1, 2);
+        for (x = 0; x < 3 * 40 * 30; x++)
+            check(cv->rgb[x] == 0, "a point at infinity drawn (byte %d)", x);
+    }
     er_canvas_delete(cv);
     return check_report("test_draw");
 }

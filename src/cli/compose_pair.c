@@ -5,7 +5,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "er_cli.h"
 #include "er_draw.h"
@@ -21,23 +20,21 @@ typedef struct {
     const char *matches, *inliers;
 } opts_t;
 
-/* Crosses at both points of the matches (x0 y0 on the left image, x1 y1 on
- * the right one, at column x0[1]), with the scales s[k] of the reduction:
- * the inliers green, the other matches red (all green with one list). */
+/* Crosses at both points of the matches (the inliers green, the others red;
+ * all green with one list): point k of a match is drawn through the
+ * homography taking image k's original pixels to the composite's (the
+ * reduction by sx[k], sy[k] about pixel centres, then the shift x0[k]). */
 static void draw_pairs(er_canvas *cv, const er_match *m, int nm, const er_match *inl, int ni,
                        const double *sx, const double *sy, const int *x0)
 {
-    const er_match *pts = m ? m : inl;
-    int i, j, k, n = m ? nm : ni, r = cv->w > 2400 || cv->h > 1200 ? 6 : 4;
-    for (i = 0; i < n; i++) {
-        int is_in = !m || !inl;
-        for (j = 0; j < ni && !is_in; j++)
-            is_in = memcmp(&inl[j], &pts[i], sizeof *pts) == 0;
-        for (k = 0; k < 2; k++) {
-            double x = k ? pts[i].x1 : pts[i].x0, y = k ? pts[i].y1 : pts[i].y0;
-            er_canvas_cross(cv, x0[k] + (x + 0.5) / sx[k] - 0.5, (y + 0.5) / sy[k] - 0.5, r,
-                            is_in ? ER_INLIER_COLOUR : ER_OUTLIER_COLOUR);
-        }
+    int k, r = cv->w > 2400 || cv->h > 1200 ? 6 : 4;
+    for (k = 0; k < 2; k++) {
+        const double H[9] = {1 / sx[k], 0, x0[k] + 0.5 / sx[k] - 0.5,
+                             0, 1 / sy[k], 0.5 / sy[k] - 0.5, 0, 0, 1};
+        if (m)
+            er_canvas_matches(cv, H, m, nm, inl, ni, k, r);
+        else
+            er_canvas_matches(cv, H, inl, ni, NULL, 0, k, r);
     }
 }
 

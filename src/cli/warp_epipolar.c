@@ -29,21 +29,10 @@ typedef struct {
     const char *interp, *mask, *matches, *inliers, *original;
 } opts_t;
 
-/* Crosses at the points of side 'side' of matches mapped by H (NULL: as is);
- * those also in 'inl' (or all when only one list is given) in green. */
-static void draw_matches(er_canvas *cv, const double *H, const er_match *m, int nm,
-                         const er_match *inl, int ni, int side)
+/* Larger crosses on large images. */
+static int cross_size(const er_canvas *cv)
 {
-    int i, j, r = cv->w > 1200 || cv->h > 1200 ? 6 : 4;
-    for (i = 0; i < nm; i++) {
-        double x = side ? m[i].x1 : m[i].x0, y = side ? m[i].y1 : m[i].y0, u = x, v = y;
-        int is_in = inl == NULL;
-        for (j = 0; j < ni && !is_in; j++)
-            is_in = memcmp(&inl[j], &m[i], sizeof *m) == 0;
-        if (H && !er_homog_apply(&u, &v, H, x, y))
-            continue;
-        er_canvas_cross(cv, u, v, r, is_in ? ER_INLIER_COLOUR : ER_OUTLIER_COLOUR);
-    }
+    return cv->w > 1200 || cv->h > 1200 ? 6 : 4;
 }
 
 /* What one run holds, stage to stage. */
@@ -149,11 +138,13 @@ static void stage_overlays(warp_run *r)
         if (r->orig)
             er_canvas_hline(r->orig, H[3] - yk * H[6], H[4] - yk * H[7], H[5] - yk * H[8], col);
     }
-    if (pts) {
-        draw_matches(r->cv, r->H, pts, npts, r->m ? r->inl : NULL, r->m ? r->ni : 0, o->side);
+    if (pts) { /* all matches (outliers red) or the inliers alone */
+        const er_match *inl = r->m ? r->inl : NULL;
+        int ni = r->m ? r->ni : 0;
+        er_canvas_matches(r->cv, r->H, pts, npts, inl, ni, o->side, cross_size(r->cv));
         if (r->orig)
-            draw_matches(r->orig, NULL, pts, npts, r->m ? r->inl : NULL, r->m ? r->ni : 0,
-                         o->side);
+            er_canvas_matches(r->orig, NULL, pts, npts, inl, ni, o->side,
+                              cross_size(r->orig));
     }
 }
 

@@ -169,3 +169,23 @@ void er_canvas_cross(er_canvas *cv, double x, double y, int r,
     er_canvas_line(cv, x - r, y, x + r, y, col);
     er_canvas_line(cv, x, y - r, x, y + r, col);
 }
+
+static int same(const er_match *a, const er_match *b)
+{
+    return a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1;
+}
+
+void er_canvas_matches(er_canvas *cv, const double *H, const er_match *m, int nm,
+                       const er_match *inl, int ni, int side, int r)
+{
+    int i, j;
+    for (i = 0; i < nm; i++) {
+        double x = side ? m[i].x1 : m[i].x0, y = side ? m[i].y1 : m[i].y0, u = x, v = y;
+        int is_in = inl == NULL;
+        for (j = 0; j < ni && !is_in; j++)
+            is_in = same(&inl[j], &m[i]);
+        if (H && !er_homog_apply(&u, &v, H, x, y))
+            continue;
+        er_canvas_cross(cv, u, v, r, is_in ? ER_INLIER_COLOUR : ER_OUTLIER_COLOUR);
+    }
+}
