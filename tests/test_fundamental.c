@@ -42,6 +42,45 @@ static void test_cubic(void)
     check(n == 2 && fabs(r[0] - 1) < 1e-12 && fabs(r[1] - 2) < 1e-12, "quadratic");
 }
 
+/* er_fund_sampson: r^2 is the Sampson error, 1/r^2 = 1/d0^2 + 1/d1^2 with
+ * the two point-line distances, and its gradient in F is the derivative. */
+static void test_sampson(er_rng *rng)
+{
+    int t, k;
+    for (t = 0; t < 20; t++) {
+        double F[9], g[9], r, d0, d1;
+        er_match m;
+        m.x0 = 640 * er_rng_uniform(rng);
+        m.y0 = 480 * er_rng_uniform(rng);
+        m.x1 = 640 * er_rng_uniform(rng);
+        m.y1 = 480 * er_rng_uniform(rng);
+        for (k = 0; k < 9; k++)
+            F[k] = er_rng_normal(rng) * (k == 8 ? 100.0 : k % 3 == 2 || k > 5 ? 0.1 : 1e-3);
+        check(er_fund_sampson(&r, g, F, &m), "Sampson residual defined");
+        check(fabs(r * r - er_fund_sampson2(F, &m)) <= 1e-12 * r * r, "r^2 = Sampson error");
+        er_fund_distances(&d0, &d1, F, &m);
+        check(fabs(1 / (r * r) - (1 / (d0 * d0) + 1 / (d1 * d1))) <= 1e-9 / (r * r),
+              "1/r^2 = 1/d0^2 + 1/d1^2");
+        for (k = 0; k < 9; k++) {
+            double Fp[9], Fm[9], rp, rm, h = 1e-6 * fmax(fabs(F[k]), 1e-6), fd;
+            memcpy(Fp, F, sizeof Fp);
+            memcpy(Fm, F, sizeof Fm);
+            Fp[k] += h;
+            Fm[k] -= h;
+            er_fund_sampson(&rp, NULL, Fp, &m);
+            er_fund_sampson(&rm, NULL, Fm, &m);
+            fd = (rp - rm) / (2 * h);
+            check(fabs(fd - g[k]) <= 1e-5 * (fabs(g[k]) + fabs(fd)) + 1e-9 * fabs(r / h),
+                  "dr/dF[%d]: %g vs finite difference %g", k, g[k], fd);
+        }
+    }
+    {
+        double Z[9] = {0}, g[9], r;
+        er_match m = {1, 2, 3, 4};
+        check(!er_fund_sampson(&r, g, Z, &m) && r == 0 && g[4] == 0, "undefined residual");
+    }
+}
+
 int main(void)
 {
     er_rng rng;
@@ -139,5 +178,6 @@ int main(void)
         check(fabs(er_mat3_det(F)) < 1e-12 && fabs(er_mat3_norm(F) - 1) < 1e-12, "rank 2, unit norm");
         printf("Sampson refinement: cost %.6g -> %.6g\n", c8, cr);
     }
+    test_sampson(&rng);
     return check_report("test_fundamental");
 }

@@ -34,6 +34,14 @@ typedef struct {
     char file;           /* STRING naming a file: 'i' input, 'o' output (see roles) */
 } er_opt;
 
+/* Options that several executables share, declared once. */
+#define ER_OPT_COMPRESSION(level)                                                   \
+    {"compression", ER_OPT_INT, (level), "1", 0, 9, NULL, "L",                      \
+     "PNG (zlib) compression level", 0}
+#define ER_OPT_INLIERS(file)                                                        \
+    {"inliers", ER_OPT_STRING, (file), NULL, 0, 0, NULL, "FILE",                    \
+     "inliers: green crosses; with --matches the others are red", 'i'}
+
 typedef struct {
     const char *prog;      /* program name */
     const char *synopsis;  /* positional arguments, e.g. "im0.png im1.png out.txt" */

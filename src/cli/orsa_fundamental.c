@@ -26,7 +26,7 @@ static int write_kept_lines(const char *out, const char *in, const int *lines,
                             const unsigned char *keep, int n, er_error *err)
 {
     size_t len;
-    char *text = er_read_file(in, &len, err), *line, *next;
+    char *text = er_read_file(in, &len, err), *line, *rest = text;
     er_atomic a;
     FILE *f;
     int ln = 0, k = 0;
@@ -37,11 +37,7 @@ static int write_kept_lines(const char *out, const char *in, const int *lines,
         free(text);
         return ER_ERR_IO;
     }
-    for (line = text; line && *line; line = next) {
-        next = strchr(line, '\n');
-        if (next)
-            *next++ = '\0';
-        ln++;
+    while ((line = er_text_next_line(&rest, &ln)) != NULL) {
         while (k < n && lines[k] < ln)
             k++;
         if (k < n && lines[k] == ln && keep[k])

@@ -243,8 +243,7 @@ int main(int argc, char **argv)
          "draw N evenly spaced rows (corresponding epipolar lines)", 0},
         {"max-rows", ER_OPT_INT, &o.max_rows, "40000", 2, 1e7, NULL, "R",
          "refuse an output of more than R rows", 0},
-        {"compression", ER_OPT_INT, &o.level, "1", 0, 9, NULL, "L",
-         "PNG (zlib) compression level", 0},
+        ER_OPT_COMPRESSION(&o.level),
     };
     const er_cli cli = {
         PROG, "im0.png im1.png F.txt inliers.txt out0.png out1.png [map0.txt map1.txt]",

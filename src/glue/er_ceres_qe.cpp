@@ -226,12 +226,8 @@ extern "C" int er_rectify_quasi_euclidean(double *H0, double *H1, const er_rect_
                                er_error *err)
 {
     er_qe_result r;
-    er_qe_sizes s;
+    er_qe_sizes s = {in->w0, in->h0, in->w1, in->h1};
     double alpha[2];
-    s.w0 = in->w0;
-    s.h0 = in->h0;
-    s.w1 = in->w1;
-    s.h1 = in->h1;
     if (er_qe_solve(&r, in->m, in->n, &s, err) != ER_OK)
         return ER_ERR;
     er_qe_homographies(H0, H1, alpha, r.p, &s);

@@ -8,7 +8,7 @@
  * IEEE PAMI 26(4), 2004): F = U diag(1, sigma, 0) V^T, U and V rotations
  * updated by angle-axis increments, 7 parameters in all.  Coordinates are
  * normalized as in Hartley's 8-point algorithm for conditioning; residuals
- * are in pixels.  The implementation is C++ glue to Ceres (er_ceres.cpp).
+ * are in pixels.  The implementation is C++ glue to Ceres (er_ceres_refine.cpp).
  */
 #ifndef ER_FUND_REFINE_H
 #define ER_FUND_REFINE_H

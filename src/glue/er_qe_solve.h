@@ -25,7 +25,7 @@ typedef struct {
 } er_qe_result;
 
 /* Minimise sum E_i^2 over the inliers (the solve described above).
- * Implemented in er_ceres.cpp. */
+ * Implemented in er_ceres_qe.cpp. */
 int er_qe_solve(er_qe_result *res, const er_match *m, int n, const er_qe_sizes *s,
                 er_error *err);
 

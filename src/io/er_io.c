@@ -64,13 +64,7 @@ int er_atomic_commit(er_atomic *a, er_error *err)
     int bad = ferror(a->f);
     if (fclose(a->f) != 0)
         bad = 1;
-    if (bad) {
-        er_fail(err, ER_ERR_IO, "cannot write %s: %s", a->path, strerror(errno));
-        unlink(a->tmp);
-        atomic_free(a);
-        return ER_ERR_IO;
-    }
-    if (rename(a->tmp, a->path) != 0) {
+    if (bad || rename(a->tmp, a->path) != 0) { /* errno: fclose's or rename's */
         er_fail(err, ER_ERR_IO, "cannot write %s: %s", a->path, strerror(errno));
         unlink(a->tmp);
         atomic_free(a);
@@ -162,6 +156,19 @@ static int parse_numbers(double *v, int max, char *s)
     }
 }
 
+char *er_text_next_line(char **rest, int *ln)
+{
+    char *line = *rest, *nl;
+    if (!line || !*line)
+        return NULL;
+    nl = strchr(line, '\n');
+    if (nl)
+        *nl++ = '\0';
+    *rest = nl;
+    (*ln)++;
+    return line;
+}
+
 /* Remove a '#' comment in place. */
 static void strip_comment(char *line)
 {
@@ -180,19 +187,15 @@ int er_matches_read(er_match **m, int **lines, int *n, const char *path,
                     er_error *err)
 {
     size_t len;
-    char *buf = er_read_file(path, &len, err), *line, *next;
+    char *buf = er_read_file(path, &len, err), *line, *rest = buf;
     er_match *out = NULL;
     int *lno = NULL;
     int cap = 0, cnt = 0, ln = 0;
     if (!buf)
         return err ? err->code : ER_ERR_IO;
-    for (line = buf; line && *line; line = next) {
+    while ((line = er_text_next_line(&rest, &ln)) != NULL) {
         double v[4];
         int r;
-        next = strchr(line, '\n');
-        if (next)
-            *next++ = '\0';
-        ln++;
         strip_comment(line);
         r = parse_numbers(v, 4, line);
         if (r == 0)
@@ -255,17 +258,13 @@ int er_matrix_parse(double *M, int rows, int cols, const char *text,
                     const char *name, er_error *err)
 {
     size_t len = strlen(text);
-    char *buf = malloc(len + 1), *line, *next;
+    char *buf = malloc(len + 1), *line, *rest = buf;
     int row = 0, ln = 0, open = 0, closed = 0;
     if (!buf)
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
     memcpy(buf, text, len + 1);
-    for (line = buf; line && *line; line = next) {
+    while ((line = er_text_next_line(&rest, &ln)) != NULL) {
         char *seg, *p;
-        next = strchr(line, '\n');
-        if (next)
-            *next++ = '\0';
-        ln++;
         strip_comment(line);
         for (p = line; *p; p++) {
             if (*p == '[') {

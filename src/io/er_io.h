@@ -58,4 +58,8 @@ int er_matrix_write(const char *path, const double *M, int rows, int cols,
 /* Read a whole file into a new NUL-terminated string (caller frees). */
 char *er_read_file(const char *path, size_t *len, er_error *err);
 
+/* The next line of a text buffer, cut in place (its '\n' replaced by '\0');
+ * *rest moves past it and *ln counts it.  NULL at the end of the text. */
+char *er_text_next_line(char **rest, int *ln);
+
 #endif

@@ -68,33 +68,54 @@ static int begin_read(FILE *f, png_structp *png, png_infop *info, png_ctx *ctx,
     return ER_OK;
 }
 
+/* open_png, then begin_read: the file and libpng's structures, or NULL. */
+static FILE *open_read(png_structp *png, png_infop *info, png_ctx *ctx, const char *path,
+                       er_error *err)
+{
+    FILE *f = open_png(path, err);
+    if (f && begin_read(f, png, info, ctx, path, err) != ER_OK) {
+        fclose(f);
+        return NULL;
+    }
+    return f;
+}
+
+static void end_read(png_structp *png, png_infop *info, FILE *f)
+{
+    png_destroy_read_struct(png, info, NULL);
+    fclose(f);
+}
+
+static int check_size(png_uint_32 w, png_uint_32 h, const char *path, er_error *err)
+{
+    if (w > 0x7fffffffu || h > 0x7fffffffu ||
+        er_image_check_size((long)w, (long)h, NULL) != ER_OK)
+        return er_fail(err, ER_ERR, "%s: image too large or empty (%lux%lu; limit %ld pixels)",
+                       path, (unsigned long)w, (unsigned long)h, ER_IMAGE_MAX_PIXELS);
+    return ER_OK;
+}
+
 int er_png_read_size(int *w, int *h, const char *path, er_error *err)
 {
     png_structp png;
     png_infop info;
     png_ctx ctx;
-    FILE *f = open_png(path, err);
+    png_uint_32 pw, ph;
+    FILE *f = open_read(&png, &info, &ctx, path, err);
     if (!f)
         return err ? err->code : ER_ERR;
-    if (begin_read(f, &png, &info, &ctx, path, err) != ER_OK) {
-        fclose(f);
-        return ER_ERR_ALLOC;
-    }
     if (setjmp(png_jmpbuf(png))) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(f);
+        end_read(&png, &info, f);
         return er_fail(err, ER_ERR, "%s: invalid PNG (%s)", path, ctx.msg);
     }
     png_read_info(png, info);
-    *w = (int)png_get_image_width(png, info);
-    *h = (int)png_get_image_height(png, info);
-    png_destroy_read_struct(&png, &info, NULL);
-    fclose(f);
-    if (er_image_check_size(*w, *h, err) != ER_OK) {
-        er_fail(err, ER_ERR, "%s: image too large or empty (%ux%u; limit %ld pixels)",
-                path, (unsigned)*w, (unsigned)*h, ER_IMAGE_MAX_PIXELS);
+    pw = png_get_image_width(png, info);
+    ph = png_get_image_height(png, info);
+    end_read(&png, &info, f);
+    if (check_size(pw, ph, path, err) != ER_OK)
         return ER_ERR;
-    }
+    *w = (int)pw;
+    *h = (int)ph;
     return ER_OK;
 }
 
@@ -113,16 +134,11 @@ int er_png_read(er_image **out, const char *path, er_error *err)
     size_t rowbytes;
 
     *out = NULL;
-    f = open_png(path, err);
+    f = open_read(&png, &info, &ctx, path, err);
     if (!f)
         return err ? err->code : ER_ERR;
-    if (begin_read(f, &png, &info, &ctx, path, err) != ER_OK) {
-        fclose(f);
-        return ER_ERR_ALLOC;
-    }
     if (setjmp(png_jmpbuf(png))) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(f);
+        end_read(&png, &info, f);
         free(rows);
         free(pix);
         er_image_delete(im);
@@ -132,13 +148,9 @@ int er_png_read(er_image **out, const char *path, er_error *err)
     png_read_info(png, info);
     w = png_get_image_width(png, info);
     h = png_get_image_height(png, info);
-    if (er_image_check_size((long)w, (long)h, NULL) != ER_OK) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(f);
-        return er_fail(err, ER_ERR,
-                       "%s: image too large or empty (%lux%lu; limit %ld pixels)",
-                       path, (unsigned long)w, (unsigned long)h,
-                       ER_IMAGE_MAX_PIXELS);
+    if (check_size(w, h, path, err) != ER_OK) {
+        end_read(&png, &info, f);
+        return ER_ERR;
     }
     /* Normalise to 8 or 16 bits, grey or RGB, without alpha. */
     png_set_expand(png); /* palette -> RGB, grey < 8 bits -> 8, tRNS -> alpha */
@@ -150,8 +162,7 @@ int er_png_read(er_image **out, const char *path, er_error *err)
     nc = png_get_channels(png, info);
     c = (ctype & PNG_COLOR_MASK_COLOR) ? 3 : 1;
     if (nc != c || (depth != 8 && depth != 16)) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(f);
+        end_read(&png, &info, f);
         return er_fail(err, ER_ERR, "%s: unsupported PNG layout", path);
     }
     im = er_image_new((int)w, (int)h, c, err);
@@ -161,8 +172,7 @@ int er_png_read(er_image **out, const char *path, er_error *err)
         rows = malloc(h * sizeof *rows);
     }
     if (!im || !pix || !rows) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(f);
+        end_read(&png, &info, f);
         free(rows);
         free(pix);
         er_image_delete(im);
@@ -183,8 +193,7 @@ int er_png_read(er_image **out, const char *path, er_error *err)
                 d[x] = (float)((r[2 * x] << 8) | r[2 * x + 1]) / 257.0f;
         }
     }
-    png_destroy_read_struct(&png, &info, NULL);
-    fclose(f);
+    end_read(&png, &info, f);
     free(rows);
     free(pix);
     *out = im;

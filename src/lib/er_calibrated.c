@@ -47,7 +47,8 @@ static void qr3(double *U, double *B, const double *M)
     memcpy(U, Q, sizeof Q);
 }
 
-static void part3(double *Q, double *q, const double *P)
+/* P = [Q | q]; Qi = Q^-1 when Qi is not NULL (0 when Q is singular). */
+static int part3(double *Q, double *q, double *Qi, const double *P)
 {
     int i;
     for (i = 0; i < 3; i++) {
@@ -56,6 +57,7 @@ static void part3(double *Q, double *q, const double *P)
         Q[3 * i + 2] = P[4 * i + 2];
         q[i] = P[4 * i + 3];
     }
+    return !Qi || er_mat3_inverse(Qi, Q);
 }
 
 int er_calib_art(double *A, double *R, double *t, const double *P)
@@ -64,8 +66,7 @@ int er_calib_art(double *A, double *R, double *t, const double *P)
      * A = inv(B); A = A ./ A(3,3); */
     double Q[9], q[3], Qi[9], U[9], B[9];
     int i;
-    part3(Q, q, P);
-    if (!er_mat3_inverse(Qi, Q))
+    if (!part3(Q, q, Qi, P))
         return 0;
     qr3(U, B, Qi);
     er_mat3_transpose(R, U);
@@ -84,8 +85,7 @@ int er_calib_centre(double *c, const double *P)
 {
     double Q[9], q[3], Qi[9];
     int i;
-    part3(Q, q, P);
-    if (!er_mat3_inverse(Qi, Q))
+    if (!part3(Q, q, Qi, P))
         return 0;
     er_mat3_apply(c, Qi, q);
     for (i = 0; i < 3; i++)
@@ -150,8 +150,7 @@ int er_calib_rectify(double *T1, double *T2, double *Pn1, double *Pn2,
             Pn[s][4 * i + 3] = -(A[3 * i] * Rc[0] + A[3 * i + 1] * Rc[1] + A[3 * i + 2] * Rc[2]);
         }
         /* T = Pn(1:3,1:3) * inv(Po(1:3,1:3)) */
-        part3(Q, q, P[s]);
-        if (!er_mat3_inverse(Qi, Q))
+        if (!part3(Q, q, Qi, P[s]))
             return er_fail(err, ER_ERR, "a camera matrix has a singular 3x3 part");
         er_mat3_mul(T[s], AR, Qi);
     }
@@ -163,17 +162,15 @@ int er_calib_rectify(double *T1, double *T2, double *Pn1, double *Pn2,
  * pseudo-inverse of P0 replaced by Q0^-1, valid for finite cameras). */
 void er_calib_fundamental(double *F, const double *P0, const double *P1)
 {
-    double c0[3], Q0[9], Q1[9], Q0i[9], e1[3], E[9];
+    double c0[3] = {0, 0, 0}, Q0[9], Q1[9], Q0i[9] = {0}, q[3], e1[3], E[9];
     int i;
     er_calib_centre(c0, P0);
-    for (i = 0; i < 3; i++) {
-        Q0[3 * i] = P0[4 * i]; Q0[3 * i + 1] = P0[4 * i + 1]; Q0[3 * i + 2] = P0[4 * i + 2];
-        Q1[3 * i] = P1[4 * i]; Q1[3 * i + 1] = P1[4 * i + 1]; Q1[3 * i + 2] = P1[4 * i + 2];
-        e1[i] = P1[4 * i] * c0[0] + P1[4 * i + 1] * c0[1] + P1[4 * i + 2] * c0[2] + P1[4 * i + 3];
-    }
-    er_mat3_inverse(Q0i, Q0);
+    part3(Q0, q, Q0i, P0);
+    part3(Q1, q, NULL, P1);
+    er_mat3_apply(e1, Q1, c0);
+    for (i = 0; i < 3; i++)
+        e1[i] += q[i]; /* e1 = P1 (c0, 1) */
     er_mat3_cross(E, e1);
-    er_mat3_mul(F, E, Q1);
-    er_mat3_mul(F, F, Q0i);
+    er_mat3_mul3(F, E, Q1, Q0i);
 }
 

@@ -34,9 +34,7 @@ static int f_fit(void *ctx, const int *sample, double *models)
 {
     fprob *p = ctx;
     er_match s[7];
-    int i;
-    for (i = 0; i < 7; i++)
-        s[i] = p->m[sample[i]];
+    er_match_gather(s, p->m, sample, 7);
     return er_fund_7point(models, s); /* normalizes the sample itself */
 }
 

@@ -95,8 +95,7 @@ int er_fund_8point(double *F, const er_match *m, int n, int normalize,
         return er_fail(err, ER_ERR, "8-point algorithm: rank-2 enforcement failed");
     /* step 3: F = T1^T F^ T0 */
     er_mat3_transpose(tmp, T1);
-    er_mat3_mul(tmp, tmp, Fh);
-    er_mat3_mul(F, tmp, T0);
+    er_mat3_mul3(F, tmp, Fh, T0);
     er_mat3_normalize(F);
     return ER_OK;
 }
@@ -216,11 +215,27 @@ void er_fund_distances(double *d0, double *d1, const double *F, const er_match *
     *d0 = n0 > 0 ? r / n0 : HUGE_VAL;
 }
 
+int er_fund_sampson(double *r, double *dF, const double *F, const er_match *m)
+{
+    double l1[3], l0[2], N = er_fund_lines(l1, l0, F, m);
+    double D2 = l1[0] * l1[0] + l1[1] * l1[1] + l0[0] * l0[0] + l0[1] * l0[1], D = sqrt(D2);
+    double x0[3] = {m->x0, m->y0, 1}, x1[3] = {m->x1, m->y1, 1};
+    int a, b, ok = D > 0 && isfinite(N / D);
+    *r = ok ? N / D : 0;
+    if (dF)
+        for (a = 0; a < 3; a++)
+            for (b = 0; b < 3; b++) {
+                /* dN/dF_ab = x1_a x0_b; dD2/dF_ab = 2 (l1_a x0_b [a < 2] + l0_b x1_a [b < 2]) */
+                double dD2 = (a < 2 ? l1[a] * x0[b] : 0) + (b < 2 ? l0[b] * x1[a] : 0);
+                dF[3 * a + b] = ok ? x1[a] * x0[b] / D - N * dD2 / (D * D2) : 0;
+            }
+    return ok;
+}
+
 double er_fund_sampson2(const double *F, const er_match *m)
 {
-    double l1[3], l0[2], r = er_fund_lines(l1, l0, F, m);
-    double d = l1[0] * l1[0] + l1[1] * l1[1] + l0[0] * l0[0] + l0[1] * l0[1];
-    return d > 0 ? r * r / d : HUGE_VAL;
+    double r;
+    return er_fund_sampson(&r, NULL, F, m) ? r * r : HUGE_VAL;
 }
 
 int er_fund_epipoles(double *e0, double *e1, const double *F)

@@ -41,8 +41,6 @@ int er_fund_8point(double *F, const er_match *m, int n, int normalize,
  * unit norm); returns their number, 0 when the sample is degenerate. */
 int er_fund_7point(double *F, const er_match *m);
 
-/* Distances of a match to its epipolar lines: d1 in image 1 (x1 to F x0),
- * d0 in image 0 (x0 to F^T x1).  Infinite when a line is undefined. */
 /* The epipolar lines of a match: l1 = F x0 (in image 1, 3 coordinates) and
  * the first two coordinates of l0 = F^T x1 (in image 0); returns the
  * residual x1^T F x0.  Inline: the inner loop of ORSA. */
@@ -57,11 +55,20 @@ static inline double er_fund_lines(double *l1, double *l0, const double *F,
     return m->x1 * l1[0] + m->y1 * l1[1] + l1[2];
 }
 
+/* Distances of a match to its epipolar lines: d1 in image 1 (x1 to F x0),
+ * d0 in image 0 (x0 to F^T x1).  Infinite when a line is undefined. */
 void er_fund_distances(double *d0, double *d1, const double *F, const er_match *m);
 
 /* Sampson error (first-order geometric error) of a match, pixels:
  * (x1^T F x0)^2 / ((F x0)_1^2 + (F x0)_2^2 + (F^T x1)_1^2 + (F^T x1)_2^2). */
 double er_fund_sampson2(const double *F, const er_match *m);
+
+/* The signed Sampson residual r = x1^T F x0 / sqrt((F x0)_1^2 + (F x0)_2^2 +
+ * (F^T x1)_1^2 + (F^T x1)_2^2) (seed 000, eq. 36) and, when dF is not NULL,
+ * its gradient dr/dF (9 entries, row-major: the chain rule of eq. 37 is
+ * dr/dp = sum dr/dF_ab dF_ab/dp).  Returns 0 (r = 0, dF = 0) when the
+ * residual is undefined (both lines degenerate). */
+int er_fund_sampson(double *r, double *dF, const double *F, const er_match *m);
 
 /* Epipoles: e0 with F e0 = 0, e1 with F^T e1 = 0 (unit homogeneous 3-vectors,
  * sign so that the third coordinate is >= 0). */

@@ -29,7 +29,6 @@
 #include "er_quadrature.h"
 
 #define NQ ER_GL_N
-#define node er_gl_node
 
 /* Quadrature points of image k in the pre-transformed frame, with weights. */
 typedef struct {
@@ -96,7 +95,7 @@ int er_rectify_gluckman(double *H0, double *H1, const er_rect_input *in, er_erro
     double e0[3], e1[3], T0[9], T1[9], T0i[9], T1i[9], Fp[9], c0x, c0y, c1x, c1y;
     double l[3], pc[3], th0, q = 1, best, h8, S;
     gn_problem p;
-    int i, j, k;
+    int i, k;
     const double *F = in->F;
     memcpy(e0, in->e0, sizeof e0); /* computed once, by the caller */
     memcpy(e1, in->e1, sizeof e1);
@@ -134,8 +133,7 @@ int er_rectify_gluckman(double *H0, double *H1, const er_rect_input *in, er_erro
     if (!er_mat3_inverse(T0i, T0) || !er_mat3_inverse(T1i, T1))
         return er_fail(err, ER_ERR, "Gluckman-Nayar: singular pre-transform");
     er_mat3_transpose(T1i, T1i);
-    er_mat3_mul(Fp, T1i, F); /* F' = T1^-T F T0^-1 */
-    er_mat3_mul(Fp, Fp, T0i);
+    er_mat3_mul3(Fp, T1i, F, T0i); /* F' = T1^-T F T0^-1 */
     er_mat3_normalize(Fp);
     /* eq. 58: four entries vanish by construction; the rest define H0', H1' */
     if (fabs(Fp[0]) + fabs(Fp[2]) + fabs(Fp[6]) + fabs(Fp[8]) > 1e-6)
@@ -151,17 +149,12 @@ int er_rectify_gluckman(double *H0, double *H1, const er_rect_input *in, er_erro
     for (k = 0; k < 2; k++) {
         int w = k ? in->w1 : in->w0, h = k ? in->h1 : in->h0;
         const double *T = k ? T1 : T0;
-        for (i = 0; i < NQ; i++)
-            for (j = 0; j < NQ; j++) {
-                double xi, wi, yj, wj, x, y;
-                node(&xi, &wi, i);
-                node(&yj, &wj, j);
-                x = -0.5 + 0.5 * w * (xi + 1);
-                y = -0.5 + 0.5 * h * (yj + 1);
-                p.x[k][NQ * i + j] = T[0] * x + T[1] * y + T[2];
-                p.y[k][NQ * i + j] = T[3] * x + T[4] * y + T[5];
-                p.wt[NQ * i + j] = wi * wj / 4;
-            }
+        for (i = 0; i < NQ * NQ; i++) {
+            double x, y;
+            er_gl_image_node(&x, &y, &p.wt[i], i, w, h);
+            p.x[k][i] = T[0] * x + T[1] * y + T[2];
+            p.y[k][i] = T[3] * x + T[4] * y + T[5];
+        }
     }
     /* h8: scan a bracket around f5/2, then golden section */
     S = 4 * (fabs(p.f6) + fabs(p.f8)) / fmin(in->h0, in->h1) + fabs(p.f5);

@@ -86,9 +86,7 @@ static int h_fit(void *ctx, const int *sample, double *models)
 {
     const hprob *p = ctx;
     er_match s[4];
-    int k;
-    for (k = 0; k < 4; k++)
-        s[k] = p->m[sample[k]];
+    er_match_gather(s, p->m, sample, 4);
     return er_homog_dlt(models, s, 4);
 }
 

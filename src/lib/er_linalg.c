@@ -22,12 +22,15 @@ void er_mat3_mul(double *C, const double *A, const double *B)
 
 void er_mat3_transpose(double *B, const double *A)
 {
-    double T[9];
     int i, j;
+    if (B != A)
+        memcpy(B, A, 9 * sizeof *B);
     for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            T[3 * j + i] = A[3 * i + j];
-    memcpy(B, T, sizeof T);
+        for (j = i + 1; j < 3; j++) { /* swap B_ij and B_ji */
+            double t = B[3 * i + j];
+            B[3 * i + j] = B[3 * j + i];
+            B[3 * j + i] = t;
+        }
 }
 
 void er_mat3_apply(double *y, const double *A, const double *x)
@@ -39,36 +42,50 @@ void er_mat3_apply(double *y, const double *A, const double *x)
     memcpy(y, t, sizeof t);
 }
 
+/* The cofactor matrix, row by row: r1 x r2, r2 x r0, r0 x r1 for the rows
+ * r0, r1, r2 of A; its transpose over det A is the inverse. */
+static void cofactors(double *C, const double *A)
+{
+    int i;
+    for (i = 0; i < 3; i++)
+        er_vec3_cross(C + 3 * i, A + 3 * ((i + 1) % 3), A + 3 * ((i + 2) % 3));
+}
+
+static double dot3(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
 double er_mat3_det(const double *A)
 {
-    return A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +
-           A[2] * (A[3] * A[7] - A[4] * A[6]);
+    double C[9];
+    cofactors(C, A);
+    return dot3(A, C);
 }
 
 int er_mat3_inverse(double *B, const double *A)
 {
     double C[9], det, rows = 1;
-    int i;
+    int i, j;
     /* Hadamard: |det A| <= product of the row norms; a ratio below 1e-14 is
      * numerically singular (scale-invariant row by row) */
     for (i = 0; i < 3; i++)
-        rows *= sqrt(A[3 * i] * A[3 * i] + A[3 * i + 1] * A[3 * i + 1] +
-                     A[3 * i + 2] * A[3 * i + 2]);
-    C[0] = A[4] * A[8] - A[5] * A[7];
-    C[1] = A[2] * A[7] - A[1] * A[8];
-    C[2] = A[1] * A[5] - A[2] * A[4];
-    C[3] = A[5] * A[6] - A[3] * A[8];
-    C[4] = A[0] * A[8] - A[2] * A[6];
-    C[5] = A[2] * A[3] - A[0] * A[5];
-    C[6] = A[3] * A[7] - A[4] * A[6];
-    C[7] = A[1] * A[6] - A[0] * A[7];
-    C[8] = A[0] * A[4] - A[1] * A[3];
-    det = A[0] * C[0] + A[1] * C[3] + A[2] * C[6];
+        rows *= sqrt(dot3(A + 3 * i, A + 3 * i));
+    cofactors(C, A);
+    det = dot3(A, C);
     if (!(fabs(det) > 1e-14 * rows) || !isfinite(det))
         return 0;
-    for (i = 0; i < 9; i++)
-        B[i] = C[i] / det;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            B[3 * i + j] = C[3 * j + i] / det;
     return 1;
+}
+
+void er_mat3_mul3(double *D, const double *A, const double *B, const double *C)
+{
+    double T[9];
+    er_mat3_mul(T, A, B);
+    er_mat3_mul(D, T, C);
 }
 
 void er_mat3_cross(double *C, const double *a)

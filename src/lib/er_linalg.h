@@ -16,6 +16,8 @@ extern "C" {
 
 /* C = A B (3x3). */
 void er_mat3_mul(double *C, const double *A, const double *B);
+/* D = A B C (D may be any of them). */
+void er_mat3_mul3(double *D, const double *A, const double *B, const double *C);
 /* B = A^T. */
 void er_mat3_transpose(double *B, const double *A);
 /* y = A x (3x3 times 3-vector). */

@@ -27,3 +27,10 @@ int er_matches_check(const er_match *m, int n, int w0, int h0, int w1, int h1)
     }
     return -1;
 }
+
+void er_match_gather(er_match *dst, const er_match *m, const int *idx, int k)
+{
+    int i;
+    for (i = 0; i < k; i++)
+        dst[i] = m[idx[i]];
+}

@@ -23,6 +23,9 @@ typedef struct {
  * infinity (its third coordinate is 0). */
 int er_homog_apply(double *u, double *v, const double *H, double x, double y);
 
+/* dst[i] = m[idx[i]] for i < k (a sample, by its indices). */
+void er_match_gather(er_match *dst, const er_match *m, const int *idx, int k);
+
 /* First match outside its image (x in [-0.5, w - 0.5], y likewise) or with a
  * non-finite coordinate; -1 if none. */
 int er_matches_check(const er_match *m, int n, int w0, int h0, int w1, int h1);

@@ -71,18 +71,14 @@ int er_metrics_distortion(char *msg, size_t n, const er_metrics *m, int image)
 double er_rect_area_term(const double *H, int w, int h)
 {
     double det = er_mat3_det(H), s = 0;
-    int i, j;
-    for (i = 0; i < ER_GL_N; i++)
-        for (j = 0; j < ER_GL_N; j++) {
-            double xi, wi, yj, wj, x, y, z, d;
-            er_gl_node(&xi, &wi, i);
-            er_gl_node(&yj, &wj, j);
-            x = -0.5 + 0.5 * w * (xi + 1);
-            y = -0.5 + 0.5 * h * (yj + 1);
-            z = H[6] * x + H[7] * y + H[8];
-            d = fabs(det / (z * z * z)) - 1; /* |det J| (eq. 56) */
-            s += wi * wj * d * d;
-        }
-    return s / 4; /* the weights sum to 2 x 2 */
+    int k;
+    for (k = 0; k < ER_GL_N * ER_GL_N; k++) {
+        double x, y, wt, z, d;
+        er_gl_image_node(&x, &y, &wt, k, w, h);
+        z = H[6] * x + H[7] * y + H[8];
+        d = fabs(det / (z * z * z)) - 1; /* |det J| (eq. 56) */
+        s += wt * d * d;
+    }
+    return s;
 }
 

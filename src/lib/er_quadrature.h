@@ -22,4 +22,17 @@ static inline void er_gl_node(double *x, double *wt, int i)
     *wt = er_gl_w[k];
 }
 
+/* Node k (0 <= k < ER_GL_N^2) of the product rule on a w x h image, which
+ * covers [-0.5, w - 0.5] x [-0.5, h - 0.5]: the point (x, y) and its weight
+ * (the weights sum to 1, so that the rule gives the mean over the image). */
+static inline void er_gl_image_node(double *x, double *y, double *wt, int k, int w, int h)
+{
+    double xi, wi, yj, wj;
+    er_gl_node(&xi, &wi, k / ER_GL_N);
+    er_gl_node(&yj, &wj, k % ER_GL_N);
+    *x = -0.5 + 0.5 * w * (xi + 1);
+    *y = -0.5 + 0.5 * h * (yj + 1);
+    *wt = wi * wj / 4;
+}
+
 #endif

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "er_fundamental.h"
 #include "er_linalg.h"
 
 static void rot_x(double *R, double *dR, double t)
@@ -46,13 +47,11 @@ static void compose(double *F, const double *K0i, const double *R0, const double
                     const double *K1i)
 {
     static const double X[9] = {0, 0, 0, 0, 0, -1, 0, 1, 0};
-    double T[9], U[9];
-    er_mat3_transpose(T, K1i);
-    er_mat3_transpose(U, R1);
-    er_mat3_mul(T, T, U);
-    er_mat3_mul(T, T, X);
-    er_mat3_mul(T, T, R0);
-    er_mat3_mul(F, T, K0i);
+    double K1it[9], R1t[9], T[9];
+    er_mat3_transpose(K1it, K1i);
+    er_mat3_transpose(R1t, R1);
+    er_mat3_mul3(T, K1it, R1t, X);
+    er_mat3_mul3(F, T, R0, K0i);
 }
 
 double er_qe_focal(double beta, const er_qe_sizes *s)
@@ -64,7 +63,8 @@ void er_qe_model(double *F, double *dF, const double *p, const er_qe_sizes *s)
 {
     double alpha0 = er_qe_focal(p[5], s), alpha1 = er_qe_focal(p[6], s);
     double Ry0[9], dRy0[9], Rz0[9], dRz0[9], Rx1[9], dRx1[9], Ry1[9], dRy1[9], Rz1[9], dRz1[9];
-    double K0i[9], dK0i[9], K1i[9], dK1i[9], R0[9], R1[9], D[9];
+    double K0i[9], dK0i[9], K1i[9], dK1i[9], R0[9], R1[9], dR[5][9];
+    int k;
     rot_y(Ry0, dRy0, p[0]);
     rot_z(Rz0, dRz0, p[1]);
     rot_x(Rx1, dRx1, p[2]);
@@ -73,24 +73,18 @@ void er_qe_model(double *F, double *dF, const double *p, const er_qe_sizes *s)
     kinv(K0i, dK0i, alpha0, 0.5 * (s->w0 - 1), 0.5 * (s->h0 - 1));
     kinv(K1i, dK1i, alpha1, 0.5 * (s->w1 - 1), 0.5 * (s->h1 - 1));
     er_mat3_mul(R0, Rz0, Ry0);          /* R0 = Rz Ry */
-    er_mat3_mul(R1, Rz1, Ry1);
-    er_mat3_mul(R1, R1, Rx1);           /* R1 = Rz Ry Rx */
+    er_mat3_mul3(R1, Rz1, Ry1, Rx1);    /* R1 = Rz Ry Rx */
     compose(F, K0i, R0, R1, K1i);
     if (!dF)
         return;
-    er_mat3_mul(D, Rz0, dRy0);          /* d/dy0 */
-    compose(dF, K0i, D, R1, K1i);
-    er_mat3_mul(D, dRz0, Ry0);          /* d/dz0 */
-    compose(dF + 9, K0i, D, R1, K1i);
-    er_mat3_mul(D, Rz1, Ry1);           /* d/dx1 */
-    er_mat3_mul(D, D, dRx1);
-    compose(dF + 18, K0i, R0, D, K1i);
-    er_mat3_mul(D, Rz1, dRy1);          /* d/dy1 */
-    er_mat3_mul(D, D, Rx1);
-    compose(dF + 27, K0i, R0, D, K1i);
-    er_mat3_mul(D, dRz1, Ry1);          /* d/dz1 */
-    er_mat3_mul(D, D, Rx1);
-    compose(dF + 36, K0i, R0, D, K1i);
+    /* the rotations' derivatives (eq. 40), in the order of p */
+    er_mat3_mul(dR[0], Rz0, dRy0);
+    er_mat3_mul(dR[1], dRz0, Ry0);
+    er_mat3_mul3(dR[2], Rz1, Ry1, dRx1);
+    er_mat3_mul3(dR[3], Rz1, dRy1, Rx1);
+    er_mat3_mul3(dR[4], dRz1, Ry1, Rx1);
+    for (k = 0; k < 5; k++)
+        compose(dF + 9 * k, K0i, k < 2 ? dR[k] : R0, k < 2 ? R1 : dR[k], K1i);
     /* d/dbeta0, d/dbeta1: eq. 41 is their sum (one focal: beta0 = beta1) */
     compose(dF + 45, dK0i, R0, R1, K1i);
     compose(dF + 54, K0i, R0, R1, dK1i);
@@ -98,34 +92,17 @@ void er_qe_model(double *F, double *dF, const double *p, const er_qe_sizes *s)
 
 double er_qe_residual(double *J, const double *p, const er_qe_sizes *s, const er_match *m)
 {
-    double F[9], dF[9 * ER_QE_NPARAM], x0[3] = {m->x0, m->y0, 1}, x1[3] = {m->x1, m->y1, 1};
-    double l1[3], l0[3], Ft[9], N, D2, D;
-    int j;
+    double F[9], dF[9 * ER_QE_NPARAM], g[9], r;
+    int j, k;
     er_qe_model(F, J ? dF : NULL, p, s);
-    er_mat3_apply(l1, F, x0);        /* F x0 */
-    er_mat3_transpose(Ft, F);
-    er_mat3_apply(l0, Ft, x1);       /* F^T x1 */
-    N = x1[0] * l1[0] + x1[1] * l1[1] + l1[2];
-    D2 = l1[0] * l1[0] + l1[1] * l1[1] + l0[0] * l0[0] + l0[1] * l0[1];
-    D = sqrt(D2);
-    if (!(D > 0)) {
-        if (J)
-            for (j = 0; j < ER_QE_NPARAM; j++)
-                J[j] = 0;
-        return 0;
-    }
+    er_fund_sampson(&r, J ? g : NULL, F, m); /* eq. 36 */
     if (J)
-        for (j = 0; j < ER_QE_NPARAM; j++) { /* eq. 37 */
-            const double *Fp = dF + 9 * j;
-            double a[3], b[3], Fpt[9], Np;
-            er_mat3_apply(a, Fp, x0);
-            er_mat3_transpose(Fpt, Fp);
-            er_mat3_apply(b, Fpt, x1);
-            Np = x1[0] * a[0] + x1[1] * a[1] + a[2];
-            J[j] = Np / D - N * (l1[0] * a[0] + l1[1] * a[1] + l0[0] * b[0] + l0[1] * b[1]) /
-                                (D * D2);
+        for (j = 0; j < ER_QE_NPARAM; j++) { /* eq. 37 by the chain rule */
+            J[j] = 0;
+            for (k = 0; k < 9; k++)
+                J[j] += g[k] * dF[9 * j + k];
         }
-    return N / D;
+    return r;
 }
 
 void er_qe_homographies(double *H0, double *H1, double *alpha, const double *p,

@@ -364,40 +364,6 @@ static void *warp_rows(void *arg)
 static long to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
                      const er_image *in, const er_warp_levels *levels, const double *Hi,
                      er_interp interp, float fill, int antialias, int nthreads,
-                     int *max_samples);
-
-long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
-                      int H, const er_image *in, const double *Hi,
-                      er_interp interp, float fill, int antialias, int nthreads,
-                      int *max_samples)
-{
-    return to_bytes(out, c_out, mask, W, H, in, NULL, Hi, interp, fill, antialias, nthreads,
-                    max_samples);
-}
-
-long er_warp_levels_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
-                             const er_warp_levels *levels, const double *Hi, er_interp interp,
-                             float fill, int nthreads, int *max_samples)
-{
-    return to_bytes(out, c_out, mask, W, H, levels->level[0], levels, Hi, interp, fill, 1,
-                    nthreads, max_samples);
-}
-
-double er_warp_max_scale(const double *Hi, int W, int H)
-{
-    double smax = 0;
-    int i, j;
-    for (j = 0; j <= 32; j++)
-        for (i = 0; i <= 32; i++) {
-            double ls = local_scale(Hi, (W - 1) * i / 32.0, (H - 1) * j / 32.0);
-            smax = isfinite(ls) ? fmax(smax, ls) : HUGE_VAL;
-        }
-    return smax;
-}
-
-static long to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
-                     const er_image *in, const er_warp_levels *levels, const double *Hi,
-                     er_interp interp, float fill, int antialias, int nthreads,
                      int *max_samples)
 {
     warp_job jobs[16];
@@ -456,6 +422,36 @@ static long to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, 
     return valid;
 }
 
+long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
+                      int H, const er_image *in, const double *Hi,
+                      er_interp interp, float fill, int antialias, int nthreads,
+                      int *max_samples)
+{
+    return to_bytes(out, c_out, mask, W, H, in, NULL, Hi, interp, fill, antialias, nthreads,
+                    max_samples);
+}
+
+long er_warp_levels_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
+                             const er_warp_levels *levels, const double *Hi, er_interp interp,
+                             float fill, int nthreads, int *max_samples)
+{
+    return to_bytes(out, c_out, mask, W, H, levels->level[0], levels, Hi, interp, fill, 1,
+                    nthreads, max_samples);
+}
+
+double er_warp_max_scale(const double *Hi, int W, int H)
+{
+    double smax = 0;
+    int i, j;
+    for (j = 0; j <= 32; j++)
+        for (i = 0; i <= 32; i++) {
+            double ls = local_scale(Hi, (W - 1) * i / 32.0, (H - 1) * j / 32.0);
+            smax = isfinite(ls) ? fmax(smax, ls) : HUGE_VAL;
+        }
+    return smax;
+}
+
+
 int er_warp_sample(float *out, const er_image *prepared, double u, double v, er_interp interp,
                    float fill)
 {
@@ -482,17 +478,13 @@ er_interp er_interp_named(const char *name)
 static int blur(er_image *im, double sigma)
 {
     int r = (int)ceil(3 * sigma), c = im->c, w = im->w, h = im->h, x, y, i;
-    size_t rs = (size_t)c * w, n = rs > (size_t)h ? rs : (size_t)h;
-    float *g = malloc(sizeof *g * (size_t)(2 * r + 1)), *line = malloc(sizeof *line * (n + 1));
+    size_t rs = (size_t)c * w;
+    float *g = malloc(sizeof *g * (size_t)(2 * r + 1));
     float *acc = malloc(sizeof *acc * rs), *tmp = malloc(sizeof *tmp * rs * (size_t)h);
     double sum = 0;
-    if (!g || !line || !acc || !tmp) {
-        free(g);
-        free(line);
-        free(acc);
-        free(tmp);
-        return 0;
-    }
+    int ok = g && acc && tmp;
+    if (!ok)
+        goto done;
     for (i = -r; i <= r; i++)
         sum += exp(-0.5 * i * i / (sigma * sigma));
     for (i = -r; i <= r; i++)
@@ -525,11 +517,11 @@ static int blur(er_image *im, double sigma)
         }
         memcpy(o, acc, sizeof *acc * rs);
     }
+done:
     free(g);
-    free(line);
     free(acc);
     free(tmp);
-    return 1;
+    return ok;
 }
 
 /* A new image of half the size: every other pixel of im (already blurred
