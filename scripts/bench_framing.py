@@ -20,6 +20,7 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "demo"))
 import epirect  # noqa: E402
+import benchlib  # noqa: E402
 
 SHARED = os.environ.get("ER_SHARED_DATA", os.path.join(os.path.dirname(ROOT), "shared", "data"))
 METHODS = list(epirect.METHODS)
@@ -61,14 +62,8 @@ def measure(t, d):
     """One row per pair x method x framing (dicts)."""
     rows = []
     for name, a, b, ratio, gt in pairs():
-        ims = []
-        for k, src in enumerate((a, b)):
-            dst = os.path.join(d, "in%d.png" % k)
-            if src.endswith(".png"):
-                shutil.copyfile(src, dst)
-            else:
-                t.to_png(src, dst)
-            ims.append(dst)
+        ims = [benchlib.as_png(src, os.path.join(d, "in%d.png" % k))
+               for k, src in enumerate((a, b))]
         m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "i.txt"))
         t.sift_match(ims[0], ims[1], m, ratio=ratio)
         try:

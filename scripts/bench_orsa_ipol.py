@@ -29,6 +29,7 @@ BIN = os.path.join(ROOT, "bin")
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data")
 sys.path.insert(0, os.path.join(ROOT, "demo"))
 import epirect  # noqa: E402
+import benchlib  # noqa: E402
 
 
 def timed(cmd, runs):
@@ -78,14 +79,8 @@ def main():
                                                 "log10 NFA", "samples", "dense RMS px"))
     try:
         for name, i0, i1, m, gt in cases:
-            pngs = []
-            for k, src in enumerate((i0, i1)):
-                dst = os.path.join(d, "%s%d.png" % (name, k))
-                if src.endswith(".png"):
-                    shutil.copyfile(src, dst)
-                else:
-                    t.to_png(src, dst)
-                pngs.append(dst)
+            pngs = [benchlib.as_png(src, os.path.join(d, "%s%d.png" % (name, k)))
+                    for k, src in enumerate((i0, i1))]
             F, inl = os.path.join(d, "F.txt"), os.path.join(d, "inl.txt")
             rows = []
             for label, opt in (("orsa_fundamental", []),

@@ -64,7 +64,7 @@ def main():
     me = os.path.abspath(__file__)
     for _ in range(a.runs):
         t0 = time.perf_counter()
-        p = subprocess.run([exe, "--ratio", str(a.ratio), im0, im1, out],
+        subprocess.run([exe, "--ratio", str(a.ratio), im0, im1, out],
                            capture_output=True, text=True, check=True)
         tc.append(time.perf_counter() - t0)
         t0 = time.perf_counter()

@@ -26,6 +26,15 @@ def _tools():
     return _TOOLS[0]
 
 
+def as_png(src, dst):
+    """src at dst as a PNG: copied when it is one, else converted by to_png."""
+    if src.endswith(".png"):
+        shutil.copyfile(src, dst)
+    else:
+        _tools().to_png(src, dst)
+    return dst
+
+
 def run(*args):
     """Run a command; its key=value output as a dict (RuntimeError on failure)."""
     p = subprocess.run([str(a) for a in args], capture_output=True, text=True)
