@@ -18,6 +18,94 @@ static double smooth(double x, double y)
     return 128 + 60 * sin(0.2 * x) * cos(0.15 * y);
 }
 
+/* The spline prefilter on threads: the same coefficients whatever the
+ * number of threads (rows, then blocks of 64 columns: an RGB image 150
+ * wide has 450 columns, 7 full blocks and a partial one), and they
+ * interpolate: at the pixel centres the spline gives back the samples. */
+static void test_spline_threads(void)
+{
+    er_error err;
+    const int w = 150, h = 37;
+    er_image *a = er_image_new(w, h, 3, &err), *b = er_image_new(w, h, 3, &err);
+    size_t i, n = (size_t)w * h * 3, diff = 0;
+    double worst = 0;
+    int x, y, k;
+    for (i = 0; i < n; i++)
+        a->data[i] = b->data[i] = (float)((i * 2654435761u) % 256);
+    check(er_warp_prepare(a, ER_INTERP_SPLINE, 1, &err) == ER_OK &&
+              er_warp_prepare(b, ER_INTERP_SPLINE, 3, &err) == ER_OK, "prefilter");
+    for (i = 0; i < n; i++)
+        diff += a->data[i] != b->data[i];
+    check(diff == 0, "1 and 3 threads: %zu coefficients differ", diff);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            float v[3];
+            er_warp_sample(v, a, x, y, ER_INTERP_SPLINE, 0);
+            for (k = 0; k < 3; k++) {
+                double s = (double)((((size_t)y * w + x) * 3 + k) * 2654435761u % 256);
+                worst = fmax(worst, fabs(v[k] - s));
+            }
+        }
+    check(worst < 1e-3, "the spline interpolates the samples: off by %g", worst);
+    er_image_delete(a);
+    er_image_delete(b);
+}
+
+/* Outputs wider than a tile (256 columns) and shrinking ones (the levels'
+ * path): the mask and the samples of an integer translation, grey and RGB. */
+static void test_wide(void)
+{
+    er_error err;
+    const int w = 600, h = 40;
+    int c, k;
+    for (c = 1; c <= 3; c += 2)
+        for (k = 0; k < 3; k++) {
+            er_interp it = k == 0 ? ER_INTERP_BILINEAR : k == 1 ? ER_INTERP_BICUBIC : ER_INTERP_SPLINE;
+            er_image *im = er_image_new(w, h, c, &err), *ref = er_image_new(w, h, c, &err);
+            unsigned char *out = malloc((size_t)w * h * c), *mask = malloc((size_t)w * h);
+            double Hinv[9] = {1, 0, -3, 0, 1, 2, 0, 0, 1};
+            size_t i;
+            int x, y, q, bad = 0;
+            for (i = 0; i < (size_t)w * h * c; i++)
+                im->data[i] = ref->data[i] = (float)((i * 40503u) % 251);
+            er_warp_prepare(im, it, 2, &err);
+            er_warp_to_bytes(out, c, mask, w, h, im, Hinv, it, 9, 1, 2, NULL);
+            for (y = 0; y < h; y++)
+                for (x = 0; x < w; x++) {
+                    int in = x - 3 >= 0 && y + 2 < h;
+                    bad += (mask[x + w * y] == 255) != in;
+                    for (q = 0; q < c; q++) {
+                        int v = out[(size_t)c * (x + w * y) + q];
+                        bad += in ? v != (int)ref->data[(size_t)c * ((x - 3) + w * (y + 2)) + q]
+                                  : v != 9;
+                    }
+                }
+            check(bad == 0, "%d channels, interp %d, %d columns: %d wrong values", c, k, w, bad);
+            {
+                er_warp_levels L;
+                double S[9] = {2.5, 0, 0, 0, 2.5, 0, 0, 0, 1}; /* shrink by 2.5 */
+                long valid;
+                int samples = 0, wrong = 0;
+                check(er_warp_levels_build(&L, ref, it, 2.5, 2, &err) == ER_OK, "levels");
+                er_warp_prepare(ref, it, 2, &err);
+                valid = er_warp_levels_to_bytes(out, c, mask, w, h, &L, S, it, 9, 2, &samples);
+                for (y = 0; y < h; y++)
+                    for (x = 0; x < w; x++) {
+                        int in = 2.5 * x <= w - 0.5 && 2.5 * y <= h - 0.5;
+                        wrong += (mask[x + w * y] == 255) != in || (!in && out[(size_t)c * (x + w * y)] != 9);
+                    }
+                check(wrong == 0 && samples == 2 && valid == 240L * 16,
+                      "levels: %d wrong mask or fill values, %d samples, %ld valid", wrong, samples,
+                      valid);
+                er_warp_levels_free(&L);
+            }
+            er_image_delete(im);
+            er_image_delete(ref);
+            free(out);
+            free(mask);
+        }
+}
+
 int main(void)
 {
     er_error err;
@@ -35,7 +123,7 @@ int main(void)
         er_image *ref = er_image_new(W, H, 1, &err);
         for (x = 0; x < W * H; x++)
             ref->data[x] = im->data[x];
-        check(er_warp_prepare(im, it[k], &err) == ER_OK, "%s", err.msg);
+        check(er_warp_prepare(im, it[k], 2, &err) == ER_OK, "%s", err.msg);
         valid = er_warp_to_bytes(out, 1, mask, W, H, im, Hinv, it[k], 7, 1, 2, NULL);
         for (y = 0; y < H; y++)
             for (x = 0; x < W; x++) {
@@ -55,7 +143,7 @@ int main(void)
         for (y = 0; y < H; y++)
             for (x = 0; x < W; x++)
                 ref->data[x + W * y] = (float)smooth(x, y);
-        er_warp_prepare(ref, it[k], &err);
+        er_warp_prepare(ref, it[k], 1, &err);
         {
             double Hs[9] = {1, 0, 0.5, 0, 1, 0.25, 0, 0, 1};
             er_warp_to_bytes(out, 1, NULL, W, H, ref, Hs, it[k], 0, 1, 1, NULL);
@@ -90,5 +178,7 @@ int main(void)
               mx[0]);
         er_image_delete(im);
     }
+    test_spline_threads();
+    test_wide();
     return check_report("test_warp");
 }

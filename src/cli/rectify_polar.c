@@ -210,7 +210,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
                        err) != ER_OK)
         goto done;
     for (k = 0; k < 2; k++)
-        if (er_warp_prepare(im[k], interp, err) != ER_OK ||
+        if (er_warp_prepare(im[k], interp, 2, err) != ER_OK ||
             resample(pos[4 + k], im[k], &p, k, m, n, o, interp, &valid[k], err) != ER_OK)
             goto done;
     if (npos == 8 && (write_map(pos[6], &p, 0, err) != ER_OK ||

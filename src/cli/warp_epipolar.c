@@ -94,9 +94,10 @@ static int stage_warp(warp_run *r, er_error *err)
     /* the prefiltered levels (before the input is prepared: they are made
      * from its samples, not from its spline coefficients) */
     if (levels && er_warp_levels_build(&r->levels, r->in, r->interp,
-                                       er_warp_max_scale(r->Hi, r->W, r->Hh), err) != ER_OK)
+                                       er_warp_max_scale(r->Hi, r->W, r->Hh), o->threads,
+                                       err) != ER_OK)
         return ER_ERR;
-    if (er_warp_prepare(r->in, r->interp, err) != ER_OK)
+    if (er_warp_prepare(r->in, r->interp, o->threads, err) != ER_OK)
         return ER_ERR;
     if (o->mask)
         r->mask = malloc((size_t)r->W * r->Hh);

@@ -25,19 +25,42 @@ static int mirror(int i, int n)
     return i;
 }
 
-/* B-spline prefilter of one line (causal + anticausal recursions, for each
- * pole z, with mirror boundaries), Unser 1999, Box 2. */
-static void spline_line(float *p, int n, int s, double *tmp)
+/* Run fn on jobs[0 .. n - 1] (each size bytes), one POSIX thread each; job
+ * 0 in this thread, and any job whose thread cannot start after it. */
+static void parallel(void *(*fn)(void *), void *jobs, size_t size, int n)
+{
+    pthread_t th[ER_WARP_MAX_THREADS];
+    int t, started = 0;
+    char *j = jobs;
+    for (t = 1; t < n && t < ER_WARP_MAX_THREADS; t++) {
+        if (pthread_create(&th[t], NULL, fn, j + size * t) != 0)
+            break;
+        started = t;
+    }
+    for (t = started + 1; t < n; t++)
+        fn(j + size * t);
+    fn(j);
+    for (t = 1; t <= started; t++)
+        pthread_join(th[t], NULL);
+}
+
+/* B-spline prefilter (causal + anticausal recursions, for each pole z, with
+ * mirror boundaries; Unser 1999, Box 2) of m lines of n samples side by
+ * side: sample i of line j at p[i * stride + j].  A row of c channels is c
+ * lines (stride c); m adjacent columns are m lines (stride: the row).
+ * tmp: n * m doubles. */
+static void spline_lines(float *p, int n, size_t stride, int m, double *tmp)
 {
     static const double poles[2] = {-0.43057534709997379, -0.043096288203264653};
     double gain = 1;
-    int i, k;
+    int i, j, k;
     if (n < 2)
         return;
     for (k = 0; k < 2; k++)
         gain *= (1 - poles[k]) * (1 - 1 / poles[k]);
     for (i = 0; i < n; i++)
-        tmp[i] = p[(size_t)i * s] * gain;
+        for (j = 0; j < m; j++)
+            tmp[(size_t)i * m + j] = p[(size_t)i * stride + j] * gain;
     /* The boundary conditions of the half-sample symmetric extension
      * s(-1 - k) = s(k), the one the sampler reads (mirror()): Briand &
      * Monasse, "Theory and practice of image B-spline interpolation", IPOL
@@ -45,39 +68,85 @@ static void spline_line(float *p, int n, int s, double *tmp)
      * the mirrored signal, truncated at a relative 1e-9), and
      * c-(n - 1) = z / (z - 1) c+(n - 1). */
     for (k = 0; k < 2; k++) {
-        double z = poles[k], zn = 1, sum = 0;
+        double z = poles[k], *last = tmp + (size_t)(n - 1) * m;
         int horizon = (int)ceil(log(1e-9) / log(fabs(z)));
-        for (i = 0; i < horizon; i++) {
-            sum += zn * tmp[mirror(i, n)];
-            zn *= z;
+        for (j = 0; j < m; j++) {
+            double zn = 1, sum = 0;
+            for (i = 0; i < horizon; i++) {
+                sum += zn * tmp[(size_t)mirror(i, n) * m + j];
+                zn *= z;
+            }
+            tmp[j] = tmp[j] + z * sum;
         }
-        tmp[0] = tmp[0] + z * sum;
-        for (i = 1; i < n; i++)
-            tmp[i] += z * tmp[i - 1];
-        tmp[n - 1] = z / (z - 1) * tmp[n - 1];
-        for (i = n - 2; i >= 0; i--)
-            tmp[i] = z * (tmp[i + 1] - tmp[i]);
+        for (i = 1; i < n; i++) {
+            double *t = tmp + (size_t)i * m;
+            for (j = 0; j < m; j++)
+                t[j] += z * t[j - m];
+        }
+        for (j = 0; j < m; j++)
+            last[j] = z / (z - 1) * last[j];
+        for (i = n - 2; i >= 0; i--) {
+            double *t = tmp + (size_t)i * m;
+            for (j = 0; j < m; j++)
+                t[j] = z * (t[j + m] - t[j]);
+        }
     }
     for (i = 0; i < n; i++)
-        p[(size_t)i * s] = (float)tmp[i];
+        for (j = 0; j < m; j++)
+            p[(size_t)i * stride + j] = (float)tmp[(size_t)i * m + j];
 }
 
-int er_warp_prepare(er_image *in, er_interp interp, er_error *err)
+/* The prefilter's work for one thread: rows t, t + T, ... (pass 0), then
+ * blocks of ER_SPLINE_BLOCK columns t, t + T, ... (pass 1). */
+#define ER_SPLINE_BLOCK 64
+typedef struct {
+    er_image *in;
+    int t, T, pass, fail;
+} spline_job;
+
+static void *spline_rows(void *arg)
 {
-    int n = in->w > in->h ? in->w : in->h, x, y, k;
-    double *tmp;
+    spline_job *j = arg;
+    er_image *in = j->in;
+    size_t rs = (size_t)in->c * in->w;
+    int n = j->pass ? in->h : in->w, m = j->pass ? ER_SPLINE_BLOCK : in->c, b;
+    int nb = j->pass ? (int)((rs + ER_SPLINE_BLOCK - 1) / ER_SPLINE_BLOCK) : in->h;
+    double *tmp = malloc(sizeof *tmp * (size_t)n * m);
+    if (!tmp) {
+        j->fail = 1;
+        return NULL;
+    }
+    for (b = j->t; b < nb; b += j->T)
+        if (j->pass) {
+            size_t j0 = (size_t)b * ER_SPLINE_BLOCK;
+            spline_lines(in->data + j0, n, rs, rs - j0 < (size_t)m ? (int)(rs - j0) : m, tmp);
+        } else {
+            spline_lines(in->data + rs * b, n, (size_t)in->c, m, tmp);
+        }
+    free(tmp);
+    return NULL;
+}
+
+int er_warp_prepare(er_image *in, er_interp interp, int nthreads, er_error *err)
+{
+    spline_job jobs[ER_WARP_MAX_THREADS];
+    int pass, t;
     if (interp != ER_INTERP_SPLINE)
         return ER_OK;
-    tmp = malloc((size_t)n * sizeof *tmp);
-    if (!tmp)
-        return er_fail(err, ER_ERR_ALLOC, "out of memory");
-    for (k = 0; k < in->c; k++) {
-        for (y = 0; y < in->h; y++)
-            spline_line(in->data + k + (size_t)in->c * in->w * y, in->w, in->c, tmp);
-        for (x = 0; x < in->w; x++)
-            spline_line(in->data + k + (size_t)in->c * x, in->h, in->c * in->w, tmp);
+    nthreads = nthreads < 1 ? 1 : nthreads > ER_WARP_MAX_THREADS ? ER_WARP_MAX_THREADS : nthreads;
+    for (pass = 0; pass < 2; pass++) { /* the rows, then the columns */
+        for (t = 0; t < nthreads; t++) {
+            jobs[t].in = in;
+            jobs[t].t = t;
+            jobs[t].T = nthreads;
+            jobs[t].pass = pass;
+            jobs[t].fail = 0;
+        }
+        parallel(spline_rows, jobs, sizeof *jobs, nthreads);
+        for (t = 0; t < nthreads; t++)
+            if (jobs[t].fail)
+                return er_fail(err, ER_ERR_ALLOC, "out of memory");
     }
-    free(tmp);
     return ER_OK;
 }
 
@@ -323,6 +392,182 @@ static int row_impl(float *row, unsigned char *mask, int W, int y, const er_imag
     return valid;
 }
 
+/* Rows are given to the threads in bands of ER_BAND rows, and the rows of
+ * a band that need no anti-aliasing are resampled in tiles of ER_TILE
+ * columns: a tile reads a small part of the input (a row by row order
+ * reads one input row per 50 output columns for a rotation of 1 degree,
+ * which leaves the cache). */
+#define ER_BAND 32
+#define ER_TILE 256
+
+/* GCC and Clang: inline the specialised copies below (their interpolation
+ * and channel count are constants there); elsewhere a plain inline. */
+#if defined(__GNUC__)
+#define ER_SPECIALISE static inline __attribute__((always_inline))
+#else
+#define ER_SPECIALISE static inline
+#endif
+
+static inline unsigned char to_byte(float v)
+{
+    v = v > 0.0f ? v : 0.0f; /* NaN -> 0 */
+    v = v < 255.0f ? v : 255.0f;
+    return (unsigned char)(int)(v + 0.5f);
+}
+
+/* The largest local scale along output row y (33 points, as
+ * er_warp_max_scale does over the image). */
+static double row_max_scale(const double *Hi, int W, int y)
+{
+    double smax = 0;
+    int i;
+    for (i = 0; i <= 32; i++) {
+        double ls = local_scale(Hi, (W - 1) * i / 32.0, y);
+        smax = isfinite(ls) ? fmax(smax, ls) : HUGE_VAL;
+    }
+    return smax;
+}
+
+/* sample() for a constant interpolation and channel count (c = 1 or 3):
+ * the value at (u, v), inside the domain, into a[0 .. 2]. */
+ER_SPECIALISE void kernel(float *a, const er_image *in, double u, double v,
+                          const er_interp interp, const int c)
+{
+    const int w = in->w, h = in->h;
+    const int n = interp == ER_INTERP_BILINEAR ? 2 : interp == ER_INTERP_BICUBIC ? 4 : 6;
+    const int off = interp == ER_INTERP_BILINEAR ? 0 : interp == ER_INTERP_BICUBIC ? -1 : -2;
+    const size_t rs = (size_t)c * w;
+    int iu = (int)(u + 1) - 1, iv = (int)(v + 1) - 1, i, j; /* floor: u, v > -1 */
+    double tu = u - iu, tv = v - iv;
+    float wu[6], wv[6], a0 = 0, a1 = 0, a2 = 0;
+    const float *p;
+    if (iu + off < 0 || iu + off + n > w || iv + off < 0 || iv + off + n > h) {
+        sample(a, in, u, v, interp); /* near the border: mirrored taps */
+        return;
+    }
+    p = in->data + (size_t)(iv + off) * rs + (size_t)c * (iu + off);
+    if (interp == ER_INTERP_BILINEAR) {
+        const float fu = (float)tu, fv = (float)tv;
+        const float *q = p + rs;
+        float t0 = p[0] + fu * (p[c] - p[0]), b0 = q[0] + fu * (q[c] - q[0]);
+        a0 = t0 + fv * (b0 - t0); /* three linear interpolations */
+        if (c == 3) {
+            float t1 = p[1] + fu * (p[4] - p[1]), b1 = q[1] + fu * (q[4] - q[1]);
+            float t2 = p[2] + fu * (p[5] - p[2]), b2 = q[2] + fu * (q[5] - q[2]);
+            a1 = t1 + fv * (b1 - t1);
+            a2 = t2 + fv * (b2 - t2);
+        }
+    } else {
+        if (interp == ER_INTERP_BICUBIC) {
+            keys_weights(wu, tu);
+            keys_weights(wv, tv);
+        } else {
+            spline_weights(wu, tu);
+            spline_weights(wv, tv);
+        }
+        for (j = 0; j < n; j++, p += rs) {
+            float r0 = 0, r1 = 0, r2 = 0;
+            if (c == 3)
+                for (i = 0; i < n; i++) {
+                    r0 += wu[i] * p[3 * i];
+                    r1 += wu[i] * p[3 * i + 1];
+                    r2 += wu[i] * p[3 * i + 2];
+                }
+            else
+                for (i = 0; i < n; i++)
+                    r0 += wu[i] * p[i];
+            a0 += wv[j] * r0;
+            a1 += wv[j] * r1;
+            a2 += wv[j] * r2;
+        }
+    }
+    a[0] = a0;
+    if (c == 3) {
+        a[1] = a1;
+        a[2] = a2;
+    }
+}
+
+/* Output pixels x0 .. x1 - 1 of row y (x1 - x0 <= ER_TILE), straight to
+ * bytes (o and mask point at pixel x0), for a constant interpolation and
+ * channel count (c = 1 or 3), one division per pixel.  Without levels: the
+ * samples of er_warp_row with n = 1 (no anti-aliasing); with them: those
+ * of the levels' anti-aliasing (sample_levels, the local scale pixel by
+ * pixel).  Returns the number of pixels inside the input. */
+ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, int x0, int x1,
+                            int y, const er_image *in, const er_warp_levels *L,
+                            const double *Hi, const er_interp interp, const int c,
+                            unsigned char fill, int *used_levels)
+{
+    const int w = in->w, h = in->h;
+    const double nu = Hi[1] * y + Hi[2], nv = Hi[4] * y + Hi[5], nz = Hi[7] * y + Hi[8];
+    double us[ER_TILE], vs[ER_TILE];
+    long valid = 0;
+    int x, k;
+    /* the coordinates first: a loop the compiler vectorises (divisions) */
+    for (x = x0; x < x1; x++) {
+        double z = Hi[6] * x + nz;
+        us[x - x0] = (Hi[0] * x + nu) / z;
+        vs[x - x0] = (Hi[3] * x + nv) / z;
+    }
+    for (x = x0; x < x1; x++, o += c_out) {
+        double u = us[x - x0], v = vs[x - x0], ls;
+        float a[3], b[3];
+        int in_dom = u >= -0.5 && u <= w - 0.5 && v >= -0.5 && v <= h - 0.5;
+        if (mask)
+            mask[x - x0] = in_dom ? 255 : 0;
+        if (!in_dom) {
+            for (k = 0; k < c_out; k++)
+                o[k] = fill;
+            continue;
+        }
+        valid++;
+        if (!L || (ls = local_scale(Hi, x, y)) <= 1.068 || L->n < 2) {
+            kernel(a, in, u, v, interp, c);
+        } else { /* sample_levels */
+            double t = 2 * log2(ls), wt, f;
+            int lv = (int)floor(t);
+            *used_levels = 1;
+            if (lv >= L->n - 1) {
+                lv = L->n - 1;
+                wt = 0;
+            } else {
+                wt = t - lv;
+            }
+            f = ldexp(1.0, -(lv / 2));
+            kernel(a, L->level[lv], u * f, v * f, interp, c);
+            if (wt > 0) {
+                f = ldexp(1.0, -((lv + 1) / 2));
+                kernel(b, L->level[lv + 1], u * f, v * f, interp, c);
+                for (k = 0; k < c; k++)
+                    a[k] = (float)((1 - wt) * a[k] + wt * b[k]);
+            }
+        }
+        o[0] = to_byte(a[0]);
+        if (c_out == 3) {
+            o[1] = to_byte(a[c == 3 ? 1 : 0]);
+            o[2] = to_byte(a[c == 3 ? 2 : 0]);
+        }
+    }
+    return valid;
+}
+
+/* fast_row's specialised copies (L NULL: no anti-aliasing). */
+static long fast_row_any(unsigned char *o, int c_out, unsigned char *mask, int x0, int x1,
+                         int y, const er_image *in, const er_warp_levels *L, const double *Hi,
+                         er_interp interp, unsigned char fill, int *used_levels)
+{
+#define ER_FAST(I, C) fast_row(o, c_out, mask, x0, x1, y, in, L, Hi, I, C, fill, used_levels)
+    if (in->c == 3)
+        return interp == ER_INTERP_BILINEAR  ? ER_FAST(ER_INTERP_BILINEAR, 3)
+               : interp == ER_INTERP_BICUBIC ? ER_FAST(ER_INTERP_BICUBIC, 3)
+                                             : ER_FAST(ER_INTERP_SPLINE, 3);
+    return interp == ER_INTERP_BILINEAR  ? ER_FAST(ER_INTERP_BILINEAR, 1)
+           : interp == ER_INTERP_BICUBIC ? ER_FAST(ER_INTERP_BICUBIC, 1)
+                                         : ER_FAST(ER_INTERP_SPLINE, 1);
+#undef ER_FAST
+}
+
 typedef struct {
     unsigned char *out, *mask;
     int c_out, W, H, y0, step, antialias, max_samples;
@@ -340,22 +585,43 @@ static void *warp_rows(void *arg)
     warp_job *j = arg;
     const int c = j->in->c;
     float *row = malloc((size_t)j->W * c * sizeof *row);
-    int y, x, k;
+    int yb, y, x, k;
     if (!row) {
         j->fail = 1;
         return NULL;
     }
-    for (y = j->y0; y < j->H; y += j->step) {
-        unsigned char *o = j->out + (size_t)j->W * j->c_out * y;
-        j->valid += row_impl(row, j->mask ? j->mask + (size_t)j->W * y : NULL,
-                             j->W, y, j->in, j->levels, j->Hi, j->interp, j->fill,
-                             j->antialias, &j->max_samples);
-        for (x = 0; x < j->W; x++)
-            for (k = 0; k < j->c_out; k++) {
-                float v = row[(size_t)c * x + (c == 1 ? 0 : k)] + 0.5f;
-                o[(size_t)j->c_out * x + k] =
-                    (unsigned char)(!(v > 0.0f) ? 0 : v >= 255.0f ? 255 : (int)v);
-            }
+    for (yb = j->y0 * ER_BAND; yb < j->H; yb += j->step * ER_BAND) {
+        int ye = yb + ER_BAND < j->H ? yb + ER_BAND : j->H, xb, used = 0;
+        unsigned char fast[ER_BAND]; /* 0: row_impl, 1: no anti-aliasing, 2: levels */
+        /* rows that need no anti-aliasing (all of them without it) and rows
+         * anti-aliased by the levels: the specialised path, tile by tile */
+        for (y = yb; y < ye; y++)
+            fast[y - yb] = !(c == 1 || c == 3) ? 0
+                           : !j->antialias || row_max_scale(j->Hi, j->W, y) < 1.06 ? 1
+                           : j->levels ? 2 : 0;
+        for (xb = 0; xb < j->W; xb += ER_TILE) {
+            int xe = xb + ER_TILE < j->W ? xb + ER_TILE : j->W;
+            for (y = yb; y < ye; y++)
+                if (fast[y - yb])
+                    j->valid += fast_row_any(
+                        j->out + ((size_t)j->W * y + xb) * j->c_out, j->c_out,
+                        j->mask ? j->mask + (size_t)j->W * y + xb : NULL, xb, xe, y, j->in,
+                        fast[y - yb] == 2 ? j->levels : NULL, j->Hi, j->interp,
+                        to_byte(j->fill), &used);
+        }
+        if (used && j->max_samples < 2)
+            j->max_samples = 2; /* two levels blended */
+        for (y = yb; y < ye; y++) {
+            unsigned char *o = j->out + (size_t)j->W * j->c_out * y;
+            if (fast[y - yb])
+                continue;
+            j->valid += row_impl(row, j->mask ? j->mask + (size_t)j->W * y : NULL, j->W, y,
+                                 j->in, j->levels, j->Hi, j->interp, j->fill, j->antialias,
+                                 &j->max_samples);
+            for (x = 0; x < j->W; x++)
+                for (k = 0; k < j->c_out; k++)
+                    o[(size_t)j->c_out * x + k] = to_byte(row[(size_t)c * x + (c == 1 ? 0 : k)]);
+        }
     }
     free(row);
     return NULL;
@@ -366,14 +632,13 @@ static long to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, 
                      er_interp interp, float fill, int antialias, int nthreads,
                      int *max_samples)
 {
-    warp_job jobs[16];
-    pthread_t th[16];
-    int t, started = 0;
+    warp_job jobs[ER_WARP_MAX_THREADS];
+    int t;
     long valid = 0;
     if (nthreads < 1)
         nthreads = 1;
-    if (nthreads > 16)
-        nthreads = 16;
+    if (nthreads > ER_WARP_MAX_THREADS)
+        nthreads = ER_WARP_MAX_THREADS;
     /* the local scale of a homography varies smoothly: when it stays below
      * 1.06 on a 33 x 33 grid of the output (no filter is used below 1.068),
      * no pixel needs anti-aliasing: skip the test */
@@ -398,18 +663,7 @@ static long to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, 
         jobs[t] = jobs[0];
         jobs[t].y0 = t;
     }
-    /* job 0 runs in this thread, the others in their own */
-    for (t = 1; t < nthreads; t++) {
-        if (pthread_create(&th[t], NULL, warp_rows, &jobs[t]) != 0)
-            break;
-        started = t;
-    }
-    /* rows of jobs that could not start are done here */
-    for (t = started + 1; t < nthreads; t++)
-        warp_rows(&jobs[t]);
-    warp_rows(&jobs[0]);
-    for (t = 1; t <= started; t++)
-        pthread_join(th[t], NULL);
+    parallel(warp_rows, jobs, sizeof *jobs, nthreads);
     if (max_samples)
         *max_samples = 1;
     for (t = 0; t < nthreads; t++) {
@@ -472,79 +726,129 @@ er_interp er_interp_named(const char *name)
                                           : ER_INTERP_SPLINE;
 }
 
-/* In place: a separable Gaussian blur of standard deviation sigma pixels
- * (mirrored borders, radius 3 sigma); rows then columns, the columns as
- * whole rows at a time (cache), the interior without mirror tests. */
-static int blur(er_image *im, double sigma)
+/* One thread's part of next_level(): rows t, t + T, ... of the pass. */
+typedef struct {
+    const er_image *src;
+    er_image *dst;
+    float *tmp;        /* src->h rows of dst->w pixels */
+    const float *g;
+    int r, step, t, T, pass, fail;
+} blur_job;
+
+static void *blur_rows(void *arg)
 {
-    int r = (int)ceil(3 * sigma), c = im->c, w = im->w, h = im->h, x, y, i;
-    size_t rs = (size_t)c * w;
-    float *g = malloc(sizeof *g * (size_t)(2 * r + 1));
-    float *acc = malloc(sizeof *acc * rs), *tmp = malloc(sizeof *tmp * rs * (size_t)h);
-    double sum = 0;
-    int ok = g && acc && tmp;
-    if (!ok)
-        goto done;
-    for (i = -r; i <= r; i++)
-        sum += exp(-0.5 * i * i / (sigma * sigma));
-    for (i = -r; i <= r; i++)
-        g[i + r] = (float)(exp(-0.5 * i * i / (sigma * sigma)) / sum);
-    for (y = 0; y < h; y++) { /* rows, into tmp */
-        const float *p = im->data + rs * y;
-        float *o = tmp + rs * y;
-        int k;
-        for (x = 0; x < w; x++)
-            for (k = 0; k < c; k++) {
-                float a = 0;
-                if (x - r >= 0 && x + r < w)
-                    for (i = -r; i <= r; i++)
-                        a += g[i + r] * p[(size_t)c * (x + i) + k];
-                else
-                    for (i = -r; i <= r; i++)
-                        a += g[i + r] * p[(size_t)c * mirror(x + i, w) + k];
-                o[(size_t)c * x + k] = a;
+    blur_job *j = arg;
+    const int r = j->r, c = j->src->c, w = j->src->w, h = j->src->h, step = j->step;
+    const int wo = j->dst->w, ho = j->dst->h;
+    const size_t rs = (size_t)c * w, ro = (size_t)c * wo;
+    const float *g = j->g;
+    int x, y, i, k;
+    if (j->pass == 0) {
+        for (y = j->t; y < h; y += j->T) { /* rows: the kept columns, into tmp */
+            const float *p = j->src->data + rs * y;
+            float *o = j->tmp + ro * y;
+            for (x = 0; x < wo; x++) {
+                int xs = step * x;
+                if (step == 1 && xs - r >= 0 && xs + r < w) {
+                    /* the interior without decimation, one run: sample q of
+                     * the row from q + c i (a loop the compiler vectorises) */
+                    int xe = w - r, q, nq = c * (xe - xs);
+                    float *oq = o + (size_t)c * x;
+                    const float *pq = p + (size_t)c * (xs - r);
+                    for (q = 0; q < nq; q++)
+                        oq[q] = 0;
+                    for (i = 0; i <= 2 * r; i++) {
+                        const float gi = g[i], *pi = pq + c * i;
+                        for (q = 0; q < nq; q++)
+                            oq[q] += gi * pi[q];
+                    }
+                    x = xe - 1;
+                    continue;
+                }
+                for (k = 0; k < c; k++) {
+                    float a = 0;
+                    if (xs - r >= 0 && xs + r < w)
+                        for (i = -r; i <= r; i++)
+                            a += g[i + r] * p[(size_t)c * (xs + i) + k];
+                    else
+                        for (i = -r; i <= r; i++)
+                            a += g[i + r] * p[(size_t)c * mirror(xs + i, w) + k];
+                    o[(size_t)c * x + k] = a;
+                }
             }
-    }
-    for (y = 0; y < h; y++) { /* columns: output row y from rows y - r .. y + r */
-        float *o = im->data + rs * y;
-        size_t j;
-        memset(acc, 0, sizeof *acc * rs);
-        for (i = -r; i <= r; i++) {
-            const float *q = tmp + rs * (size_t)mirror(y + i, h);
-            float gi = g[i + r];
-            for (j = 0; j < rs; j++)
-                acc[j] += gi * q[j];
         }
-        memcpy(o, acc, sizeof *acc * rs);
+        return NULL;
     }
-done:
-    free(g);
-    free(acc);
-    free(tmp);
-    return ok;
+    for (y = j->t; y < ho; y += j->T) { /* columns: kept row y from rows ys - r .. ys + r */
+        float *acc = j->dst->data + ro * y;
+        size_t q;
+        memset(acc, 0, sizeof *acc * ro);
+        for (i = -r; i <= r; i++) {
+            const float *src = j->tmp + ro * (size_t)mirror(step * y + i, h);
+            float gi = g[i + r];
+            for (q = 0; q < ro; q++)
+                acc[q] += gi * src[q];
+        }
+    }
+    return NULL;
 }
 
-/* A new image of half the size: every other pixel of im (already blurred
- * for it), pixel x' of the result at x = 2 x' of im. */
-static er_image *halve(const er_image *im, er_error *err)
+/* The next level: src blurred by a Gaussian of standard deviation sigma
+ * pixels (separable, mirrored borders, radius 3 sigma; none when sigma is
+ * 0), then every step-th sample kept (step 1 or 2: the even rows and
+ * columns, computed alone).  Rows then columns, the columns as whole rows
+ * at a time (cache), the interior without mirror tests; the rows of each
+ * pass shared among nthreads threads. */
+static er_image *next_level(const er_image *src, double sigma, int step, int nthreads,
+                            er_error *err)
 {
-    int w = (im->w + 1) / 2, h = (im->h + 1) / 2, c = im->c, x, y, k;
-    er_image *o = er_image_new(w, h, c, err);
-    if (!o)
+    blur_job jobs[ER_WARP_MAX_THREADS];
+    int r = sigma > 0 ? (int)ceil(3 * sigma) : 0, i, t, pass;
+    er_image *dst = er_image_new((src->w + step - 1) / step, (src->h + step - 1) / step,
+                                 src->c, err);
+    float *g = malloc(sizeof *g * (size_t)(2 * r + 1)), *tmp = NULL;
+    double sum = 0;
+    if (dst)
+        tmp = malloc(sizeof *tmp * (size_t)dst->c * dst->w * (size_t)src->h);
+    if (!dst || !g || !tmp) {
+        er_image_delete(dst);
+        free(g);
+        free(tmp);
+        if (dst)
+            er_fail(err, ER_ERR_ALLOC, "out of memory");
         return NULL;
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++)
-            for (k = 0; k < c; k++)
-                o->data[k + (size_t)c * (x + (size_t)w * y)] =
-                    im->data[k + (size_t)c * (2 * x + (size_t)im->w * 2 * y)];
-    return o;
+    }
+    for (i = -r; i <= r; i++)
+        sum += r ? exp(-0.5 * i * i / (sigma * sigma)) : 1;
+    for (i = -r; i <= r; i++)
+        g[i + r] = (float)((r ? exp(-0.5 * i * i / (sigma * sigma)) : 1) / sum);
+    for (pass = 0; pass < 2; pass++) {
+        for (t = 0; t < nthreads; t++) {
+            blur_job j0 = {NULL, NULL, NULL, NULL, 0, 0, 0, 0, 0, 0};
+            j0.src = src;
+            j0.dst = dst;
+            j0.tmp = tmp;
+            j0.g = g;
+            j0.r = r;
+            j0.step = step;
+            j0.t = t;
+            j0.T = nthreads;
+            j0.pass = pass;
+            jobs[t] = j0;
+        }
+        parallel(blur_rows, jobs, sizeof *jobs, nthreads);
+    }
+    free(g);
+    free(tmp);
+    return dst;
 }
 
 int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double max_scale,
-                         er_error *err)
+                         int nthreads, er_error *err)
 {
     double prev = 0; /* the blur of the previous level, input pixels */
     int k, n = 1;
+    nthreads = nthreads < 1 ? 1 : nthreads > ER_WARP_MAX_THREADS ? ER_WARP_MAX_THREADS : nthreads;
     memset(L, 0, sizeof *L);
     L->level[0] = in;
     L->n = 1;
@@ -557,30 +861,17 @@ int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, doub
         double s = pow(2.0, 0.5 * k), want = 0.8 * sqrt(s * s - 1), f = ldexp(1.0, (k - 1) / 2);
         double add2 = want * want - prev * prev;
         int decimate = k / 2 > (k - 1) / 2;
-        er_image *im;
-        im = er_image_new(src->w, src->h, src->c, err);
+        er_image *im = next_level(src, add2 > 0 ? sqrt(add2) / f : 0, decimate ? 2 : 1,
+                                  nthreads, err);
         if (!im)
             goto fail;
-        memcpy(im->data, src->data, sizeof(float) * (size_t)src->w * src->h * src->c);
-        if (add2 > 0 && !blur(im, sqrt(add2) / f)) {
-            er_image_delete(im);
-            er_fail(err, ER_ERR_ALLOC, "out of memory");
-            goto fail;
-        }
-        if (decimate) {
-            er_image *h = halve(im, err);
-            er_image_delete(im);
-            if (!h)
-                goto fail;
-            im = h;
-        }
         L->level[k] = im;
         L->n = k + 1;
         prev = want;
     }
     /* the spline's coefficients of every level but 0 (the caller's) */
     for (k = 1; k < L->n; k++)
-        if (er_warp_prepare(L->level[k], interp, err) != ER_OK)
+        if (er_warp_prepare(L->level[k], interp, nthreads, err) != ER_OK)
             goto fail;
     return ER_OK;
 fail:

@@ -46,15 +46,19 @@ typedef enum { ER_INTERP_BILINEAR, ER_INTERP_BICUBIC, ER_INTERP_SPLINE } er_inte
  * the input.  Level 0 is the caller's input (prepared by the caller after
  * the levels are built). */
 #define ER_WARP_LEVELS 16
+
+/* The most threads a resampling or prefilter uses (more are taken as this). */
+#define ER_WARP_MAX_THREADS 16
 typedef struct {
     int n;
     er_image *level[ER_WARP_LEVELS];
 } er_warp_levels;
 
 /* Build the levels needed up to max_scale (er_warp_max_scale) from the
- * input in, not yet prepared; levels 1.. are owned by L (er_warp_levels_free). */
+ * input in, not yet prepared, on nthreads threads; levels 1.. are owned by
+ * L (er_warp_levels_free). */
 int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double max_scale,
-                         er_error *err);
+                         int nthreads, er_error *err);
 void er_warp_levels_free(er_warp_levels *L);
 
 /* The largest local scale of H^-1 over a 33 x 33 grid of the W x H output. */
@@ -70,8 +74,9 @@ long er_warp_levels_to_bytes(unsigned char *out, int c_out, unsigned char *mask,
 er_interp er_interp_named(const char *name);
 
 /* Prepare the input for sampling, in place: the B-spline prefilter for
- * ER_INTERP_SPLINE (nothing for the others). */
-int er_warp_prepare(er_image *in, er_interp interp, er_error *err);
+ * ER_INTERP_SPLINE (nothing for the others), on nthreads threads (the rows
+ * shared among them, then blocks of columns). */
+int er_warp_prepare(er_image *in, er_interp interp, int nthreads, er_error *err);
 
 /* Compute output row y (W pixels, in->c channels) into row[W * c]; mask
  * (may be NULL) gets 255 where the pixel maps inside the input, else 0.
@@ -85,7 +90,7 @@ int er_warp_row(float *row, unsigned char *mask, int W, int y,
 /* Warp the whole output: W x H pixels of c_out 8-bit samples (c_out = 3
  * with a grey input replicates it), rounded and clamped; mask as in
  * er_warp_row (may be NULL).  Rows are shared among nthreads POSIX threads.
- * Returns the number of valid pixels, or -1 when a thread cannot start. */
+ * Returns the number of valid pixels, or -1 when out of memory. */
 long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
                       int H, const er_image *prepared, const double *Hinv,
                       er_interp interp, float fill, int antialias, int nthreads,
