@@ -4,10 +4,11 @@
 cv2.imwrite) on a 4000x3000 RGB PNG made from the default pair, for each
 interpolation: whole processes (reading and writing the PNG included) and
 the resampling alone (warp_epipolar --timing against the time of
-cv2.warpPerspective in the same process, both on 2 threads), as ratios of
-medians; peak resident memory from GNU time -v.
+cv2.warpPerspective in the same process, both on --threads threads), as ratios of
+medians, the two programs' runs interleaved; peak resident memory from GNU
+time -v.
 
-    python scripts/bench_warp.py [--runs 5]     (a Python with cv2 and numpy)
+    python scripts/bench_warp.py [--runs 5] [--threads 2]   (a Python with cv2 and numpy)
 """
 import argparse
 import os
@@ -23,7 +24,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXE = os.path.join(ROOT, "bin", "warp_epipolar")
 CV_SCRIPT = r'''
 import sys, time, cv2, numpy as np
-cv2.setNumThreads(2)
+cv2.setNumThreads(int(sys.argv[5]))
 H = np.loadtxt(sys.argv[2])
 im = cv2.imread(sys.argv[1], cv2.IMREAD_COLOR)
 flag = {"bilinear": cv2.INTER_LINEAR, "bicubic": cv2.INTER_CUBIC}[sys.argv[4]]
@@ -48,15 +49,16 @@ def timed(cmd):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--threads", type=int, default=2, help="of both programs (default 2)")
     a = ap.parse_args()
     d = tempfile.mkdtemp(prefix="bench_warp_")
     try:
-        return bench(d, a.runs)
+        return bench(d, a.runs, a.threads)
     finally:
         shutil.rmtree(d, ignore_errors=True)
 
 
-def bench(d, runs):
+def bench(d, runs, threads):
     big = os.path.join(d, "big.png")
     S = os.path.join(d, "S.txt")
     with open(S, "w") as f:  # 612x459 -> 4000x3000
@@ -72,26 +74,27 @@ def bench(d, runs):
     with open(script, "w") as f:
         f.write(CV_SCRIPT)
     in_mb = 4000 * 3000 * 3 / 2**20
-    print("input 4000x3000 RGB; input + output images = %.0f MiB (8-bit)" % (2 * in_mb))
+    print("input 4000x3000 RGB; input + output images = %.0f MiB (8-bit); %d thread(s)" % (
+        2 * in_mb, threads))
     for interp in ("bilinear", "bicubic", "spline"):
-        tc, kc, mc = [], [], 0
+        # the two programs' runs interleaved: the machine's drift touches both
+        tc, kc, mc, tp, kp, mp = [], [], 0, [], [], 0
         for _ in range(runs):
-            t, m, k = timed([EXE, "--timing", "--interp", interp, big, Hr,
-                             os.path.join(d, "o.png")])
+            t, m, k = timed([EXE, "--timing", "--threads", str(threads), "--interp", interp,
+                             big, Hr, os.path.join(d, "o.png")])
             tc.append(t)
             kc.append(k)
             mc = max(mc, m)
-        line = ("%-8s warp_epipolar median %.3f s (resampling %.3f s), peak RSS %.0f MiB "
-                "(%.2fx in+out)" % (interp, statistics.median(tc), statistics.median(kc), mc,
-                                    mc / (2 * in_mb)))
-        if interp != "spline":
-            tp, kp, mp = [], [], 0
-            for _ in range(runs):
+            if interp != "spline":
                 t, m, k = timed([sys.executable, script, big, Hr, os.path.join(d, "c.png"),
-                                 interp])
+                                 interp, str(threads)])
                 tp.append(t)
                 kp.append(k)
                 mp = max(mp, m)
+        line = ("%-8s warp_epipolar median %.3f s (resampling %.3f s), peak RSS %.0f MiB "
+                "(%.2fx in+out)" % (interp, statistics.median(tc), statistics.median(kc), mc,
+                                    mc / (2 * in_mb)))
+        if tp:
             line += ("; OpenCV median %.3f s (warpPerspective %.3f s), peak RSS %.0f MiB; "
                      "ratios %.2f whole, %.2f resampling" % (
                          statistics.median(tp), statistics.median(kp), mp,
