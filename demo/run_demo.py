@@ -161,10 +161,9 @@ def rectify_polar(t, prog, out, entry):
     t0 = time.time()
     k = prog.step("rectify_polar", t.rectify_polar, i0, i1, os.path.join(out, "F.txt"),
                   os.path.join(out, "inliers.txt"), f("rectified_0.png"), f("rectified_1.png"),
-                  f("map0.txt"), f("map1.txt"), lines=LINES)
-    seconds = time.time() - t0
-    prog.step("  compose_pair", t.compose_pair, f("rectified_0.png"), f("rectified_1.png"),
-              f("composite.png"), lines=LINES, max_pixels=COMPOSITE_MAX_PIXELS)
+                  f("map0.txt"), f("map1.txt"), lines=LINES, composite=f("composite.png"),
+                  composite_max_pixels=COMPOSITE_MAX_PIXELS)
+    seconds = time.time() - t0  # the composite included: made from the images in memory
     nan = float("nan")
     entry.update({
         "status": "ok", "error": "", "kind": "polar",

@@ -199,6 +199,27 @@ def test_corridor_and_books_and_maps():
     assert min(float(v) for v in k["valid_fraction"].split()) >= 0.4, k
 
 
+def test_composite_in_memory():
+    """rectify_polar --composite: compose_pair's composite of its outputs, byte
+    for byte, made without writing and decoding them again (reduced or not)."""
+    from testlib import DEMO_DATA
+    d = tmpdir()
+    L, R = (os.path.join(DEMO_DATA, "books", n) for n in ("left.png", "right.png"))
+    m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "i.txt"))
+    run("sift_match", "--ratio", 0.8, L, R, m, check=0)
+    run("orsa_fundamental", L, R, m, F, inl, check=0)
+    o0, o1, c, ref = (os.path.join(d, n) for n in ("o0.png", "o1.png", "c.png", "ref.png"))
+    for budget in (0, 150000):
+        k = kv(run("rectify_polar", "--lines", 7, "--composite", c, "--composite-max-pixels",
+                   budget, L, R, F, inl, o0, o1, check=0).stdout)
+        kc = kv(run("compose_pair", "--lines", 7, "--max-pixels", budget, o0, o1, ref,
+                    check=0).stdout)
+        assert k["composite_size"] == kc["output_size"], (k, kc)
+        w, h = (int(v) for v in k["composite_size"].split())
+        assert budget == 0 or w * h <= budget, (w, h)
+        assert open(c, "rb").read() == open(ref, "rb").read(), budget
+
+
 def test_refusals():
     d = tmpdir()
     im = os.path.join(d, "a.png")

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "er_cli.h"
+#include "er_compose.h"
 #include "er_draw.h"
 #include "er_linalg.h"
 #include "er_io.h"
@@ -25,7 +26,8 @@
 
 typedef struct {
     int lines, level, max_rows;
-    const char *interp;
+    double composite_max;
+    const char *interp, *composite;
 } opts_t;
 
 /* Rows t, t + nt, ... of output image k (one thread's share). */
@@ -42,30 +44,29 @@ typedef struct {
 static void *resample_rows(void *arg)
 {
     rows_job *j = arg;
-    int W = j->p->width[j->k], i, x;
-    float *row = malloc(sizeof *row * (size_t)W * j->in->c);
-    if (!row) {
-        j->fail = 1;
-        return NULL;
+    const er_polar *p = j->p;
+    int W = p->width[j->k], i;
+    for (i = j->t; i < p->rows; i += j->nt) {
+        /* row i: the half-line e + (r0_i + x) (cos theta_i, sin theta_i) */
+        double c = cos(p->theta[j->k][i]), s = sin(p->theta[j->k][i]), r0 = p->r0[j->k][i];
+        const double A[4] = {c, p->e[j->k][0] + r0 * c, s, p->e[j->k][1] + r0 * s};
+        long v = er_warp_line_to_bytes(j->cv->rgb + (size_t)3 * W * i, 3, W, j->in, A,
+                                       j->interp, 0);
+        if (v < 0)
+            j->fail = 1;
+        else
+            j->inside += v;
     }
-    for (i = j->t; i < j->p->rows; i += j->nt) {
-        for (x = 0; x < W; x++) {
-            double u, v;
-            er_polar_point(j->p, j->k, i, x, &u, &v);
-            j->inside += er_warp_sample(row + (size_t)j->in->c * x, j->in, u, v, j->interp, 0);
-        }
-        er_canvas_set_row(j->cv, i, row, j->in->c);
-    }
-    free(row);
     return NULL;
 }
 
-/* The resampled image k, with its overlays, written to path. */
-static int resample(const char *path, er_image *in, const er_polar *p, int k,
+/* The resampled image k, with its overlays, into *out (the caller deletes
+ * it). */
+static int resample(er_canvas **out, er_image *in, const er_polar *p, int k,
                     const er_match *m, int n, const opts_t *o, er_interp interp, double *valid,
                     er_error *err)
 {
-    int W = p->width[k], H = p->rows, i, r, started = 0;
+    int W = p->width[k], H = p->rows, i, started = 0;
     long inside = 0;
     er_canvas *cv = er_canvas_new(W, H, err);
     rows_job jobs[2];
@@ -103,9 +104,32 @@ static int resample(const char *path, er_image *in, const er_polar *p, int k,
         if (er_polar_locate(p, k, k ? m[i].x1 : m[i].x0, k ? m[i].y1 : m[i].y0, &rr, &cc))
             er_canvas_cross(cv, cc, rr, 4, ER_INLIER_COLOUR);
     }
-    r = er_png_write8(path, cv->rgb, W, H, 3, o->level, err);
     *valid = (double)inside / ((double)W * H);
-    er_canvas_delete(cv);
+    *out = cv;
+    return ER_OK;
+}
+
+/* The side-by-side composite of the two outputs (as compose_pair's: gap 4,
+ * the same --lines across both), reduced to at most max_pixels. */
+static int write_composite(const char *path, er_canvas *const *cv, const opts_t *o,
+                           er_error *err)
+{
+    er_compose_layout L;
+    er_canvas *c;
+    int k, r = ER_ERR;
+    er_compose_plan(&L, cv[0]->w, cv[0]->h, cv[1]->w, cv[1]->h, 4, o->composite_max);
+    c = er_canvas_new(L.W, L.H, err);
+    if (!c)
+        return ER_ERR;
+    for (k = 0; k < 2; k++)
+        if (er_compose_place_canvas(c, &L, k, cv[k], err) != ER_OK)
+            goto done;
+    er_compose_lines(c, o->lines);
+    r = er_png_write8(path, c->rgb, L.W, L.H, 3, o->level, err);
+    if (r == ER_OK)
+        printf("composite_size=%d %d\n", L.W, L.H);
+done:
+    er_canvas_delete(c);
     return r;
 }
 
@@ -188,6 +212,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     const opts_t *o = ctx;
     er_image *im[2] = {NULL, NULL};
     er_match *m = NULL;
+    er_canvas *cv[2] = {NULL, NULL};
     er_polar p;
     double F[9], valid[2];
     int n = 0, k, r = ER_ERR;
@@ -209,10 +234,21 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     if (er_polar_build(&p, F, m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h, o->max_rows,
                        err) != ER_OK)
         goto done;
-    for (k = 0; k < 2; k++)
+    for (k = 0; k < 2; k++) {
         if (er_warp_prepare(im[k], interp, 2, err) != ER_OK ||
-            resample(pos[4 + k], im[k], &p, k, m, n, o, interp, &valid[k], err) != ER_OK)
+            resample(&cv[k], im[k], &p, k, m, n, o, interp, &valid[k], err) != ER_OK ||
+            er_png_write8(pos[4 + k], cv[k]->rgb, cv[k]->w, cv[k]->h, 3, o->level, err) !=
+                ER_OK)
             goto done;
+        er_image_delete(im[k]); /* memory: the input is no longer needed */
+        im[k] = NULL;
+        if (!o->composite) {
+            er_canvas_delete(cv[k]);
+            cv[k] = NULL;
+        }
+    }
+    if (o->composite && write_composite(o->composite, cv, o, err) != ER_OK)
+        goto done;
     if (npos == 8 && (write_map(pos[6], &p, 0, err) != ER_OK ||
                       write_map(pos[7], &p, 1, err) != ER_OK))
         goto done;
@@ -229,6 +265,8 @@ done:
     er_polar_free(&p);
     er_image_delete(im[0]);
     er_image_delete(im[1]);
+    er_canvas_delete(cv[0]);
+    er_canvas_delete(cv[1]);
     free(m);
     return r;
 }
@@ -244,6 +282,12 @@ int main(int argc, char **argv)
         {"max-rows", ER_OPT_INT, &o.max_rows, "40000", 2, 1e7, NULL, "R",
          "refuse an output of more than R rows", 0},
         ER_OPT_COMPRESSION(&o.level),
+        {"composite", ER_OPT_STRING, &o.composite, NULL, 0, 0, NULL, "FILE",
+         "also write the side-by-side composite of the outputs (compose_pair's, from the "
+         "images in memory)", 'o'},
+        {"composite-max-pixels", ER_OPT_DOUBLE, &o.composite_max, "0", 0, 1e9, NULL, "P",
+         "reduce the composite's two images by one factor to at most P pixels (0 = full "
+         "size)", 0},
     };
     const er_cli cli = {
         PROG, "im0.png im1.png F.txt inliers.txt out0.png out1.png [map0.txt map1.txt]",
@@ -260,7 +304,8 @@ int main(int argc, char **argv)
         "  compressed), valid_fraction= (of each canvas covered by its image), epipole0=, epipole1=, orientation=, orientation_votes=,\n"
         "  inliers_located=, orientation_conflicts=, rect_error_rms_px=, rect_error_max_px=\n"
         "  (the inliers' row difference, output rows), rect_error_input_rms_px= (the same in\n"
-        "  pixels of image 0), disparity_min=, disparity_max= (column of image 1 minus image 0)\n",
+        "  pixels of image 0), disparity_min=, disparity_max= (column of image 1 minus image 0),\n"
+        "  composite_size= (with --composite)\n",
         opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

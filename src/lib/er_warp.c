@@ -568,6 +568,23 @@ static long fast_row_any(unsigned char *o, int c_out, unsigned char *mask, int x
 #undef ER_FAST
 }
 
+long er_warp_line_to_bytes(unsigned char *out, int c_out, int W, const er_image *prepared,
+                           const double *A, er_interp interp, float fill)
+{
+    /* the map as a homography whose output row does not matter: u = A0 x +
+     * A1, v = A2 x + A3 (z = 1) */
+    const double Hi[9] = {A[0], 0, A[1], A[2], 0, A[3], 0, 0, 1};
+    long valid = 0;
+    int xb, used = 0;
+    if (prepared->c != 1 && prepared->c != 3)
+        return -1;
+    for (xb = 0; xb < W; xb += ER_TILE)
+        valid += fast_row_any(out + (size_t)c_out * xb, c_out, NULL, xb,
+                              xb + ER_TILE < W ? xb + ER_TILE : W, 0, prepared, NULL, Hi,
+                              interp, to_byte(fill), &used);
+    return valid;
+}
+
 typedef struct {
     unsigned char *out, *mask;
     int c_out, W, H, y0, step, antialias, max_samples;

@@ -96,6 +96,16 @@ long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
                       er_interp interp, float fill, int antialias, int nthreads,
                       int *max_samples);
 
+/* W output samples along a straight line of a prepared input (1 or 3
+ * channels): sample j is the value at u = A[0] j + A[1], v = A[2] j + A[3],
+ * rounded and clamped into c_out 8-bit channels (c_out = 3 with a grey
+ * input replicates it), 'fill' outside the input domain.  The kernels of
+ * er_warp_to_bytes without anti-aliasing (polar rectification: a row of its
+ * output is a half-line of the input).  Returns the number of samples inside
+ * the domain, -1 for another channel count. */
+long er_warp_line_to_bytes(unsigned char *out, int c_out, int W, const er_image *prepared,
+                           const double *A, er_interp interp, float fill);
+
 /* The value at the point (u, v) of a prepared input (its c channels into
  * out), for maps other than homographies (polar rectification); 'fill'
  * outside the input domain.  Returns 1 inside, 0 outside. */
