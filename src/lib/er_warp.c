@@ -869,8 +869,10 @@ int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, doub
     memset(L, 0, sizeof *L);
     L->level[0] = in;
     L->n = 1;
+    /* a pixel of scale s reads levels floor(t) and floor(t) + 1, t = 2 log2 s
+     * (sample_levels): up to ceil(t_max); beyond, the last level alone */
     if (max_scale > 1.068 && isfinite(max_scale))
-        n = (int)ceil(2 * log2(max_scale)) + 2;
+        n = (int)ceil(2 * log2(max_scale)) + 1;
     if (n > ER_WARP_LEVELS)
         n = ER_WARP_LEVELS;
     for (k = 1; k < n; k++) {
