@@ -6,7 +6,6 @@
  * needed), every N-th row drawn and the inliers marked; the map of each
  * output image back to its original written on request. */
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +14,7 @@
 #include "er_compose.h"
 #include "er_draw.h"
 #include "er_linalg.h"
+#include "er_parallel.h"
 #include "er_io.h"
 #include "er_png.h"
 #include "er_polar.h"
@@ -66,11 +66,10 @@ static int resample(er_canvas **out, er_image *in, const er_polar *p, int k,
                     const er_match *m, int n, const opts_t *o, er_interp interp, double *valid,
                     er_error *err)
 {
-    int W = p->width[k], H = p->rows, i, started = 0;
+    int W = p->width[k], H = p->rows, i;
     long inside = 0;
     er_canvas *cv = er_canvas_new(W, H, err);
     rows_job jobs[2];
-    pthread_t th;
     if (!cv)
         return ER_ERR;
     for (i = 0; i < 2; i++) { /* two threads: rows of one parity each */
@@ -84,12 +83,7 @@ static int resample(er_canvas **out, er_image *in, const er_polar *p, int k,
         jobs[i].inside = 0;
         jobs[i].fail = 0;
     }
-    started = pthread_create(&th, NULL, resample_rows, &jobs[1]) == 0;
-    if (!started)
-        resample_rows(&jobs[1]);
-    resample_rows(&jobs[0]);
-    if (started)
-        pthread_join(th, NULL);
+    er_parallel(resample_rows, jobs, sizeof *jobs, 2);
     inside = jobs[0].inside + jobs[1].inside;
     if (jobs[0].fail || jobs[1].fail) {
         er_canvas_delete(cv);

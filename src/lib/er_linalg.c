@@ -139,6 +139,18 @@ void er_vec3_cross(double *c, const double *a, const double *b)
 }
 
 
+/* Columns p and q of the rows x n matrix M rotated by (c, s): the Jacobi
+ * step, applied to A and accumulated in V. */
+static void rotate_columns(double *M, int rows, int n, int p, int q, double c, double s)
+{
+    int k;
+    for (k = 0; k < rows; k++) {
+        double mp = M[n * k + p], mq = M[n * k + q];
+        M[n * k + p] = c * mp - s * mq;
+        M[n * k + q] = s * mp + c * mq;
+    }
+}
+
 int er_svd(double *A, int m, int n, double *s, double *V, double *U)
 {
     int i, j, k, sweep, *order;
@@ -178,16 +190,8 @@ int er_svd(double *A, int m, int n, double *s, double *V, double *U)
                 t = (zeta >= 0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1 + zeta * zeta));
                 c = 1 / sqrt(1 + t * t);
                 sn = c * t;
-                for (k = 0; k < m; k++) {
-                    double ap = A[n * k + p], aq = A[n * k + q];
-                    A[n * k + p] = c * ap - sn * aq;
-                    A[n * k + q] = sn * ap + c * aq;
-                }
-                for (k = 0; k < n; k++) {
-                    double vp = V[n * k + p], vq = V[n * k + q];
-                    V[n * k + p] = c * vp - sn * vq;
-                    V[n * k + q] = sn * vp + c * vq;
-                }
+                rotate_columns(A, m, n, p, q, c, sn);
+                rotate_columns(V, n, n, p, q, c, sn);
             }
         if (off == 0)
             break;

@@ -3,13 +3,12 @@
 #define _POSIX_C_SOURCE 200809L
 #include "er_warp.h"
 
-#include <pthread.h>
-
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "er_linalg.h"
+#include "er_parallel.h"
 
 /* Half-sample symmetric index. */
 static int mirror(int i, int n)
@@ -23,25 +22,6 @@ static int mirror(int i, int n)
             i = 2 * n - 1 - i;
     }
     return i;
-}
-
-/* Run fn on jobs[0 .. n - 1] (each size bytes), one POSIX thread each; job
- * 0 in this thread, and any job whose thread cannot start after it. */
-static void parallel(void *(*fn)(void *), void *jobs, size_t size, int n)
-{
-    pthread_t th[ER_WARP_MAX_THREADS];
-    int t, started = 0;
-    char *j = jobs;
-    for (t = 1; t < n && t < ER_WARP_MAX_THREADS; t++) {
-        if (pthread_create(&th[t], NULL, fn, j + size * t) != 0)
-            break;
-        started = t;
-    }
-    for (t = started + 1; t < n; t++)
-        fn(j + size * t);
-    fn(j);
-    for (t = 1; t <= started; t++)
-        pthread_join(th[t], NULL);
 }
 
 /* B-spline prefilter (causal + anticausal recursions, for each pole z, with
@@ -142,7 +122,7 @@ int er_warp_prepare(er_image *in, er_interp interp, int nthreads, er_error *err)
             jobs[t].pass = pass;
             jobs[t].fail = 0;
         }
-        parallel(spline_rows, jobs, sizeof *jobs, nthreads);
+        er_parallel(spline_rows, jobs, sizeof *jobs, nthreads);
         for (t = 0; t < nthreads; t++)
             if (jobs[t].fail)
                 return er_fail(err, ER_ERR_ALLOC, "out of memory");
@@ -283,21 +263,29 @@ static inline int inverse_map(double *u, double *v, const double *Hi, double x, 
     return *u >= -0.5 && *u <= w - 0.5 && *v >= -0.5 && *v <= h - 0.5;
 }
 
+/* The level of a pixel of local scale ls: t = 2 log2(ls), level floor(t)
+ * blended with the next by the weight *w = t - floor(t) (0 at the last). */
+static int level_of(const er_warp_levels *L, double ls, double *w)
+{
+    double t = 2 * log2(ls);
+    int k = (int)floor(t);
+    if (k >= L->n - 1) {
+        *w = 0;
+        return L->n - 1;
+    }
+    *w = t - k;
+    return k;
+}
+
 /* The value at (u, v) of the input seen at the local scale ls, from the
  * prefiltered levels: level t = 2 log2(ls), blended between its two
  * neighbours (coordinates of octave o: u / 2^o, v / 2^o). */
 static void sample_levels(float *o, const er_warp_levels *L, double u, double v, double ls,
                           er_interp interp)
 {
-    double t = 2 * log2(ls), w;
-    int k = (int)floor(t), c = L->level[0]->c, i;
+    double w;
+    int k = level_of(L, ls, &w), c = L->level[0]->c, i;
     float o2[4];
-    if (k >= L->n - 1) {
-        k = L->n - 1;
-        w = 0;
-    } else {
-        w = t - k;
-    }
     {
         double f = ldexp(1.0, -(k / 2));
         sample(o, L->level[k], u * f, v * f, interp);
@@ -525,15 +513,9 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
         if (!L || (ls = local_scale(Hi, x, y)) <= 1.068 || L->n < 2) {
             kernel(a, in, u, v, interp, c);
         } else { /* sample_levels */
-            double t = 2 * log2(ls), wt, f;
-            int lv = (int)floor(t);
+            double wt, f;
+            int lv = level_of(L, ls, &wt);
             *used_levels = 1;
-            if (lv >= L->n - 1) {
-                lv = L->n - 1;
-                wt = 0;
-            } else {
-                wt = t - lv;
-            }
             f = ldexp(1.0, -(lv / 2));
             kernel(a, L->level[lv], u * f, v * f, interp, c);
             if (wt > 0) {
@@ -680,7 +662,7 @@ static long to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, 
         jobs[t] = jobs[0];
         jobs[t].y0 = t;
     }
-    parallel(warp_rows, jobs, sizeof *jobs, nthreads);
+    er_parallel(warp_rows, jobs, sizeof *jobs, nthreads);
     if (max_samples)
         *max_samples = 1;
     for (t = 0; t < nthreads; t++) {
@@ -853,7 +835,7 @@ static er_image *next_level(const er_image *src, double sigma, int step, int nth
             j0.pass = pass;
             jobs[t] = j0;
         }
-        parallel(blur_rows, jobs, sizeof *jobs, nthreads);
+        er_parallel(blur_rows, jobs, sizeof *jobs, nthreads);
     }
     free(g);
     free(tmp);

@@ -48,7 +48,7 @@ typedef enum { ER_INTERP_BILINEAR, ER_INTERP_BICUBIC, ER_INTERP_SPLINE } er_inte
 #define ER_WARP_LEVELS 16
 
 /* The most threads a resampling or prefilter uses (more are taken as this). */
-#define ER_WARP_MAX_THREADS 16
+#define ER_WARP_MAX_THREADS 16 /* = ER_MAX_THREADS (er_parallel.h) */
 typedef struct {
     int n;
     er_image *level[ER_WARP_LEVELS];
