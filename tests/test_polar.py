@@ -220,6 +220,65 @@ def test_composite_in_memory():
         assert open(c, "rb").read() == open(ref, "rb").read(), budget
 
 
+def _mat(A, B):
+    return [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+
+
+def _apply(G, x, y):
+    u = [G[i][0] * x + G[i][1] * y + G[i][2] for i in range(3)]
+    return u[0] / u[2], u[1] / u[2]
+
+
+def _inv(M):
+    a, b, c = M[0]
+    d, e, f = M[1]
+    g, h, i = M[2]
+    A = [[e * i - f * h, c * h - b * i, b * f - c * e], [f * g - d * i, a * i - c * g, c * d - a * f],
+         [d * h - e * g, b * g - a * h, a * e - b * d]]
+    det = a * A[0][0] + b * A[1][0] + c * A[2][0]
+    return [[v / det for v in r] for r in A]
+
+
+def test_epipoles_on_opposite_sides():
+    """A rectified pair seen through two homographies that send its epipole
+    (at infinity along x) far to the left of image 0 and far to the right of
+    image 1, as ../shared's gt-warped cones: the wedge of image 0 begins at a
+    corner, where the first half-line only grazes image 0, and its partner
+    misses image 1.  (The row step taken there was one radian: no common
+    region was found, on cones and chess-raw too.)"""
+    d = tmpdir()
+    w, h = 450, 375
+    G0 = [[1, 0, 3], [0, 1, -2], [-1 / 3928.0, 0, 1]]         # e0 = G0 (1, 0, 0) at x ~ -3930
+    G1 = [[1, -0.01, 1], [0.02, 1, -20], [1 / 3274.0, 0, 1]]  # e1 at x ~ +3274, rows moved up
+    X = [[0, 0, 0], [0, 0, -1], [0, 1, 0]]                     # [i]_x: rows of the rectified pair
+    F = _mat(_mat([list(r) for r in zip(*_inv(G1))], X), _inv(G0))  # G1^-T [i]_x G0^-1
+    Fp = os.path.join(d, "F.txt")
+    with open(Fp, "w") as f:
+        for r in F:
+            f.write(" ".join("%.17g" % v for v in r) + "\n")
+    G0i, G1i = _inv(G0), _inv(G1)
+    inl = os.path.join(d, "i.txt")
+    n = 0
+    with open(inl, "w") as f:
+        for k in range(400):
+            x0, y0 = 20 + (k * 37) % 410, 20 + (k * 53) % 335
+            px, py = _apply(G0i, x0, y0)               # the rectified point
+            x1, y1 = _apply(G1, px - 15 - (k % 7), py)  # seen on the same row
+            if 0 <= x1 <= w - 1 and 0 <= y1 <= h - 1:
+                f.write("%.12g %.12g %.12g %.12g\n" % (x0, y0, x1, y1))
+                n += 1
+    ims = []
+    for k in range(2):
+        ims.append(os.path.join(d, "im%d.png" % k))
+        write_png(ims[-1], w, h, [(x * 7 + y * 3) % 256 for y in range(h) for x in range(w)])
+    k = polar(ims[0], ims[1], Fp, inl, d)
+    e0, e1 = ([float(v) for v in k[n].split()] for n in ("epipole0", "epipole1"))
+    assert e0[0] < -3000 and e1[0] > 3000, (e0, e1)
+    assert int(k["inliers_located"]) == n and n > 300, (k, n)
+    assert float(k["rect_error_rms_px"]) < 0.05, k
+    assert min(float(v) for v in k["valid_fraction"].split()) > 0.8, k
+
+
 def test_refusals():
     d = tmpdir()
     im = os.path.join(d, "a.png")

@@ -85,6 +85,17 @@ static void wedge(double *a, double *b, const double *e, int w, int h)
     }
 }
 
+/* The distance from e to the farthest corner of a w x h image. */
+static double farthest(const double *e, int w, int h)
+{
+    double X[2] = {-0.5, w - 0.5}, Y[2] = {-0.5, h - 0.5}, r = 0;
+    int i, j;
+    for (i = 0; i < 2; i++)
+        for (j = 0; j < 2; j++)
+            r = fmax(r, hypot(X[i] - e[0], Y[j] - e[1]));
+    return r;
+}
+
 /* The orientation of the half-lines of image 1, by the inliers' vote. */
 static int orientation(int *votes, const double *F, const double *e0, const double *e1,
                        const er_match *m, int n)
@@ -122,7 +133,7 @@ static int grow(er_polar *p, int *cap)
 int er_polar_build(er_polar *p, const double *F, const er_match *m, int n, int w0, int h0,
                    int w1, int h1, int max_rows, er_error *err)
 {
-    double E0[3], E1[3], a, b, th, th1_prev = 0, width[2] = {0, 0};
+    double E0[3], E1[3], a, b, th, th1_prev = 0, width[2] = {0, 0}, far[2];
     int cap = 0, k, first = 1;
     memset(p, 0, sizeof *p);
     if (!er_fund_epipoles(E0, E1, F))
@@ -137,6 +148,8 @@ int er_polar_build(er_polar *p, const double *F, const er_match *m, int n, int w
         p->e[k][1] = E[1] / E[2];
     }
     p->sign = orientation(&p->oriented_by, F, p->e[0], p->e[1], m, n);
+    far[0] = farthest(p->e[0], w0, h0);
+    far[1] = farthest(p->e[1], w1, h1);
     wedge(&a, &b, p->e[0], w0, h0);
     p->full = inside(p->e[0], w0, h0);
     p->min_scale = HUGE_VAL;
@@ -148,9 +161,12 @@ int er_polar_build(er_polar *p, const double *F, const er_match *m, int n, int w
         hit0 = ray_range(&ra0, &rb0, p->e[0], c0, s0, w0, h0);
         hit1 = ray_range(&ra1, &rb1, p->e[1], cos(t1), sin(t1), w1, h1);
         d1 = fabs(unwrap(angle1(F, p->sign, th + 1e-7), t1) - t1) / 1e-7;
-        step = 1.0 / fmax(1.0, fmax(hit0 ? rb0 : 0, hit1 ? rb1 * d1 : 0));
-        if (!hit0 || !hit1)
-            step = fmax(step, 1e-4); /* outside the common region: move on */
+        /* rows at most one pixel apart at the far end of both half-lines;
+         * where a half-line misses its image (outside the common region, or
+         * grazing a corner, as at the first angle of the wedge), the same
+         * rule with the image's farthest corner: never a step that could
+         * jump over the region */
+        step = 1.0 / fmax(1.0, fmax(hit0 ? rb0 : far[0], (hit1 ? rb1 : far[1]) * d1));
         if (hit0 && hit1) {
             if (p->rows >= max_rows) {
                 er_polar_free(p);
