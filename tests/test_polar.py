@@ -240,6 +240,11 @@ def _inv(M):
 
 
 def test_epipoles_on_opposite_sides():
+    for side in (1, -1):
+        _opposite_sides(side)
+
+
+def _opposite_sides(side):
     """A rectified pair seen through two homographies that send its epipole
     (at infinity along x) far to the left of image 0 and far to the right of
     image 1, as ../shared's gt-warped cones: the wedge of image 0 begins at a
@@ -248,8 +253,10 @@ def test_epipoles_on_opposite_sides():
     region was found, on cones and chess-raw too.)"""
     d = tmpdir()
     w, h = 450, 375
-    G0 = [[1, 0, 3], [0, 1, -2], [-1 / 3928.0, 0, 1]]         # e0 = G0 (1, 0, 0) at x ~ -3930
-    G1 = [[1, -0.01, 1], [0.02, 1, -20], [1 / 3274.0, 0, 1]]  # e1 at x ~ +3274, rows moved up
+    # e0 = G0 (1, 0, 0) at x ~ -3930 side, e1 at x ~ +3274 side (side -1: the
+    # other way round, where image 0's radii run along -x), rows moved up
+    G0 = [[1, 0, 3], [0, 1, -2], [-side / 3928.0, 0, 1]]
+    G1 = [[1, -0.01, 1], [0.02, 1, -20], [side / 3274.0, 0, 1]]
     X = [[0, 0, 0], [0, 0, -1], [0, 1, 0]]                     # [i]_x: rows of the rectified pair
     F = _mat(_mat([list(r) for r in zip(*_inv(G1))], X), _inv(G0))  # G1^-T [i]_x G0^-1
     Fp = os.path.join(d, "F.txt")
@@ -271,12 +278,32 @@ def test_epipoles_on_opposite_sides():
     for k in range(2):
         ims.append(os.path.join(d, "im%d.png" % k))
         write_png(ims[-1], w, h, [(x * 7 + y * 3) % 256 for y in range(h) for x in range(w)])
-    k = polar(ims[0], ims[1], Fp, inl, d)
+    maps = [os.path.join(d, "map%d.txt" % j) for j in (0, 1)]
+    k = kv(run("rectify_polar", ims[0], ims[1], Fp, inl, os.path.join(d, "p0.png"),
+               os.path.join(d, "p1.png"), *maps, check=0).stdout)
     e0, e1 = ([float(v) for v in k[n].split()] for n in ("epipole0", "epipole1"))
-    assert e0[0] < -3000 and e1[0] > 3000, (e0, e1)
+    assert side * e0[0] < -3000 and side * e1[0] > 3000, (e0, e1)
     assert int(k["inliers_located"]) == n and n > 300, (k, n)
     assert float(k["rect_error_rms_px"]) < 0.05, k
     assert min(float(v) for v in k["valid_fraction"].split()) > 0.8, k
+    # presented as the input: in both outputs column 0 is on the left of the
+    # image and row 0 at its top (not mirrored, not upside down), so the
+    # disparities (column of image 1 minus image 0) spread over a fraction of
+    # the width (the two radial scales differ; image 1's columns running the
+    # other way would spread them over about twice the width)
+    for j, mp in enumerate(maps):
+        lines = [l.split() for l in open(mp) if not l.startswith("#")]
+        ex, ey = float(lines[0][1]), float(lines[0][2])
+        cols = int(lines[2][1])
+        rows = [(float(a), float(b)) for a, b in lines[3:]]
+        pt = lambda r, c: (ex + (rows[r][1] + c) * math.cos(rows[r][0]),  # noqa: E731
+                           ey + (rows[r][1] + c) * math.sin(rows[r][0]))
+        mid = len(rows) // 2
+        (xa, _), (xb, _) = pt(mid, 0), pt(mid, cols - 1)           # along the middle row
+        (_, ya), (_, yb) = pt(0, cols // 2), pt(len(rows) - 1, cols // 2)  # down a column
+        assert xa < xb - 200 and ya < yb - 200, (side, j, (xa, xb), (ya, yb))
+    dmin, dmax = float(k["disparity_min"]), float(k["disparity_max"])
+    assert dmax - dmin < 0.3 * w, (dmin, dmax)
 
 
 def test_refusals():

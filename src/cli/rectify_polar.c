@@ -49,7 +49,8 @@ static void *resample_rows(void *arg)
     for (i = j->t; i < p->rows; i += j->nt) {
         /* row i: the half-line e + (r0_i + x) (cos theta_i, sin theta_i) */
         double c = cos(p->theta[j->k][i]), s = sin(p->theta[j->k][i]), r0 = p->r0[j->k][i];
-        const double A[4] = {c, p->e[j->k][0] + r0 * c, s, p->e[j->k][1] + r0 * s};
+        int dir = p->dir[j->k];
+        const double A[4] = {dir * c, p->e[j->k][0] + r0 * c, dir * s, p->e[j->k][1] + r0 * s};
         long v = er_warp_line_to_bytes(j->cv->rgb + (size_t)3 * W * i, 3, W, j->in, A,
                                        j->interp, 0);
         if (v < 0)
@@ -140,7 +141,10 @@ static int write_map(const char *path, const er_polar *p, int k, er_error *err)
     fprintf(f, "epipole %.17g %.17g\nrows %d\ncolumns %d\n# theta_i r0_i\n", p->e[k][0],
             p->e[k][1], p->rows, p->width[k]);
     for (i = 0; i < p->rows; i++)
-        fprintf(f, "%.17g %.17g\n", p->theta[k][i], p->r0[k][i]);
+        if (p->dir[k] > 0)
+            fprintf(f, "%.17g %.17g\n", p->theta[k][i], p->r0[k][i]);
+        else /* e + (r0 - j) u = e + (-r0 + j) (-u): the same formula */
+            fprintf(f, "%.17g %.17g\n", p->theta[k][i] + 3.14159265358979323846, -p->r0[k][i]);
     return er_atomic_commit(&a, err);
 }
 

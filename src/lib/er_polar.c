@@ -113,6 +113,52 @@ static int orientation(int *votes, const double *F, const double *e0, const doub
     return minus > plus ? -1 : 1;
 }
 
+/* The presentation of the rows, which the geometry leaves free: image 1's
+ * columns in the order of image 0's (points farther from e0 are farther
+ * from e1, or nearer: the sign of the covariance of the inliers' two radii;
+ * with epipoles on opposite sides of the pair, the radii run opposite
+ * ways), image 0's columns along +x on average (unless e0 is inside it),
+ * and the rows in the order that keeps image 0's handedness (no mirror
+ * image): the output looks like the input, turned at most by a little. */
+static void present(er_polar *p, const er_match *m, int n)
+{
+    double a0 = 0, a1 = 0, cov = 0, cx = 0, rising;
+    int i, k;
+    p->dir[0] = p->dir[1] = 1;
+    for (i = 0; i < n; i++) {
+        a0 += hypot(m[i].x0 - p->e[0][0], m[i].y0 - p->e[0][1]) / n;
+        a1 += hypot(m[i].x1 - p->e[1][0], m[i].y1 - p->e[1][1]) / n;
+    }
+    for (i = 0; i < n; i++)
+        cov += (hypot(m[i].x0 - p->e[0][0], m[i].y0 - p->e[0][1]) - a0) *
+               (hypot(m[i].x1 - p->e[1][0], m[i].y1 - p->e[1][1]) - a1);
+    if (cov < 0)
+        p->dir[1] = -1;
+    for (i = 0; i < p->rows && !p->full; i++)
+        cx += cos(p->theta[0][i]);
+    if (cx < 0) {
+        p->dir[0] = -p->dir[0];
+        p->dir[1] = -p->dir[1];
+    }
+    /* image 0's column direction dir0 (cos, sin) and row direction s (-sin,
+     * cos), s the sign of dtheta per row: det = dir0 s, > 0 unmirrored */
+    rising = p->theta[0][p->rows - 1] > p->theta[0][0] ? 1 : -1;
+    if (p->dir[0] * rising < 0)
+        for (k = 0; k < 2; k++)
+            for (i = 0; i < p->rows / 2; i++) {
+                int j = p->rows - 1 - i;
+                double t = p->theta[k][i], r = p->r0[k][i];
+                p->theta[k][i] = p->theta[k][j];
+                p->r0[k][i] = p->r0[k][j];
+                p->theta[k][j] = t;
+                p->r0[k][j] = r;
+            }
+    for (k = 0; k < 2; k++) /* column 0 at the far end when they run inwards */
+        if (p->dir[k] < 0)
+            for (i = 0; i < p->rows; i++)
+                p->r0[k][i] += p->width[k] - 1;
+}
+
 static int grow(er_polar *p, int *cap)
 {
     int k;
@@ -197,6 +243,7 @@ int er_polar_build(er_polar *p, const double *F, const er_match *m, int n, int w
     }
     for (k = 0; k < 2; k++)
         p->width[k] = (int)ceil(width[k]) + 1;
+    present(p, m, n);
     return ER_OK;
 }
 
@@ -213,7 +260,7 @@ void er_polar_free(er_polar *p)
 
 void er_polar_point(const er_polar *p, int k, int i, double j, double *x, double *y)
 {
-    double r = p->r0[k][i] + j, t = p->theta[k][i];
+    double r = p->r0[k][i] + p->dir[k] * j, t = p->theta[k][i];
     *x = p->e[k][0] + r * cos(t);
     *y = p->e[k][1] + r * sin(t);
 }
@@ -241,7 +288,7 @@ int er_polar_locate(const er_polar *p, int k, double x, double y, double *row, d
         double f = t[i1] != t[i0] ? (a - t[i0]) / (t[i1] - t[i0]) : 0;
         double r0 = p->r0[k][i0] + f * (p->r0[k][i1] - p->r0[k][i0]);
         *row = i0 + f;
-        *col = hypot(dx, dy) - r0;
+        *col = p->dir[k] * (hypot(dx, dy) - r0);
     }
     return 1;
 }

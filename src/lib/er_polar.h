@@ -44,6 +44,7 @@ typedef struct {
     double *theta[2];  /* per row, the angle of the half-line in each image
                           (unwrapped: monotone over the rows) */
     double *r0[2];     /* per row, the radius of column 0 in each image */
+    int dir[2];        /* column j of image k lies at radius r0 + dir[k] j */
     int width[2];      /* columns of each output image */
     double min_scale;  /* over both images, min of 1 / (R dtheta): >= 1 */
     int full;          /* the rows go all around e0 (row 0 follows the last) */
@@ -56,7 +57,8 @@ int er_polar_build(er_polar *p, const double *F, const er_match *m, int n, int w
                    int w1, int h1, int max_rows, er_error *err);
 void er_polar_free(er_polar *p);
 
-/* The point of image k at output row i, column j. */
+/* The point of image k at output row i, column j: e_k + (r0_k(i) +
+ * dir_k j) (cos theta_k(i), sin theta_k(i)). */
 void er_polar_point(const er_polar *p, int k, int i, double j, double *x, double *y);
 
 /* The (fractional) output row and column of the point (x, y) of image k;
