@@ -418,15 +418,14 @@ static double row_max_scale(const double *Hi, int W, int y)
 
 /* sample() for a constant interpolation and channel count (c = 1 or 3):
  * the value at (u, v), inside the domain, into a[0 .. 2]. */
-ER_SPECIALISE void kernel(float *a, const er_image *in, double u, double v,
-                          const er_interp interp, const int c)
+ER_SPECIALISE void kernel_at(float *a, const er_image *in, double u, double v, int iu,
+                             int iv, double tu, double tv, const er_interp interp, const int c)
 {
     const int w = in->w, h = in->h;
     const int n = interp == ER_INTERP_BILINEAR ? 2 : interp == ER_INTERP_BICUBIC ? 4 : 6;
     const int off = interp == ER_INTERP_BILINEAR ? 0 : interp == ER_INTERP_BICUBIC ? -1 : -2;
     const size_t rs = (size_t)c * w;
-    int iu = (int)(u + 1) - 1, iv = (int)(v + 1) - 1, i, j; /* floor: u, v > -1 */
-    double tu = u - iu, tv = v - iv;
+    int i, j;
     float wu[6], wv[6], a0 = 0, a1 = 0, a2 = 0;
     const float *p;
     if (iu + off < 0 || iu + off + n > w || iv + off < 0 || iv + off + n > h) {
@@ -476,6 +475,13 @@ ER_SPECIALISE void kernel(float *a, const er_image *in, double u, double v,
     }
 }
 
+ER_SPECIALISE void kernel(float *a, const er_image *in, double u, double v,
+                          const er_interp interp, const int c)
+{
+    int iu = (int)(u + 1) - 1, iv = (int)(v + 1) - 1; /* floor: u, v > -1 */
+    kernel_at(a, in, u, v, iu, iv, u - iu, v - iv, interp, c);
+}
+
 /* Output pixels x0 .. x1 - 1 of row y (x1 - x0 <= ER_TILE), straight to
  * bytes (o and mask point at pixel x0), for a constant interpolation and
  * channel count (c = 1 or 3), one division per pixel.  Without levels: the
@@ -490,13 +496,21 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
     const int w = in->w, h = in->h;
     const double nu = Hi[1] * y + Hi[2], nv = Hi[4] * y + Hi[5], nz = Hi[7] * y + Hi[8];
     double us[ER_TILE], vs[ER_TILE];
+    int ius[ER_TILE], ivs[ER_TILE];
     long valid = 0;
     int x, k;
-    /* the coordinates first: a loop the compiler vectorises (divisions) */
+    /* the coordinates first, and their floors: a loop the compiler
+     * vectorises (divisions, conversions; clamped first, so that no
+     * conversion overflows, NaN included) */
     for (x = x0; x < x1; x++) {
-        double z = Hi[6] * x + nz;
-        us[x - x0] = (Hi[0] * x + nu) / z;
-        vs[x - x0] = (Hi[3] * x + nv) / z;
+        double z = Hi[6] * x + nz, u = (Hi[0] * x + nu) / z, v = (Hi[3] * x + nv) / z;
+        double uc = u >= -1 ? u : -1, vc = v >= -1 ? v : -1;
+        uc = uc <= w ? uc : w;
+        vc = vc <= h ? vc : h;
+        us[x - x0] = u;
+        vs[x - x0] = v;
+        ius[x - x0] = (int)(uc + 1) - 1;
+        ivs[x - x0] = (int)(vc + 1) - 1;
     }
     for (x = x0; x < x1; x++, o += c_out) {
         double u = us[x - x0], v = vs[x - x0], ls;
@@ -511,7 +525,8 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
         }
         valid++;
         if (!L || (ls = local_scale(Hi, x, y)) <= 1.068 || L->n < 2) {
-            kernel(a, in, u, v, interp, c);
+            int iu = ius[x - x0], iv = ivs[x - x0];
+            kernel_at(a, in, u, v, iu, iv, u - iu, v - iv, interp, c);
         } else { /* sample_levels */
             double wt, f;
             int lv = level_of(L, ls, &wt);
