@@ -75,8 +75,11 @@ def main():
             t.sift_match(os.path.join(g, "im0.png"), os.path.join(g, "im1.png"), m, ratio=0.8)
             cases.append((pair, os.path.join(g, "im0.png"), os.path.join(g, "im1.png"), m,
                           epirect.read_matches(os.path.join(g, "gt_matches.txt"))))
-    print("%-12s %-24s %8s %8s %9s %8s %11s" % ("pair", "program", "median s", "inliers",
-                                                "log10 NFA", "samples", "dense RMS px"))
+    print("%-12s %-24s %8s %8s %9s %9s %8s %11s" % (
+        "pair", "program", "median s", "inliers", "log10 NFA", "final NFA", "samples",
+        "dense RMS px"))
+    print("(final NFA: the output F over every distinct match, ambiguous ones included, "
+          "as the reference counts; the reference's NFA is that already)")
     try:
         for name, i0, i1, m, gt in cases:
             pngs = [benchlib.as_png(src, os.path.join(d, "%s%d.png" % (name, k)))
@@ -89,7 +92,8 @@ def main():
                                  [m, F, inl], a.runs)
                 k = epirect.parse_kv(out)
                 rows.append((label, sec, int(k["inliers"]), float(k["log10_nfa"]),
-                             k["iterations"], dense_rms(epirect.read_matrix(F), gt) if gt else None))
+                             float(k["final_log10_nfa"]), k["iterations"],
+                             dense_rms(epirect.read_matrix(F), gt) if gt else None))
             sec, out = timed([a.ref, "-r", "-t", "1", i0, i1, m, inl], a.runs)
             nfa = [float(v) for v in re.findall(r"nfa=(-?[\d.e+]+)", out)]
             Fm = re.search(r"F=\[([^\]]*)\]", out)
@@ -98,11 +102,12 @@ def main():
             Fr = [list(r) for r in zip(*Fr)] if Fr else None
             iters = re.findall(r"iter=(\d+)", out)
             rows.append(("IPOL reference", sec, len(epirect.read_matches(inl)),
-                         nfa[-1] if nfa else float("nan"), "<=" + (iters[-1] if iters else "?"),
+                         nfa[-1] if nfa else float("nan"), nfa[-1] if nfa else float("nan"),
+                         "<=" + (iters[-1] if iters else "?"),
                          dense_rms(Fr, gt) if gt and Fr else None))
-            for label, sec, ninl, nf, it, dr in rows:
-                print("%-12s %-24s %8.4f %8d %9.1f %8s %11s" % (
-                    name, label, sec, ninl, nf, it, "%.4f" % dr if dr is not None else "-"))
+            for label, sec, ninl, nf, fnf, it, dr in rows:
+                print("%-12s %-24s %8.4f %8d %9.1f %9.1f %8s %11s" % (
+                    name, label, sec, ninl, nf, fnf, it, "%.4f" % dr if dr is not None else "-"))
             print("%-12s ratio default / reference: %.2f" % (name, rows[0][1] / rows[2][1]))
     finally:
         shutil.rmtree(d, ignore_errors=True)

@@ -85,6 +85,34 @@ static double scene(double outlier_ratio, int ninl, unsigned seed, int ransac, i
     }
     check(sqrt(s2 / ninl) < 0.5, "outliers %.0f%%: RMS epipolar error %.3f px",
           100 * outlier_ratio, sqrt(s2 / ninl));
+    if (!ransac) { /* the final NFA by its definition (Moisan, Moulon, Monasse, IPOL 2016):
+                    * min_k 3 (n - 7) C(n, k) C(k, 7) (alpha0 e_k)^(k - 7), in log10 */
+        double *e = malloc(sizeof *e * (size_t)n), best = HUGE_VAL, la0 = log10(2 * hypot(w, h) / (w * h));
+        int j, k;
+        for (i = 0; i < n; i++) {
+            double d0, d1;
+            er_fund_distances(&d0, &d1, res.F, &m[i]);
+            e[i] = fmax(fmax(d0, d1), 0.01);
+        }
+        for (i = 1; i < n; i++) /* insertion sort: n is small */
+            for (j = i; j > 0 && e[j - 1] > e[j]; j--) {
+                double t = e[j];
+                e[j] = e[j - 1];
+                e[j - 1] = t;
+            }
+        for (k = 8; k <= n; k++) {
+            double lc = 0, v;
+            for (j = 0; j < k; j++) /* log10 C(n, k) + log10 C(k, 7) */
+                lc += log10((double)(n - j) / (j + 1));
+            for (j = 0; j < 7; j++)
+                lc += log10((double)(k - j) / (j + 1));
+            v = log10(3.0 * (n - 7)) + lc + (k - 7) * (la0 + log10(e[k - 1]));
+            best = fmin(best, v);
+        }
+        check(fabs(best - res.final_log10_nfa) < 1e-5 * fabs(best) + 1e-3, /* float logs */
+              "final NFA %.3f, by the definition %.3f", res.final_log10_nfa, best);
+        free(e);
+    }
     if (!ransac)
         printf("outliers %2.0f%%: %d/%d inliers kept, %d/%d outliers kept, RMS %.3f px, "
                "precision %.2f px\n", 100 * outlier_ratio, kept_in, ninl, kept_out, nout,

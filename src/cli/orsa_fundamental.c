@@ -86,6 +86,8 @@ static int run(char **pos, const er_fund_params *p, er_error *err)
            res.n_distinct, res.n_ambiguous, res.ninliers);
     printf("log10_nfa=%.4g\nprecision_px=%.6g\nrms_error_px=%.6g\nmax_error_px=%.6g\n",
            res.log10_nfa, res.precision, res.rms_error, res.max_error);
+    printf("final_log10_nfa=%.4g\nfinal_inliers=%d\nfinal_precision_px=%.6g\n",
+           res.final_log10_nfa, res.final_inliers, res.final_precision);
     printf("iterations=%d\nhomography_fraction=%.4g\n", res.iterations,
            res.homography_fraction);
     print_epipole("epipole0", res.e0);
@@ -148,7 +150,9 @@ int main(int argc, char **argv)
         "  F.txt             output F, 3 lines of 3 numbers, unit Frobenius norm\n"
         "  inliers.txt       output, the kept lines of matches.txt, in order\n"
         "stdout: matches=, inliers=, log10_nfa=, precision_px=, rms_error_px=,\n"
-        "  max_error_px=, iterations=, epipole0=, epipole1= (x y, or at_infinity dx dy)\n",
+        "  max_error_px=, iterations=, epipole0=, epipole1= (x y, or at_infinity dx dy),\n"
+        "  final_log10_nfa=, final_inliers=, final_precision_px= (the output F judged over\n"
+        "  every distinct match, ambiguous ones included, as IPOL's reference counts)\n",
         opts, (int)(sizeof opts / sizeof *opts), 5, 5, "iiioo"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

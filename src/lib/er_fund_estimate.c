@@ -205,6 +205,24 @@ static int stage_spread(const fund_work *w, er_error *err)
     return ER_OK;
 }
 
+/* The ORSA problem of F on the matches of fp: 7-point samples (up to 3
+ * models), the larger of the two epipolar distances. */
+static void orsa_problem(er_orsa_problem *pb, fprob *fp, int w0, int h0, int w1, int h1)
+{
+    pb->n = fp->n;
+    pb->sample_size = 7;
+    pb->max_models = 3;
+    pb->model_size = 9;
+    /* alpha0 = 2 D / A: probability that a uniform point of the image is
+     * within distance 1 of a line (D diagonal, A area) */
+    pb->logalpha0[0] = log10(2.0 * hypot(w0, h0) / ((double)w0 * h0));
+    pb->logalpha0[1] = log10(2.0 * hypot(w1, h1) / ((double)w1 * h1));
+    pb->fit = f_fit;
+    pb->errors = f_errors;
+    pb->refit = f_refit;
+    pb->ctx = fp;
+}
+
 /* ORSA (or RANSAC) with the 7-point solver; its inliers into w->inl. */
 static int stage_orsa(fund_work *w, er_fund_result *res, unsigned char *inlier, int w0, int h0,
                       int w1, int h1, const er_fund_params *p, er_error *err)
@@ -217,18 +235,7 @@ static int stage_orsa(fund_work *w, er_fund_result *res, unsigned char *inlier, 
     memset(&fp, 0, sizeof fp);
     fp.m = w->d;
     fp.n = w->nd;
-    pb.n = w->nd;
-    pb.sample_size = 7;
-    pb.max_models = 3;
-    pb.model_size = 9;
-    /* alpha0 = 2 D / A: probability that a uniform point of the image is
-     * within distance 1 of a line (D diagonal, A area) */
-    pb.logalpha0[0] = log10(2.0 * hypot(w0, h0) / ((double)w0 * h0));
-    pb.logalpha0[1] = log10(2.0 * hypot(w1, h1) / ((double)w1 * h1));
-    pb.fit = f_fit;
-    pb.errors = f_errors;
-    pb.refit = f_refit;
-    pb.ctx = &fp;
+    orsa_problem(&pb, &fp, w0, h0, w1, h1);
     op.iterations = p->iterations;
     op.schedule = p->exhaustive ? ER_ORSA_EXHAUSTIVE : ER_ORSA_IPOL;
     op.precision = p->precision;
@@ -342,6 +349,29 @@ static void stage_errors(const fund_work *w, er_fund_result *res)
     res->max_error = mx;
 }
 
+/* The NFA of the output F over every distinct match (kind 1 and 2), the
+ * IPOL reference's way of counting (it keeps the ambiguous matches). */
+static int stage_final_nfa(fund_work *w, er_fund_result *res, int w0, int h0, int w1, int h1,
+                           er_error *err)
+{
+    fprob fp;
+    er_orsa_problem pb;
+    er_match *all = malloc((size_t)w->n * sizeof *all);
+    int i, k = 0, r;
+    if (!all)
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    for (i = 0; i < w->n; i++)
+        if (w->kind[i])
+            all[k++] = w->m[i];
+    fp.m = all;
+    fp.n = k;
+    orsa_problem(&pb, &fp, w0, h0, w1, h1);
+    r = er_orsa_evaluate(&res->final_log10_nfa, &res->final_inliers, &res->final_precision,
+                         &pb, res->F, 0, err);
+    free(all);
+    return r;
+}
+
 /* Planar scene or pure rotation: one homography explains the inliers. */
 static int stage_degeneracy(fund_work *w, er_fund_result *res, const er_fund_params *p,
                             er_error *err)
@@ -391,7 +421,8 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
         stage_refit(&w, res, p, err) != ER_OK || stage_readmit(&w, res, inlier, err) != ER_OK)
         goto done;
     stage_errors(&w, res);
-    if (stage_degeneracy(&w, res, p, err) != ER_OK)
+    if (stage_final_nfa(&w, res, w0, h0, w1, h1, err) != ER_OK ||
+        stage_degeneracy(&w, res, p, err) != ER_OK)
         goto done;
     if (!er_fund_epipoles(res->e0, res->e1, res->F)) {
         er_fail(err, ER_ERR, "cannot compute the epipoles");

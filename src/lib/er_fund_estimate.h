@@ -46,6 +46,11 @@ typedef struct {
     int iterations;
     double homography_fraction;  /* inliers explained by one homography */
     double e0[3], e1[3];    /* epipoles (homogeneous, unit) */
+    /* the output F judged as IPOL's reference judges its model: the NFA over
+     * every distinct match (the ambiguous ones included), with the number of
+     * matches and the threshold of its best cut */
+    double final_log10_nfa, final_precision;
+    int final_inliers;
 } er_fund_result;
 
 /* Estimate F from n matches between images of sizes (w0, h0) and (w1, h1).

@@ -95,6 +95,7 @@ typedef struct {
     err_idx *buf;
     int *bin_of;   /* n: bin of each datum, -1 when not a candidate */
     double log_edge[NBIN]; /* log10 of the lower edges of the bins */
+    int ok;        /* every buffer allocated */
 } orsa_ws;
 
 static int bin_index(double u)
@@ -196,6 +197,62 @@ static double best_nfa(orsa_ws *ws, double cap, double beat, int *kbest, double 
     return best;
 }
 
+/* The workspace of a problem: its tables and buffers (ws->ok when all are
+ * allocated); ws_free releases them. */
+static void ws_init(orsa_ws *ws, const er_orsa_problem *pb)
+{
+    const int n = pb->n, s = pb->sample_size;
+    int b;
+    memset(ws, 0, sizeof *ws);
+    ws->pb = pb;
+    ws->logc_n = malloc((size_t)(n + 1) * sizeof(double));
+    ws->logc_s = malloc((size_t)(n + 1) * sizeof(double));
+    ws->err = malloc((size_t)n * sizeof(float));
+    ws->side = malloc((size_t)n);
+    ws->buf = malloc((size_t)n * sizeof(err_idx));
+    ws->bin_of = malloc((size_t)n * sizeof(int));
+    ws->ok = ws->logc_n && ws->logc_s && ws->err && ws->side && ws->buf && ws->bin_of;
+    if (!ws->ok)
+        return;
+    log_combi(ws->logc_n, ws->logc_s, n, s);
+    for (b = 1; b < NBIN; b++)
+        ws->log_edge[b] = bin_log_edge(b);
+    ws->loge0 = log10((double)pb->max_models * (n - s));
+}
+
+static void ws_free(orsa_ws *ws)
+{
+    free(ws->logc_n);
+    free(ws->logc_s);
+    free(ws->err);
+    free(ws->side);
+    free(ws->buf);
+    free(ws->bin_of);
+}
+
+int er_orsa_evaluate(double *log10_nfa, int *ninliers, double *threshold,
+                     const er_orsa_problem *pb, const double *model, double precision,
+                     er_error *err)
+{
+    orsa_ws ws;
+    double eps;
+    int k;
+    if (pb->n < pb->sample_size + 1)
+        return er_fail(err, ER_ERR, "ORSA: %d data, at least %d needed", pb->n,
+                       pb->sample_size + 1);
+    ws_init(&ws, pb);
+    if (!ws.ok) {
+        ws_free(&ws);
+        return er_fail(err, ER_ERR_ALLOC, "ORSA: out of memory");
+    }
+    pb->errors(pb->ctx, model, ws.err, ws.side);
+    *log10_nfa = best_nfa(&ws, precision > 0 ? precision : HUGE_VAL, HUGE_VAL, &k, &eps);
+    *ninliers = k;
+    *threshold = eps;
+    ws_free(&ws);
+    return ER_OK;
+}
+
 /* Local optimisation: refit the best model on its inliers while the NFA
  * decreases (at most 4 rounds).  Returns the new best log10 NFA. */
 static double local_opt(er_orsa_result *res, const er_orsa_problem *pb,
@@ -258,28 +315,16 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
         return er_fail(err, ER_ERR, "ORSA: %d data, at least %d needed", n, s + 1);
     if (par->iterations < 1)
         return er_fail(err, ER_ERR, "ORSA: 'iterations' must be >= 1");
-    memset(&ws, 0, sizeof ws);
-    ws.pb = pb;
-    ws.logc_n = malloc((size_t)(n + 1) * sizeof(double));
-    ws.logc_s = malloc((size_t)(n + 1) * sizeof(double));
-    ws.err = malloc((size_t)n * sizeof(float));
-    ws.side = malloc((size_t)n);
-    ws.buf = malloc((size_t)n * sizeof(err_idx));
-    ws.bin_of = malloc((size_t)n * sizeof(int));
+    ws_init(&ws, pb);
     pool = malloc((size_t)n * sizeof(int));
     inl_pool = malloc((size_t)n * sizeof(int));
     models = malloc((size_t)pb->max_models * pb->model_size * sizeof(double));
     lo_idx = malloc((size_t)n * sizeof(int));
     lo_model = malloc((size_t)pb->model_size * sizeof(double));
-    if (!ws.logc_n || !ws.logc_s || !ws.err || !ws.side || !ws.buf || !ws.bin_of || !pool ||
-        !inl_pool || !models || !lo_idx || !lo_model) {
+    if (!ws.ok || !pool || !inl_pool || !models || !lo_idx || !lo_model) {
         er_fail(err, ER_ERR_ALLOC, "ORSA: out of memory");
         goto done;
     }
-    log_combi(ws.logc_n, ws.logc_s, n, s);
-    for (it = 1; it < NBIN; it++)
-        ws.log_edge[it] = bin_log_edge(it);
-    ws.loge0 = log10((double)pb->max_models * (n - s));
     for (it = 0; it < n; it++)
         pool[it] = it;
 
@@ -366,12 +411,7 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
     }
     r = ER_OK;
 done:
-    free(ws.logc_n);
-    free(ws.logc_s);
-    free(ws.err);
-    free(ws.side);
-    free(ws.buf);
-    free(ws.bin_of);
+    ws_free(&ws);
     free(pool);
     free(inl_pool);
     free(models);
