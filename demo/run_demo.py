@@ -95,6 +95,16 @@ def user_sentence(message):
     return "The demo could not run: %s" % message
 
 
+def name_inputs(message, out, a):
+    """The message with the demo's copies of the inputs (out/input_k.png) named
+    by the user's files."""
+    for k, src in enumerate((a.im0, a.im1)):
+        copy = os.path.join(out, "input_%d.png" % k)
+        if os.path.abspath(src) != os.path.abspath(copy):
+            message = message.replace(copy, "image %d (%s)" % (k, src))
+    return message
+
+
 def clean_previous_run(out, keep):
     """Remove the files an earlier run of the demo wrote into out (by name,
     regular files only; never one of the paths in keep, the run's inputs), so
@@ -413,6 +423,7 @@ def main(argv=None):
             msg = user_sentence(str(e))
     except Exception as e:  # an unforeseen error: still one sentence for the user
         msg = "The demo failed unexpectedly (%s: %s)." % (type(e).__name__, e)
+    msg = name_inputs(msg, out, a)
     try:
         write_text(os.path.join(out, "demo_failure.txt"), msg + "\n")
         print("demo failed: %s" % msg)

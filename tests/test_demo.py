@@ -162,6 +162,20 @@ def test_missing_file():
     assert "nope.png" in open(os.path.join(out, "demo_failure.txt")).read()
 
 
+def test_truncated_input_named():
+    """A truncated PNG: the failure names the user's file, not the demo's copy."""
+    d = tmpdir()
+    bad = os.path.join(d, "holiday.png")
+    with open(LEFT, "rb") as f, open(bad, "wb") as g:
+        g.write(f.read()[:3000])
+    out = os.path.join(d, "trunc")
+    p = demo(bad, RIGHT, "--out", out)
+    assert p.returncode != 0
+    msg = open(os.path.join(out, "demo_failure.txt")).read()
+    assert "image 0 (%s)" % bad in msg and "truncated" in msg, msg
+    assert "input_0.png" not in msg, msg
+
+
 def test_calibrated_default():
     cb = os.path.join(DEMO_DATA, "chessboard")
     out = os.path.join(tmpdir(), "calib")
