@@ -239,16 +239,21 @@ static inline void sample(float *o, const er_image *in, double u, double v,
         o[k] = acc[k];
 }
 
-/* Input pixels per output pixel at (x, y): the largest singular value of the
- * Jacobian of (u, v) = H^-1 (x, y). */
-static double local_scale(const double *Hi, double x, double y)
+/* Input pixels per output pixel at (x, y), squared (local_scale2), and
+ * itself: the largest singular value of the Jacobian of (u, v) = H^-1 (x, y). */
+static double local_scale2(const double *Hi, double x, double y)
 {
     double z = Hi[6] * x + Hi[7] * y + Hi[8], iz = 1 / z;
     double u = (Hi[0] * x + Hi[1] * y + Hi[2]) * iz, v = (Hi[3] * x + Hi[4] * y + Hi[5]) * iz;
     double a = (Hi[0] - u * Hi[6]) * iz, b = (Hi[1] - u * Hi[7]) * iz;
     double c = (Hi[3] - v * Hi[6]) * iz, d = (Hi[4] - v * Hi[7]) * iz;
     double t = a * a + b * b + c * c + d * d, det = a * d - b * c;
-    return sqrt(0.5 * t + sqrt(fmax(0, 0.25 * t * t - det * det)));
+    return 0.5 * t + sqrt(fmax(0, 0.25 * t * t - det * det));
+}
+
+static double local_scale(const double *Hi, double x, double y)
+{
+    return sqrt(local_scale2(Hi, x, y));
 }
 
 /* H^-1 of (x, y); 0 when outside the input domain. */
@@ -265,16 +270,25 @@ static inline int inverse_map(double *u, double *v, const double *Hi, double x, 
 
 /* The level of a pixel of local scale ls: t = 2 log2(ls), level floor(t)
  * blended with the next by the weight *w = t - floor(t) (0 at the last). */
-static int level_of(const er_warp_levels *L, double ls, double *w)
+/* 2^-o: the coordinates of octave o are those of the input times this. */
+static const double octave_scale[ER_WARP_LEVELS / 2 + 1] = {
+    1, 0.5, 0.25, 0.125, 0.0625, 0.03125, 0.015625, 0.0078125, 0.00390625};
+
+/* The same from t = 2 log2(ls) = log2(ls^2). */
+static int level_at(const er_warp_levels *L, double t, double *w)
 {
-    double t = 2 * log2(ls);
-    int k = (int)floor(t);
+    int k = t >= 0 ? (int)t : (int)floor(t); /* floor (a call without SSE4.1) */
     if (k >= L->n - 1) {
         *w = 0;
         return L->n - 1;
     }
     *w = t - k;
     return k;
+}
+
+static int level_of(const er_warp_levels *L, double ls, double *w)
+{
+    return level_at(L, 2 * log2(ls), w);
 }
 
 /* The value at (u, v) of the input seen at the local scale ls, from the
@@ -418,21 +432,28 @@ static double row_max_scale(const double *Hi, int W, int y)
 
 /* sample() for a constant interpolation and channel count (c = 1 or 3):
  * the value at (u, v), inside the domain, into a[0 .. 2]. */
-ER_SPECIALISE void kernel_at(float *a, const er_image *in, double u, double v, int iu,
-                             int iv, double tu, double tv, const er_interp interp, const int c)
+/* The taps' weights of sample() at the fractions (tu, tv) (bicubic and
+ * spline; bilinear uses the fractions themselves). */
+ER_SPECIALISE void tap_weights(float *wu, float *wv, double tu, double tv,
+                               const er_interp interp)
 {
-    const int w = in->w, h = in->h;
-    const int n = interp == ER_INTERP_BILINEAR ? 2 : interp == ER_INTERP_BICUBIC ? 4 : 6;
-    const int off = interp == ER_INTERP_BILINEAR ? 0 : interp == ER_INTERP_BICUBIC ? -1 : -2;
-    const size_t rs = (size_t)c * w;
-    int i, j;
-    float wu[6], wv[6], a0 = 0, a1 = 0, a2 = 0;
-    const float *p;
-    if (iu + off < 0 || iu + off + n > w || iv + off < 0 || iv + off + n > h) {
-        sample(a, in, u, v, interp); /* near the border: mirrored taps */
-        return;
+    if (interp == ER_INTERP_BICUBIC) {
+        keys_weights(wu, tu);
+        keys_weights(wv, tv);
+    } else if (interp == ER_INTERP_SPLINE) {
+        spline_weights(wu, tu);
+        spline_weights(wv, tv);
     }
-    p = in->data + (size_t)(iv + off) * rs + (size_t)c * (iu + off);
+}
+
+/* The interpolated value from the taps at p (rows rs apart) into a[0 .. 2]. */
+ER_SPECIALISE void accumulate(float *a, const float *p, size_t rs, const float *wu,
+                              const float *wv, double tu, double tv, const er_interp interp,
+                              const int c)
+{
+    const int n = interp == ER_INTERP_BILINEAR ? 2 : interp == ER_INTERP_BICUBIC ? 4 : 6;
+    float a0 = 0, a1 = 0, a2 = 0;
+    int i, j;
     if (interp == ER_INTERP_BILINEAR) {
         const float fu = (float)tu, fv = (float)tv;
         const float *q = p + rs;
@@ -445,13 +466,6 @@ ER_SPECIALISE void kernel_at(float *a, const er_image *in, double u, double v, i
             a2 = t2 + fv * (b2 - t2);
         }
     } else {
-        if (interp == ER_INTERP_BICUBIC) {
-            keys_weights(wu, tu);
-            keys_weights(wv, tv);
-        } else {
-            spline_weights(wu, tu);
-            spline_weights(wv, tv);
-        }
         for (j = 0; j < n; j++, p += rs) {
             float r0 = 0, r1 = 0, r2 = 0;
             if (c == 3)
@@ -475,11 +489,63 @@ ER_SPECIALISE void kernel_at(float *a, const er_image *in, double u, double v, i
     }
 }
 
+/* Whether the taps of (iu, iv) all lie inside a w x h image. */
+ER_SPECIALISE int taps_inside(int iu, int iv, int w, int h, const er_interp interp)
+{
+    const int n = interp == ER_INTERP_BILINEAR ? 2 : interp == ER_INTERP_BICUBIC ? 4 : 6;
+    const int off = interp == ER_INTERP_BILINEAR ? 0 : interp == ER_INTERP_BICUBIC ? -1 : -2;
+    return iu + off >= 0 && iu + off + n <= w && iv + off >= 0 && iv + off + n <= h;
+}
+
+/* The first tap of (iu, iv) in an image of c channels. */
+ER_SPECIALISE const float *first_tap(const er_image *in, int iu, int iv,
+                                     const er_interp interp, const int c)
+{
+    const int off = interp == ER_INTERP_BILINEAR ? 0 : interp == ER_INTERP_BICUBIC ? -1 : -2;
+    return in->data + (size_t)(iv + off) * c * in->w + (size_t)c * (iu + off);
+}
+
+/* sample() for a constant interpolation and channel count (c = 1 or 3):
+ * the value at (u, v), inside the domain, into a[0 .. 2]; (iu, iv) its
+ * floor, (tu, tv) the fractions. */
+ER_SPECIALISE void kernel_at(float *a, const er_image *in, double u, double v, int iu,
+                             int iv, double tu, double tv, const er_interp interp, const int c)
+{
+    float wu[6], wv[6];
+    if (!taps_inside(iu, iv, in->w, in->h, interp)) {
+        sample(a, in, u, v, interp); /* near the border: mirrored taps */
+        return;
+    }
+    tap_weights(wu, wv, tu, tv, interp);
+    accumulate(a, first_tap(in, iu, iv, interp, c), (size_t)c * in->w, wu, wv, tu, tv, interp,
+               c);
+}
+
 ER_SPECIALISE void kernel(float *a, const er_image *in, double u, double v,
                           const er_interp interp, const int c)
 {
     int iu = (int)(u + 1) - 1, iv = (int)(v + 1) - 1; /* floor: u, v > -1 */
     kernel_at(a, in, u, v, iu, iv, u - iu, v - iv, interp, c);
+}
+
+/* kernel() at the same point of two images of the same size (two levels
+ * of one octave): the weights computed once, the same values as two calls. */
+ER_SPECIALISE void kernel_pair(float *a, float *b, const er_image *in0, const er_image *in1,
+                               double u, double v, const er_interp interp, const int c)
+{
+    int iu = (int)(u + 1) - 1, iv = (int)(v + 1) - 1;
+    double tu = u - iu, tv = v - iv;
+    float wu[6], wv[6];
+    if (!taps_inside(iu, iv, in0->w, in0->h, interp)) {
+        sample(a, in0, u, v, interp);
+        sample(b, in1, u, v, interp);
+        return;
+    }
+    tap_weights(wu, wv, tu, tv, interp);
+    accumulate(a, first_tap(in0, iu, iv, interp, c), (size_t)c * in0->w, wu, wv, tu, tv, interp,
+               c);
+    accumulate(b, first_tap(in1, iu, iv, interp, c), (size_t)c * in1->w, wu, wv, tu, tv, interp,
+               c);
 }
 
 /* Output pixels x0 .. x1 - 1 of row y (x1 - x0 <= ER_TILE), straight to
@@ -513,7 +579,7 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
         ivs[x - x0] = (int)(vc + 1) - 1;
     }
     for (x = x0; x < x1; x++, o += c_out) {
-        double u = us[x - x0], v = vs[x - x0], ls;
+        double u = us[x - x0], v = vs[x - x0], ls2;
         float a[3], b[3];
         int in_dom = u >= -0.5 && u <= w - 0.5 && v >= -0.5 && v <= h - 0.5;
         if (mask)
@@ -524,21 +590,24 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
             continue;
         }
         valid++;
-        if (!L || (ls = local_scale(Hi, x, y)) <= 1.068 || L->n < 2) {
+        if (!L || (ls2 = local_scale2(Hi, x, y)) <= 1.068 * 1.068 || L->n < 2) {
             int iu = ius[x - x0], iv = ivs[x - x0];
             kernel_at(a, in, u, v, iu, iv, u - iu, v - iv, interp, c);
         } else { /* sample_levels */
             double wt, f;
-            int lv = level_of(L, ls, &wt);
+            int lv = level_at(L, log2(ls2), &wt);
             *used_levels = 1;
-            f = ldexp(1.0, -(lv / 2));
-            kernel(a, L->level[lv], u * f, v * f, interp, c);
-            if (wt > 0) {
-                f = ldexp(1.0, -((lv + 1) / 2));
-                kernel(b, L->level[lv + 1], u * f, v * f, interp, c);
+            f = octave_scale[lv / 2]; /* the coordinates of octave lv / 2 */
+            if (wt > 0 && lv % 2 == 0) { /* levels lv, lv + 1 share the octave */
+                kernel_pair(a, b, L->level[lv], L->level[lv + 1], u * f, v * f, interp, c);
+            } else {
+                kernel(a, L->level[lv], u * f, v * f, interp, c);
+                if (wt > 0)
+                    kernel(b, L->level[lv + 1], u * f * 0.5, v * f * 0.5, interp, c);
+            }
+            if (wt > 0)
                 for (k = 0; k < c; k++)
                     a[k] = (float)((1 - wt) * a[k] + wt * b[k]);
-            }
         }
         o[0] = to_byte(a[0]);
         if (c_out == 3) {
