@@ -288,6 +288,7 @@ def algo_info(summary, messages):
     s = summary
     items = [("matches", s["matches"]), ("inliers", s["inliers"]),
              ("precision_px", s["precision_px"]), ("log10_nfa", s["log10_nfa"]),
+             ("final_log10_nfa", s["final_log10_nfa"]),
              ("epipole0", s["epipole0"]), ("epipole1", s["epipole1"])]
     for n in ALL_METHODS:
         m = s["methods"].get(n)
@@ -346,6 +347,7 @@ def run(a, out):
     summary["epipole1"] = kf.get("epipole1")
     summary["precision_px"] = float(kf.get("precision_px", "nan"))
     summary["log10_nfa"] = float(kf.get("log10_nfa", "nan"))
+    summary["final_log10_nfa"] = float(kf.get("final_log10_nfa", "nan"))
     if os.path.exists(f("inliers.txt")):
         draw_matches(t, prog, out)
     def one(name):
