@@ -86,7 +86,7 @@ static void test_wide(void)
                 double S[9] = {2.5, 0, 0, 0, 2.5, 0, 0, 0, 1}; /* shrink by 2.5 */
                 long valid;
                 int samples = 0, wrong = 0;
-                check(er_warp_levels_build(&L, ref, it, 2.5, 2, &err) == ER_OK, "levels");
+                check(er_warp_levels_build(&L, ref, it, 2.5, 2.5, 2, &err) == ER_OK, "levels");
                 er_warp_prepare(ref, it, 2, &err);
                 valid = er_warp_levels_to_bytes(out, c, mask, w, h, &L, S, it, 9, 2, &samples);
                 for (y = 0; y < h; y++)
@@ -104,6 +104,38 @@ static void test_wide(void)
             free(out);
             free(mask);
         }
+}
+
+/* The choice of er_warp_levels_build: one level, blurred by the mean of
+ * the blurs needed, for a nearly uniform zoom-out (here by 1.3 and by 1.30
+ * to 1.31: 0.66 px, within 0.1 px), the pyramid for a wider range or a
+ * stronger shrink; one sample per shrunk pixel with the single level. */
+static void test_level_choice(void)
+{
+    er_error err;
+    er_image *im = er_image_new(64, 48, 1, &err);
+    er_warp_levels L;
+    unsigned char out[64 * 48];
+    double S[9] = {1.3, 0, 0, 0, 1.3, 0, 0, 0, 1}, want = 0.8 * sqrt(1.3 * 1.3 - 1);
+    int samples = 0, x;
+    for (x = 0; x < 64 * 48; x++)
+        im->data[x] = (float)(x % 7 * 30);
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 1.3, 1.31, 1, &err) == ER_OK &&
+              L.n == 2 && fabs(L.sigma1 - 0.5 * (want + 0.8 * sqrt(1.31 * 1.31 - 1))) < 1e-12,
+          "one level: n %d, sigma %g", L.n, L.sigma1);
+    er_warp_levels_to_bytes(out, 1, NULL, 40, 30, &L, S, ER_INTERP_BICUBIC, 0, 1, &samples);
+    check(samples == 1, "one sample per pixel with one level: %d", samples);
+    er_warp_levels_free(&L);
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 1.3, 1.6, 1, &err) == ER_OK &&
+              L.sigma1 == 0 && L.n == 3, "a wider range: the pyramid (n %d)", L.n);
+    er_warp_levels_free(&L);
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 2.5, 2.5, 1, &err) == ER_OK &&
+              L.sigma1 == 0, "a strong shrink: the pyramid");
+    er_warp_levels_free(&L);
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 0.5, 1.05, 1, &err) == ER_OK &&
+              L.n == 1, "no shrink beyond 1.068: no level");
+    er_warp_levels_free(&L);
+    er_image_delete(im);
 }
 
 int main(void)
@@ -180,5 +212,6 @@ int main(void)
     }
     test_spline_threads();
     test_wide();
+    test_level_choice();
     return check_report("test_warp");
 }

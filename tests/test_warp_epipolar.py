@@ -226,5 +226,7 @@ def test_antialiasing_quality():
             err = [(o[i] - ref[i]) ** 2 for i in range(len(ref))
                    if 8 <= i % W < W - 8 and 8 <= i // W < Hh - 8]
             psnr[name] = 10 * math.log10(255 ** 2 / (sum(err) / len(err)))
+        print("     s = %.1f: PSNR levels %.1f, supersampling %.1f, none %.1f dB" % (
+            s, psnr["levels"], psnr["supersample"], psnr["none"]))
         assert psnr["levels"] >= psnr["supersample"] - 0.1, (s, psnr)
         assert psnr["levels"] > 40 and psnr["none"] < 30, (s, psnr)

@@ -93,10 +93,13 @@ static int stage_warp(warp_run *r, er_error *err)
     t0 = now();
     /* the prefiltered levels (before the input is prepared: they are made
      * from its samples, not from its spline coefficients) */
-    if (levels && er_warp_levels_build(&r->levels, r->in, r->interp,
-                                       er_warp_max_scale(r->Hi, r->W, r->Hh), o->threads,
-                                       err) != ER_OK)
-        return ER_ERR;
+    if (levels) {
+        double smin, smax;
+        er_warp_scale_range(r->Hi, r->W, r->Hh, &smin, &smax);
+        if (er_warp_levels_build(&r->levels, r->in, r->interp, smin, smax, o->threads, err) !=
+            ER_OK)
+            return ER_ERR;
+    }
     if (er_warp_prepare(r->in, r->interp, o->threads, err) != ER_OK)
         return ER_ERR;
     if (o->mask)

@@ -300,6 +300,10 @@ static void sample_levels(float *o, const er_warp_levels *L, double u, double v,
     double w;
     int k = level_of(L, ls, &w), c = L->level[0]->c, i;
     float o2[4];
+    if (L->sigma1 > 0) {
+        sample(o, L->level[1], u, v, interp);
+        return;
+    }
     {
         double f = ldexp(1.0, -(k / 2));
         sample(o, L->level[k], u * f, v * f, interp);
@@ -348,7 +352,7 @@ static int row_impl(float *row, unsigned char *mask, int W, int y, const er_imag
             double ls = local_scale(Hi, x, y);
             if (ls > 1.068 && L->n > 1) { /* sigma >= 0.3 px: see below */
                 sample_levels(o, L, u, v, ls, interp);
-                if (max_samples && 2 > *max_samples)
+                if (max_samples && L->sigma1 <= 0 && 2 > *max_samples)
                     *max_samples = 2;
                 continue;
             }
@@ -593,6 +597,8 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
         if (!L || (ls2 = local_scale2(Hi, x, y)) <= 1.068 * 1.068 || L->n < 2) {
             int iu = ius[x - x0], iv = ivs[x - x0];
             kernel_at(a, in, u, v, iu, iv, u - iu, v - iv, interp, c);
+        } else if (L->sigma1 > 0) { /* one level for all the shrunk pixels */
+            kernel(a, L->level[1], u, v, interp, c);
         } else { /* sample_levels */
             double wt, f;
             int lv = level_at(L, log2(ls2), &wt);
@@ -776,15 +782,23 @@ long er_warp_levels_to_bytes(unsigned char *out, int c_out, unsigned char *mask,
                     nthreads, max_samples);
 }
 
-double er_warp_max_scale(const double *Hi, int W, int H)
+void er_warp_scale_range(const double *Hi, int W, int H, double *smin, double *smax)
 {
-    double smax = 0;
     int i, j;
+    *smin = HUGE_VAL;
+    *smax = 0;
     for (j = 0; j <= 32; j++)
         for (i = 0; i <= 32; i++) {
             double ls = local_scale(Hi, (W - 1) * i / 32.0, (H - 1) * j / 32.0);
-            smax = isfinite(ls) ? fmax(smax, ls) : HUGE_VAL;
+            *smax = isfinite(ls) ? fmax(*smax, ls) : HUGE_VAL;
+            *smin = isfinite(ls) ? fmin(*smin, ls) : *smin;
         }
+}
+
+double er_warp_max_scale(const double *Hi, int W, int H)
+{
+    double smin, smax;
+    er_warp_scale_range(Hi, W, H, &smin, &smax);
     return smax;
 }
 
@@ -809,125 +823,144 @@ er_interp er_interp_named(const char *name)
                                           : ER_INTERP_SPLINE;
 }
 
-/* One thread's part of next_level(): rows t, t + T, ... of the pass. */
+/* One thread's part of next_level(): output rows [y0, y1). */
 typedef struct {
     const er_image *src;
     er_image *dst;
-    float *tmp;        /* src->h rows of dst->w pixels */
     const float *g;
-    int r, step, t, T, pass, fail;
+    int r, step, y0, y1, fail;
 } blur_job;
 
+/* Source row y filtered along x at the kept columns, into o (dst->w pixels). */
+static void filter_row(float *o, const blur_job *j, int y)
+{
+    const int r = j->r, c = j->src->c, w = j->src->w, step = j->step, wo = j->dst->w;
+    const float *p = j->src->data + (size_t)c * w * y, *g = j->g;
+    int x, i, k;
+    for (x = 0; x < wo; x++) {
+        int xs = step * x;
+        if (step == 1 && xs - r >= 0 && xs + r < w) {
+            /* the interior without decimation, one run: sample q of the row
+             * from q + c i (a loop the compiler vectorises) */
+            int xe = w - r, q, nq = c * (xe - xs);
+            float *oq = o + (size_t)c * x;
+            const float *pq = p + (size_t)c * (xs - r);
+            for (q = 0; q < nq; q++)
+                oq[q] = 0;
+            for (i = 0; i <= 2 * r; i++) {
+                const float gi = g[i], *pi = pq + c * i;
+                for (q = 0; q < nq; q++)
+                    oq[q] += gi * pi[q];
+            }
+            x = xe - 1;
+            continue;
+        }
+        for (k = 0; k < c; k++) {
+            float a = 0;
+            if (xs - r >= 0 && xs + r < w)
+                for (i = -r; i <= r; i++)
+                    a += g[i + r] * p[(size_t)c * (xs + i) + k];
+            else
+                for (i = -r; i <= r; i++)
+                    a += g[i + r] * p[(size_t)c * mirror(xs + i, w) + k];
+            o[(size_t)c * x + k] = a;
+        }
+    }
+}
+
+/* Output row y from source rows step y - r .. step y + r (mirrored), each
+ * filtered along x once into a ring of R = 2 r + 1 + step rows (the source
+ * rows one output row needs span at most 2 r + 1 consecutive rows, so that
+ * they never share a slot): the blur stays in the cache, no whole
+ * intermediate image. */
 static void *blur_rows(void *arg)
 {
     blur_job *j = arg;
-    const int r = j->r, c = j->src->c, w = j->src->w, h = j->src->h, step = j->step;
-    const int wo = j->dst->w, ho = j->dst->h;
-    const size_t rs = (size_t)c * w, ro = (size_t)c * wo;
-    const float *g = j->g;
-    int x, y, i, k;
-    if (j->pass == 0) {
-        for (y = j->t; y < h; y += j->T) { /* rows: the kept columns, into tmp */
-            const float *p = j->src->data + rs * y;
-            float *o = j->tmp + ro * y;
-            for (x = 0; x < wo; x++) {
-                int xs = step * x;
-                if (step == 1 && xs - r >= 0 && xs + r < w) {
-                    /* the interior without decimation, one run: sample q of
-                     * the row from q + c i (a loop the compiler vectorises) */
-                    int xe = w - r, q, nq = c * (xe - xs);
-                    float *oq = o + (size_t)c * x;
-                    const float *pq = p + (size_t)c * (xs - r);
-                    for (q = 0; q < nq; q++)
-                        oq[q] = 0;
-                    for (i = 0; i <= 2 * r; i++) {
-                        const float gi = g[i], *pi = pq + c * i;
-                        for (q = 0; q < nq; q++)
-                            oq[q] += gi * pi[q];
-                    }
-                    x = xe - 1;
-                    continue;
-                }
-                for (k = 0; k < c; k++) {
-                    float a = 0;
-                    if (xs - r >= 0 && xs + r < w)
-                        for (i = -r; i <= r; i++)
-                            a += g[i + r] * p[(size_t)c * (xs + i) + k];
-                    else
-                        for (i = -r; i <= r; i++)
-                            a += g[i + r] * p[(size_t)c * mirror(xs + i, w) + k];
-                    o[(size_t)c * x + k] = a;
-                }
-            }
-        }
+    const int r = j->r, h = j->src->h, step = j->step, R = 2 * r + 1 + step;
+    const size_t ro = (size_t)j->src->c * j->dst->w;
+    float *ring = malloc(sizeof *ring * ro * (size_t)R);
+    int *tag = malloc(sizeof *tag * (size_t)R), y, i, slot;
+    if (!ring || !tag) {
+        free(ring);
+        free(tag);
+        j->fail = 1;
         return NULL;
     }
-    for (y = j->t; y < ho; y += j->T) { /* columns: kept row y from rows ys - r .. ys + r */
+    for (slot = 0; slot < R; slot++)
+        tag[slot] = -1;
+    for (y = j->y0; y < j->y1; y++) {
         float *acc = j->dst->data + ro * y;
         size_t q;
         memset(acc, 0, sizeof *acc * ro);
         for (i = -r; i <= r; i++) {
-            const float *src = j->tmp + ro * (size_t)mirror(step * y + i, h);
-            float gi = g[i + r];
+            int row = mirror(step * y + i, h);
+            const float *src;
+            float gi = j->g[i + r];
+            slot = row % R;
+            if (tag[slot] != row) {
+                filter_row(ring + ro * slot, j, row);
+                tag[slot] = row;
+            }
+            src = ring + ro * slot;
             for (q = 0; q < ro; q++)
                 acc[q] += gi * src[q];
         }
     }
+    free(ring);
+    free(tag);
     return NULL;
 }
 
 /* The next level: src blurred by a Gaussian of standard deviation sigma
  * pixels (separable, mirrored borders, radius 3 sigma; none when sigma is
  * 0), then every step-th sample kept (step 1 or 2: the even rows and
- * columns, computed alone).  Rows then columns, the columns as whole rows
- * at a time (cache), the interior without mirror tests; the rows of each
- * pass shared among nthreads threads. */
+ * columns, computed alone).  Rows then columns (blur_rows); the output rows
+ * shared among nthreads threads in contiguous blocks. */
 static er_image *next_level(const er_image *src, double sigma, int step, int nthreads,
                             er_error *err)
 {
     blur_job jobs[ER_WARP_MAX_THREADS];
-    int r = sigma > 0 ? (int)ceil(3 * sigma) : 0, i, t, pass;
+    int r = sigma > 0 ? (int)ceil(3 * sigma) : 0, i, t, fail = 0;
     er_image *dst = er_image_new((src->w + step - 1) / step, (src->h + step - 1) / step,
                                  src->c, err);
-    float *g = malloc(sizeof *g * (size_t)(2 * r + 1)), *tmp = NULL;
+    float *g = malloc(sizeof *g * (size_t)(2 * r + 1));
     double sum = 0;
-    if (dst)
-        tmp = malloc(sizeof *tmp * (size_t)dst->c * dst->w * (size_t)src->h);
-    if (!dst || !g || !tmp) {
-        er_image_delete(dst);
-        free(g);
-        free(tmp);
+    if (!dst || !g) {
         if (dst)
             er_fail(err, ER_ERR_ALLOC, "out of memory");
+        er_image_delete(dst);
+        free(g);
         return NULL;
     }
     for (i = -r; i <= r; i++)
         sum += r ? exp(-0.5 * i * i / (sigma * sigma)) : 1;
     for (i = -r; i <= r; i++)
         g[i + r] = (float)((r ? exp(-0.5 * i * i / (sigma * sigma)) : 1) / sum);
-    for (pass = 0; pass < 2; pass++) {
-        for (t = 0; t < nthreads; t++) {
-            blur_job j0 = {NULL, NULL, NULL, NULL, 0, 0, 0, 0, 0, 0};
-            j0.src = src;
-            j0.dst = dst;
-            j0.tmp = tmp;
-            j0.g = g;
-            j0.r = r;
-            j0.step = step;
-            j0.t = t;
-            j0.T = nthreads;
-            j0.pass = pass;
-            jobs[t] = j0;
-        }
-        er_parallel(blur_rows, jobs, sizeof *jobs, nthreads);
+    for (t = 0; t < nthreads; t++) {
+        blur_job j0 = {NULL, NULL, NULL, 0, 0, 0, 0, 0};
+        j0.src = src;
+        j0.dst = dst;
+        j0.g = g;
+        j0.r = r;
+        j0.step = step;
+        j0.y0 = (int)((long)dst->h * t / nthreads);
+        j0.y1 = (int)((long)dst->h * (t + 1) / nthreads);
+        jobs[t] = j0;
     }
+    er_parallel(blur_rows, jobs, sizeof *jobs, nthreads);
+    for (t = 0; t < nthreads; t++)
+        fail |= jobs[t].fail;
     free(g);
-    free(tmp);
+    if (fail) {
+        er_image_delete(dst);
+        er_fail(err, ER_ERR_ALLOC, "out of memory");
+        return NULL;
+    }
     return dst;
 }
 
-int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double max_scale,
-                         int nthreads, er_error *err)
+int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double min_scale,
+                         double max_scale, int nthreads, er_error *err)
 {
     double prev = 0; /* the blur of the previous level, input pixels */
     int k, n = 1;
@@ -935,6 +968,23 @@ int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, doub
     memset(L, 0, sizeof *L);
     L->level[0] = in;
     L->n = 1;
+    if (max_scale > 1.068 && isfinite(max_scale)) {
+        /* the blur of IPOL's rule over the shrunk pixels: nearly uniform? */
+        double lo = fmax(min_scale, 1.068), s_lo = 0.8 * sqrt(lo * lo - 1);
+        double s_hi = 0.8 * sqrt(max_scale * max_scale - 1);
+        if (s_hi <= 1.5 && s_hi - s_lo <= 0.1) {
+            L->sigma1 = 0.5 * (s_lo + s_hi);
+            L->level[1] = next_level(in, L->sigma1, 1, nthreads, err);
+            if (!L->level[1])
+                return ER_ERR;
+            L->n = 2;
+            if (er_warp_prepare(L->level[1], interp, nthreads, err) != ER_OK) {
+                er_warp_levels_free(L);
+                return ER_ERR;
+            }
+            return ER_OK;
+        }
+    }
     /* a pixel of scale s reads levels floor(t) and floor(t) + 1, t = 2 log2 s
      * (sample_levels): up to ceil(t_max); beyond, the last level alone */
     if (max_scale > 1.068 && isfinite(max_scale))

@@ -52,17 +52,25 @@ typedef enum { ER_INTERP_BILINEAR, ER_INTERP_BICUBIC, ER_INTERP_SPLINE } er_inte
 typedef struct {
     int n;
     er_image *level[ER_WARP_LEVELS];
+    double sigma1; /* > 0: one level only, level 1 = the input blurred by
+                      sigma1 (the blur is nearly uniform over the output) */
 } er_warp_levels;
 
-/* Build the levels needed up to max_scale (er_warp_max_scale) from the
- * input in, not yet prepared, on nthreads threads; levels 1.. are owned by
- * L (er_warp_levels_free). */
-int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double max_scale,
-                         int nthreads, er_error *err);
+/* Build the levels needed for local scales in [min_scale, max_scale]
+ * (er_warp_scale_range) from the input in, not yet prepared, on nthreads
+ * threads; levels 1.. are owned by L (er_warp_levels_free).  When the blur
+ * the shrunk pixels need varies by at most 0.1 px over the output and stays
+ * under 1.5 px (a nearly uniform zoom-out, as most rectifications), one
+ * level blurred by the mean of that range replaces the pyramid: one sample
+ * per pixel. */
+int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double min_scale,
+                         double max_scale, int nthreads, er_error *err);
 void er_warp_levels_free(er_warp_levels *L);
 
 /* The largest local scale of H^-1 over a 33 x 33 grid of the W x H output. */
 double er_warp_max_scale(const double *Hinv, int W, int H);
+/* The smallest and largest local scales over the same grid. */
+void er_warp_scale_range(const double *Hinv, int W, int H, double *smin, double *smax);
 
 /* er_warp_to_bytes with the levels' anti-aliasing. */
 long er_warp_levels_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
