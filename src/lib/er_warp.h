@@ -43,8 +43,9 @@ typedef enum { ER_INTERP_BILINEAR, ER_INTERP_BICUBIC, ER_INTERP_SPLINE } er_inte
  * takes the level t = 2 log2(s), blended linearly between its two
  * neighbours: two samples per pixel whatever the shrink, where the n x n
  * supersampling of er_warp_row takes up to 256.  Memory: about 2.7 times
- * the input.  Level 0 is the caller's input (prepared by the caller after
- * the levels are built). */
+ * the input.  A nearly uniform zoom-out takes one level instead (sigma1,
+ * er_warp_levels_build): one sample per pixel.  Level 0 is the caller's
+ * input (prepared by the caller after the levels are built). */
 #define ER_WARP_LEVELS 16
 
 /* The most threads a resampling or prefilter uses (more are taken as this). */
