@@ -10,6 +10,15 @@
 #include "er_linalg.h"
 #include "er_parallel.h"
 
+/* GCC and Clang: inline the specialised copies of the kernels (their
+ * interpolation and channel count are constants there); elsewhere a plain
+ * inline. */
+#if defined(__GNUC__)
+#define ER_SPECIALISE static inline __attribute__((always_inline))
+#else
+#define ER_SPECIALISE static inline
+#endif
+
 /* Half-sample symmetric index. */
 static int mirror(int i, int n)
 {
@@ -131,7 +140,7 @@ int er_warp_prepare(er_image *in, er_interp interp, int nthreads, er_error *err)
 }
 
 /* Interpolation weights of the taps i0 .. i0+n-1 around t. */
-static void keys_weights(float *w, double t) /* t in [0,1): taps -1..2 */
+ER_SPECIALISE void keys_weights(float *w, double t) /* t in [0,1): taps -1..2 */
 {
     const double a = -0.5;
     double t2 = t * t, t3 = t2 * t;
@@ -405,14 +414,6 @@ static int row_impl(float *row, unsigned char *mask, int W, int y, const er_imag
  * which leaves the cache). */
 #define ER_BAND 32
 #define ER_TILE 256
-
-/* GCC and Clang: inline the specialised copies below (their interpolation
- * and channel count are constants there); elsewhere a plain inline. */
-#if defined(__GNUC__)
-#define ER_SPECIALISE static inline __attribute__((always_inline))
-#else
-#define ER_SPECIALISE static inline
-#endif
 
 static inline unsigned char to_byte(float v)
 {
