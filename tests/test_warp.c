@@ -94,9 +94,9 @@ static void test_wide(void)
                         int in = 2.5 * x <= w - 0.5 && 2.5 * y <= h - 0.5;
                         wrong += (mask[x + w * y] == 255) != in || (!in && out[(size_t)c * (x + w * y)] != 9);
                     }
-                check(wrong == 0 && samples == 2 && valid == 240L * 16,
-                      "levels: %d wrong mask or fill values, %d samples, %ld valid", wrong, samples,
-                      valid);
+                check(wrong == 0 && samples == 1 && valid == 240L * 16,
+                      "levels (a uniform zoom-out: one level): %d wrong mask or fill values, "
+                      "%d samples, %ld valid", wrong, samples, valid);
                 er_warp_levels_free(&L);
             }
             er_image_delete(im);
@@ -107,9 +107,10 @@ static void test_wide(void)
 }
 
 /* The choice of er_warp_levels_build: one level, blurred by the mean of
- * the blurs needed, for a nearly uniform zoom-out (here by 1.3 and by 1.30
- * to 1.31: 0.66 px, within 0.1 px), the pyramid for a wider range or a
- * stronger shrink; one sample per shrunk pixel with the single level. */
+ * the blurs needed, for a nearly uniform zoom-out (by 1.30 to 1.31: 0.66
+ * px, within 0.1 px; by 2.5: at the resolution of octave 1), the pyramid for
+ * a wider range of scales; one sample per pixel with the single level, two
+ * with the pyramid. */
 static void test_level_choice(void)
 {
     er_error err;
@@ -130,7 +131,20 @@ static void test_level_choice(void)
               L.sigma1 == 0 && L.n == 3, "a wider range: the pyramid (n %d)", L.n);
     er_warp_levels_free(&L);
     check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 2.5, 2.5, 1, &err) == ER_OK &&
-              L.sigma1 == 0, "a strong shrink: the pyramid");
+              L.n == 2 && L.octave1 == 1 && L.level[1]->w == 32 &&
+              fabs(L.sigma1 - 0.8 * sqrt(2.5 * 2.5 - 1)) < 1e-12,
+          "a strong uniform shrink: one level at the resolution of octave 1");
+    S[0] = S[4] = 2.5;
+    samples = 0;
+    er_warp_levels_to_bytes(out, 1, NULL, 25, 19, &L, S, ER_INTERP_BICUBIC, 0, 1, &samples);
+    check(samples == 1, "one sample per pixel: %d", samples);
+    er_warp_levels_free(&L);
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 1.3, 2.5, 1, &err) == ER_OK &&
+              L.sigma1 == 0 && L.n == 4, "a wide range of scales: the pyramid (n %d)", L.n);
+    S[0] = 1.3;
+    samples = 0;
+    er_warp_levels_to_bytes(out, 1, NULL, 40, 19, &L, S, ER_INTERP_BICUBIC, 0, 1, &samples);
+    check(samples == 2, "two samples per pixel: %d", samples);
     er_warp_levels_free(&L);
     check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 0.5, 1.05, 1, &err) == ER_OK &&
               L.n == 1, "no shrink beyond 1.068: no level");

@@ -184,7 +184,7 @@ def test_antialiasing():
         mean = sum(vals) / len(vals)
         outs[name] = (float(k["antialias_samples"]),
                       math.sqrt(sum((v - mean) ** 2 for v in vals) / len(vals)))
-    assert outs["levels"][0] == 2, outs        # two levels blended
+    assert outs["levels"][0] == 1, outs        # a uniform zoom-out: one level
     assert outs["supersample"][0] == 10, outs  # n = ceil(2 x 1.96 sqrt(2.7^2 - 1))
     assert outs["none"][0] == 1
     assert outs["levels"][1] < 3 and outs["supersample"][1] < 3, outs   # filtered: grey
@@ -211,22 +211,54 @@ def test_antialiasing_quality():
     src = os.path.join(d, "waves.png")
     write_png(src, w, h, [max(0, min(255, int(round(val(x, y, 0)))))
                           for y in range(h) for x in range(w)])
-    for s in (1.3, 2.0, 3.1, 5.0):
+    # uniform zoom-outs (one level), then a projective map whose local scale
+    # runs from 1.4 to 7.5 across the output (the pyramid, two levels blended)
+    cases = [("s = %.1f" % s, [[1 / s, 0, 0], [0, 1 / s, 0], [0, 0, 1]],
+              int(w / s) - 2, int(h / s) - 2) for s in (1.3, 2.0, 3.1, 5.0)]
+    p = 0.005
+    cases.append(("projective", [[1 / 1.3, 0, 0], [0, 1 / 1.3, 0], [p / 1.3, 0, 1]], 120, 110))
+    for label, Hf, W, Hh in cases:
         Hm = os.path.join(d, "H.txt")
-        write_matrix(Hm, [[1 / s, 0, 0], [0, 1 / s, 0], [0, 0, 1]])
-        W, Hh = int(w / s) - 2, int(h / s) - 2
-        sig = 0.8 * math.sqrt(s * s - 1)
-        ref = [val(x * s, y * s, sig) for y in range(Hh) for x in range(W)]
-        psnr = {}
+        write_matrix(Hm, Hf)
+        # the inverse map and its local scale (largest singular value)
+        a, c = Hf[0][0], Hf[2][0]  # Hf = [[a, 0, 0], [0, a, 0], [c, 0, 1]]
+
+        def inv(x, y):
+            z = a - c * x           # H^-1 = [[1, 0, 0], [0, 1, 0], [-c, 0, a]] / a
+            return x / z, y / z
+
+        def scale(x, y):
+            e = 1e-3
+            u0, v0 = inv(x, y)
+            u1, v1 = inv(x + e, y)
+            u2, v2 = inv(x, y + e)
+            J = [[(u1 - u0) / e, (u2 - u0) / e], [(v1 - v0) / e, (v2 - v0) / e]]
+            t = sum(q * q for r in J for q in r)
+            det = J[0][0] * J[1][1] - J[0][1] * J[1][0]
+            return math.sqrt(0.5 * t + math.sqrt(max(0.0, 0.25 * t * t - det * det)))
+        ref, scales = [], []
+        for y in range(Hh):
+            for x in range(W):
+                u, v = inv(x, y)
+                ls = scale(x, y)
+                ref.append(val(u, v, 0.8 * math.sqrt(max(0.0, ls * ls - 1))))
+                if 8 <= x < W - 8 and 8 <= y < Hh - 8:
+                    scales.append(ls)
+        if label == "projective":
+            label = "s = %.1f to %.1f" % (min(scales), max(scales))
+        psnr, samples = {}, {}
         for name, flag in (("levels", []), ("supersample", ["--supersample"]),
                            ("none", ["--no-antialias"])):
             out = os.path.join(d, "o.png")
-            run(PROG, "--size", W, Hh, *flag, src, Hm, out, check=0)
+            k = kv(run(PROG, "--size", W, Hh, *flag, src, Hm, out, check=0).stdout)
+            samples[name] = int(k["antialias_samples"])
             _, _, _, o = read_png(out)
             err = [(o[i] - ref[i]) ** 2 for i in range(len(ref))
                    if 8 <= i % W < W - 8 and 8 <= i // W < Hh - 8]
             psnr[name] = 10 * math.log10(255 ** 2 / (sum(err) / len(err)))
-        print("     s = %.1f: PSNR levels %.1f, supersampling %.1f, none %.1f dB" % (
-            s, psnr["levels"], psnr["supersample"], psnr["none"]))
-        assert psnr["levels"] >= psnr["supersample"] - 0.1, (s, psnr)
-        assert psnr["levels"] > 40 and psnr["none"] < 30, (s, psnr)
+        print("     %s: PSNR levels %.1f (%d sample%s), supersampling %.1f, none %.1f dB" % (
+            label, psnr["levels"], samples["levels"], "s" if samples["levels"] > 1 else "",
+            psnr["supersample"], psnr["none"]))
+        assert samples["levels"] == (2 if "to" in label else 1), (label, samples)
+        assert psnr["levels"] >= psnr["supersample"] - 0.1, (label, psnr)
+        assert psnr["levels"] > 40 and psnr["none"] < 30, (label, psnr)

@@ -310,7 +310,8 @@ static void sample_levels(float *o, const er_warp_levels *L, double u, double v,
     int k = level_of(L, ls, &w), c = L->level[0]->c, i;
     float o2[4];
     if (L->sigma1 > 0) {
-        sample(o, L->level[1], u, v, interp);
+        sample(o, L->level[1], u * octave_scale[L->octave1], v * octave_scale[L->octave1],
+               interp);
         return;
     }
     {
@@ -599,7 +600,8 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
             int iu = ius[x - x0], iv = ivs[x - x0];
             kernel_at(a, in, u, v, iu, iv, u - iu, v - iv, interp, c);
         } else if (L->sigma1 > 0) { /* one level for all the shrunk pixels */
-            kernel(a, L->level[1], u, v, interp, c);
+            const double f1 = octave_scale[L->octave1];
+            kernel(a, L->level[1], u * f1, v * f1, interp, c);
         } else { /* sample_levels */
             double wt, f;
             int lv = level_at(L, log2(ls2), &wt);
@@ -914,8 +916,8 @@ static void *blur_rows(void *arg)
 
 /* The next level: src blurred by a Gaussian of standard deviation sigma
  * pixels (separable, mirrored borders, radius 3 sigma; none when sigma is
- * 0), then every step-th sample kept (step 1 or 2: the even rows and
- * columns, computed alone).  Rows then columns (blur_rows); the output rows
+ * 0), then every step-th sample kept (step 1, 2, 4, ...: the kept rows
+ * and columns computed alone).  Rows then columns (blur_rows); the output rows
  * shared among nthreads threads in contiguous blocks. */
 static er_image *next_level(const er_image *src, double sigma, int step, int nthreads,
                             er_error *err)
@@ -960,6 +962,34 @@ static er_image *next_level(const er_image *src, double sigma, int step, int nth
     return dst;
 }
 
+/* Level k of the pyramid from level k - 1 (src): the blur added to reach
+ * sigma_k = 0.8 sqrt(2^k - 1) input pixels from *prev (updated), in pixels
+ * of src's octave, then every other pixel kept when k starts an octave. */
+static er_image *pyramid_level(const er_image *src, int k, double *prev, int nthreads,
+                               er_error *err)
+{
+    double s = pow(2.0, 0.5 * k), want = 0.8 * sqrt(s * s - 1), f = ldexp(1.0, (k - 1) / 2);
+    double add2 = want * want - *prev * *prev;
+    int decimate = k / 2 > (k - 1) / 2;
+    *prev = want;
+    return next_level(src, add2 > 0 ? sqrt(add2) / f : 0, decimate ? 2 : 1, nthreads, err);
+}
+
+/* One level for every shrunk pixel: the input blurred by sigma (input
+ * pixels) and kept at the resolution of octave o (2^o <= the smallest
+ * scale), in one pass (next_level computes the kept samples alone). */
+static int single_level(er_warp_levels *L, er_image *in, double sigma, int o, int nthreads,
+                        er_error *err)
+{
+    L->level[1] = next_level(in, sigma, 1 << o, nthreads, err);
+    if (!L->level[1])
+        return ER_ERR;
+    L->n = 2;
+    L->sigma1 = sigma;
+    L->octave1 = o;
+    return ER_OK;
+}
+
 int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double min_scale,
                          double max_scale, int nthreads, er_error *err)
 {
@@ -970,16 +1000,15 @@ int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, doub
     L->level[0] = in;
     L->n = 1;
     if (max_scale > 1.068 && isfinite(max_scale)) {
-        /* the blur of IPOL's rule over the shrunk pixels: nearly uniform? */
+        /* the blur of IPOL's rule over the shrunk pixels: nearly uniform
+         * (within 0.1 px of octave o's pixels)? */
         double lo = fmax(min_scale, 1.068), s_lo = 0.8 * sqrt(lo * lo - 1);
         double s_hi = 0.8 * sqrt(max_scale * max_scale - 1);
-        if (s_hi <= 1.5 && s_hi - s_lo <= 0.1) {
-            L->sigma1 = 0.5 * (s_lo + s_hi);
-            L->level[1] = next_level(in, L->sigma1, 1, nthreads, err);
-            if (!L->level[1])
-                return ER_ERR;
-            L->n = 2;
-            if (er_warp_prepare(L->level[1], interp, nthreads, err) != ER_OK) {
+        int o = (int)floor(log2(lo));
+        o = o < 0 ? 0 : o > ER_WARP_LEVELS / 2 - 1 ? ER_WARP_LEVELS / 2 - 1 : o;
+        if (s_hi - s_lo <= 0.1 * ldexp(1.0, o)) {
+            if (single_level(L, in, 0.5 * (s_lo + s_hi), o, nthreads, err) != ER_OK ||
+                er_warp_prepare(L->level[1], interp, nthreads, err) != ER_OK) {
                 er_warp_levels_free(L);
                 return ER_ERR;
             }
@@ -993,17 +1022,11 @@ int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, doub
     if (n > ER_WARP_LEVELS)
         n = ER_WARP_LEVELS;
     for (k = 1; k < n; k++) {
-        const er_image *src = L->level[k - 1];
-        double s = pow(2.0, 0.5 * k), want = 0.8 * sqrt(s * s - 1), f = ldexp(1.0, (k - 1) / 2);
-        double add2 = want * want - prev * prev;
-        int decimate = k / 2 > (k - 1) / 2;
-        er_image *im = next_level(src, add2 > 0 ? sqrt(add2) / f : 0, decimate ? 2 : 1,
-                                  nthreads, err);
+        er_image *im = pyramid_level(L->level[k - 1], k, &prev, nthreads, err);
         if (!im)
             goto fail;
         L->level[k] = im;
         L->n = k + 1;
-        prev = want;
     }
     /* the spline's coefficients of every level but 0 (the caller's) */
     for (k = 1; k < L->n; k++)

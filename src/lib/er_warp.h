@@ -54,16 +54,18 @@ typedef struct {
     int n;
     er_image *level[ER_WARP_LEVELS];
     double sigma1; /* > 0: one level only, level 1 = the input blurred by
-                      sigma1 (the blur is nearly uniform over the output) */
+                      sigma1 (the blur is nearly uniform over the output), */
+    int octave1;   /* at the resolution of this octave (x' = x / 2^octave1) */
 } er_warp_levels;
 
 /* Build the levels needed for local scales in [min_scale, max_scale]
  * (er_warp_scale_range) from the input in, not yet prepared, on nthreads
  * threads; levels 1.. are owned by L (er_warp_levels_free).  When the blur
- * the shrunk pixels need varies by at most 0.1 px over the output and stays
- * under 1.5 px (a nearly uniform zoom-out, as most rectifications), one
- * level blurred by the mean of that range replaces the pyramid: one sample
- * per pixel. */
+ * the shrunk pixels need varies by at most 0.1 pixel of octave o over the
+ * output (2^o <= the smallest scale; a nearly uniform zoom-out, as most
+ * rectifications), one level - the pyramid up to octave o, then the blur
+ * that brings it to the mean of that range - replaces the pyramid: one
+ * sample per pixel. */
 int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double min_scale,
                          double max_scale, int nthreads, er_error *err);
 void er_warp_levels_free(er_warp_levels *L);
