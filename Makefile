@@ -100,10 +100,11 @@ $(B)/lib/%.o: src/lib/%.c src/lib/*.h | deps
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(INC_LIB) -c $< -o $@
 
-# the resampling kernels: -O3 vectorises their coordinate and prefilter
-# loops (scripts/bench_warp.py: bicubic 0.22 -> 0.18 s at 12 Mpx); the same
-# IEEE arithmetic (no -ffast-math, no contraction under -std=c99)
-$(B)/lib/er_warp.o: CFLAGS += -O3
+# the resampling kernels and the levels' blur: -O3 vectorises their
+# coordinate, prefilter and blur loops (scripts/bench_warp.py: bicubic 0.22
+# -> 0.18 s at 12 Mpx); the same IEEE arithmetic (no -ffast-math, no
+# contraction under -std=c99)
+$(B)/lib/er_warp.o $(B)/lib/er_warp_levels.o: CFLAGS += -O3
 
 $(B)/io/%.o: src/io/%.c src/lib/*.h src/io/*.h | deps
 	@mkdir -p $(@D)

@@ -40,6 +40,18 @@ int er_image_check_size(long w, long h, er_error *err);
  * (ITU-R BT.601, the weights of OpenCV's cvtColor); a copy when im is grey. */
 er_image *er_image_grey(const er_image *im, er_error *err);
 
+/* The half-sample symmetric extension of n samples: the index of sample i
+ * (any integer) among 0 .. n - 1, s(-1 - k) = s(k), s(n + k) = s(n - 1 - k);
+ * the boundary of every filter and interpolation here. */
+static inline int er_image_mirror(int i, int n)
+{
+    if (n == 1)
+        return 0;
+    while (i < 0 || i >= n)
+        i = i < 0 ? -1 - i : 2 * n - 1 - i;
+    return i;
+}
+
 #ifdef __cplusplus
 }
 #endif

@@ -31,15 +31,6 @@ void er_reduce_size(int w, int h, double max_pixels, int *w_out, int *h_out)
         (*w_out > *h_out ? (*w_out)-- : (*h_out)--);
 }
 
-static int mirror(int i, int n)
-{
-    if (n == 1)
-        return 0;
-    while (i < 0 || i >= n)
-        i = i < 0 ? -i - 1 : 2 * n - 1 - i;
-    return i;
-}
-
 /* The taps of one 1-D pass: output sample i (of n_out) is taken at
  * u = (i + 0.5) s - 0.5 after a Gaussian of standard deviation sigma (0:
  * linear interpolation only), sampled at the input's integer positions
@@ -88,7 +79,7 @@ static void apply_taps(float *out, long os, const float *p, long ps, int n, cons
                 acc += w[k] * p[(j + k) * ps];
         else
             for (k = 0; k < t->taps; k++)
-                acc += w[k] * p[mirror(j + k, n) * ps];
+                acc += w[k] * p[er_image_mirror(j + k, n) * ps];
         out[i * os] = (float)acc;
     }
 }
@@ -123,7 +114,7 @@ er_image *er_reduce(const er_image *im, int w_out, int h_out, er_error *err)
             float *o = out->data + (size_t)c * w_out * y;
             size_t n = (size_t)c * w_out, i;
             for (k = 0; k < ty.taps; k++) {
-                const float *row = tmp->data + n * mirror(ty.j0[y] + k, im->h);
+                const float *row = tmp->data + n * er_image_mirror(ty.j0[y] + k, im->h);
                 float w = ty.wt[(size_t)y * ty.taps + k];
                 for (i = 0; i < n; i++)
                     o[i] += w * row[i];
