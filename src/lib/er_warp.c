@@ -272,11 +272,16 @@ static const double octave_scale[ER_WARP_LEVELS / 2 + 1] = {
 /* The same from t = 2 log2(ls) = log2(ls^2). */
 static int level_at(const er_warp_levels *L, double t, double *w)
 {
-    int k = t >= 0 ? (int)t : (int)floor(t); /* floor (a call without SSE4.1) */
-    if (k >= L->n - 1) {
+    int k;
+    if (!(t < L->n - 1)) { /* beyond the last level (or not finite): the last */
         *w = 0;
         return L->n - 1;
     }
+    if (!(t > 0)) { /* no shrink: level 0 alone */
+        *w = 0;
+        return 0;
+    }
+    k = (int)t; /* floor, t > 0 (floor() is a call without SSE4.1) */
     *w = t - k;
     return k;
 }
