@@ -152,6 +152,39 @@ static void test_level_choice(void)
     er_image_delete(im);
 }
 
+/* A map whose line at infinity crosses the output (z = 0 at x = 25) and
+ * that shrinks without bound near it: the levels are built for the scale
+ * range found, every pixel is either inside (mask 255, where H^-1 lands in
+ * the image) or the fill; nothing undefined (the sanitizer suite runs it). */
+static void test_horizon(void)
+{
+    er_error err;
+    const int w = 64, h = 48;
+    er_image *im = er_image_new(w, h, 3, &err);
+    double Hi[9] = {40, 0, 0, 0, 40, 0, 1.6, 0, -40}, smin, smax;
+    unsigned char out[64 * 48 * 3], mask[64 * 48];
+    er_warp_levels L;
+    int x, y, bad = 0, samples = 0;
+    long valid;
+    for (x = 0; x < w * h * 3; x++)
+        im->data[x] = (float)(x % 255);
+    er_warp_scale_range(Hi, w, h, &smin, &smax);
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, smin, smax, 2, &err) == ER_OK,
+          "levels: %s", err.msg);
+    valid = er_warp_levels_to_bytes(out, 3, mask, w, h, &L, Hi, ER_INTERP_BICUBIC, 7, 2,
+                                    &samples);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            double z = Hi[6] * x + Hi[8], u = Hi[0] * x / z, v = Hi[4] * y / z;
+            int in = z != 0 && u >= -0.5 && u <= w - 0.5 && v >= -0.5 && v <= h - 0.5;
+            bad += (mask[x + w * y] == 255) != in;
+            bad += !in && out[3 * (x + w * y)] != 7;
+        }
+    check(bad == 0 && valid > 0, "horizon: %d wrong pixels, %ld valid", bad, valid);
+    er_warp_levels_free(&L);
+    er_image_delete(im);
+}
+
 int main(void)
 {
     er_error err;
@@ -227,5 +260,6 @@ int main(void)
     test_spline_threads();
     test_wide();
     test_level_choice();
+    test_horizon();
     return check_report("test_warp");
 }
