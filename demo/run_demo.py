@@ -12,7 +12,8 @@ Steps: to_png (JPEG, TIFF, BMP inputs; PNG are copied as they are) ->
 sift_match (on copies reduced to --match-max-pixels, the matches taken back
 to the full images) -> orsa_fundamental -> each rectifier -> rectify_metrics
 -> warp_epipolar (rectified images with epipolar lines and inliers, the same
-lines on the original images) -> compose_pair (side-by-side composites).
+lines on the original images) -> compose_pair (side-by-side composites;
+rectify_polar writes its own, from the images in memory).
 'all' runs every uncalibrated method, and the calibrated one too when camera
 matrices are given.  A method that fails is reported with its reason and the
 others still run.  When the chain cannot run at all (too few matches, no
