@@ -8,7 +8,7 @@ refusals."""
 import math
 import os
 
-from testlib import assert_error, kv, read_matches, run, shared, tmpdir, write_png
+from testlib import assert_error, fit_pair, kv, read_matches, run, shared, tmpdir, write_png
 
 W = H = 256
 FOCAL = 220.0
@@ -164,14 +164,8 @@ def test_orsa_F_on_rendered_pair():
 
 def test_corridor_and_books_and_maps():
     d = tmpdir()
-    ims = []
-    for n in ("corridor0", "corridor1"):
-        dst = os.path.join(d, n + ".png")
-        run("to_png", shared("polarect", n + ".jpg"), dst, check=0)
-        ims.append(dst)
-    m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "i.txt"))
-    run("sift_match", "--ratio", 0.8, ims[0], ims[1], m, check=0)
-    run("orsa_fundamental", ims[0], ims[1], m, F, inl, check=0)
+    ims, m, F, inl = fit_pair(d, shared("polarect", "corridor0.jpg"),
+                              shared("polarect", "corridor1.jpg"))
     maps = [os.path.join(d, "map%d.txt" % k) for k in (0, 1)]
     k = polar(ims[0], ims[1], F, inl, d, "--lines", 8)
     k = kv(run("rectify_polar", ims[0], ims[1], F, inl, os.path.join(d, "p0.png"),
@@ -192,8 +186,7 @@ def test_corridor_and_books_and_maps():
     # books: epipole near image 0; every inlier kept, canvases mostly image
     from testlib import DEMO_DATA
     L, R = (os.path.join(DEMO_DATA, "books", n) for n in ("left.png", "right.png"))
-    run("sift_match", "--ratio", 0.8, L, R, m, check=0)
-    run("orsa_fundamental", L, R, m, F, inl, check=0)
+    _, m, F, inl = fit_pair(d, L, R)
     k = polar(L, R, F, inl, d)
     assert int(k["inliers_located"]) == len(read_matches(inl)), k
     assert min(float(v) for v in k["valid_fraction"].split()) >= 0.4, k
@@ -205,9 +198,7 @@ def test_composite_in_memory():
     from testlib import DEMO_DATA
     d = tmpdir()
     L, R = (os.path.join(DEMO_DATA, "books", n) for n in ("left.png", "right.png"))
-    m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "i.txt"))
-    run("sift_match", "--ratio", 0.8, L, R, m, check=0)
-    run("orsa_fundamental", L, R, m, F, inl, check=0)
+    _, m, F, inl = fit_pair(d, L, R)
     o0, o1, c, ref = (os.path.join(d, n) for n in ("o0.png", "o1.png", "c.png", "ref.png"))
     for budget in (0, 150000):
         k = kv(run("rectify_polar", "--lines", 7, "--composite", c, "--composite-max-pixels",
@@ -263,7 +254,7 @@ def _opposite_sides(side):
     with open(Fp, "w") as f:
         for r in F:
             f.write(" ".join("%.17g" % v for v in r) + "\n")
-    G0i, G1i = _inv(G0), _inv(G1)
+    G0i = _inv(G0)
     inl = os.path.join(d, "i.txt")
     n = 0
     with open(inl, "w") as f:

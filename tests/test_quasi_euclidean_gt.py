@@ -13,7 +13,7 @@ import math
 import os
 import random
 
-from testlib import BUILD, kv, run, shared, tmpdir, write_png
+from testlib import fit_pair, kv, run, shared, tmpdir, write_png
 
 
 def mul(A, B):
@@ -122,14 +122,8 @@ def test_chess_raw_stays_euclidean():
     lens distortion: the focal is bounded, the images are not squashed, the
     canvas stays near the input's size, the row error near Loop-Zhang's."""
     d = tmpdir()
-    ims = []
-    for s in ("left06", "right06"):
-        dst = os.path.join(d, s + ".png")
-        run("to_png", shared("chess-raw", s + ".jpg"), dst, check=0)
-        ims.append(dst)
-    m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "i.txt"))
-    run("sift_match", "--ratio", 0.8, ims[0], ims[1], m, check=0)
-    run("orsa_fundamental", ims[0], ims[1], m, F, inl, check=0)
+    ims, m, F, inl = fit_pair(d, shared("chess-raw", "left06.jpg"),
+                              shared("chess-raw", "right06.jpg"))
     out = {}
     for meth in ("quasi_euclidean", "loop_zhang"):
         H0, H1 = os.path.join(d, meth + "0.txt"), os.path.join(d, meth + "1.txt")
