@@ -50,6 +50,38 @@ def test_synthetic_homography():
     assert abs(mx) < 0.15 and abs(my) < 0.15, (mx, my)
 
 
+def median_error(m, H):
+    """Median distance of x1 to H x0 over the matches (those within 3 px)."""
+    e = sorted(math.hypot(u - x1, v - y1) for (u, v), x1, y1 in
+               ((apply_h(H, r[0], r[1]), r[2], r[3]) for r in m))
+    e = [x for x in e if x < 3]
+    return e[len(e) // 2], len(e)
+
+
+def test_subpixel_refinement_closer_to_truth():
+    """--subpixel affine (the default) brings x1 closer to the true
+    correspondence than SIFT's keypoint: rotations of both signs (the frame
+    of OpenCV's angles) and a scale change, measured against the homography."""
+    d = tmpdir()
+    for angle, scale in ((30, 1.3), (-50, 0.8)):
+        H = similarity(angle, scale, 306, 229.5, 1.7, -0.6)
+        warped = os.path.join(d, "warped.png")
+        run("tool_warp", LEFT, warped, 612, 459, *[v for r in H for v in r], check=0)
+        err = {}
+        for mode in ("none", "affine"):
+            out = os.path.join(d, "m_%s.txt" % mode)
+            p = run("sift_match", "--ratio", "0.8", "--subpixel", mode, LEFT, warped, out, check=0)
+            err[mode] = median_error(read_matches(out), H)
+            if mode == "affine":
+                k = kv(p.stdout)
+                assert int(k["refined"]) == len(read_matches(out)), k
+                # few matches rejected on a clean synthetic pair
+                assert int(k["rejected"]) <= 0.1 * (int(k["refined"]) + int(k["rejected"])), k
+        (e0, n0), (e1, n1) = err["none"], err["affine"]
+        assert n1 >= 0.9 * n0, (angle, err)
+        assert e1 < 0.08 and e1 < e0 / 3, (angle, err)
+
+
 def test_default_pair():
     d = tmpdir()
     out = os.path.join(d, "m.txt")
@@ -136,7 +168,7 @@ def test_bad_inputs():
         assert p.stderr.startswith("sift_match: ") and "usage:" in p.stderr
         assert not os.path.exists(out)
     p = run("sift_match", "--help")
-    assert p.returncode == 0 and "--ratio" in p.stdout and "(default 0.6)" in p.stdout
+    assert p.returncode == 0 and "--ratio" in p.stdout and "(default 0.8)" in p.stdout
 
 
 def mat_mul(A, B):

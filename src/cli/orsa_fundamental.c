@@ -90,6 +90,8 @@ static int run(char **pos, const er_fund_params *p, er_error *err)
            res.final_log10_nfa, res.final_inliers, res.final_precision);
     printf("iterations=%d\nhomography_fraction=%.4g\n", res.iterations,
            res.homography_fraction);
+    printf("sigma_px=%.6g\nrows_uncertainty_px=%.6g\nrows_uncertainty_corner_px=%.6g\n",
+               res.sigma, res.rows_std_rms, res.rows_std_corner);
     print_epipole("epipole0", res.e0);
     print_epipole("epipole1", res.e1);
     r = ER_OK;
@@ -102,7 +104,7 @@ done:
 
 typedef struct {
     double precision, ransac;
-    int iterations, seed, refine, allowdeg, exhaustive;
+    int iterations, seed, refine, allowdeg, exhaustive, robust;
 } opts_t;
 
 static int body(char **pos, int npos, void *ctx, er_error *err)
@@ -118,6 +120,7 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     p.seed = o->seed ? (unsigned)o->seed : (unsigned)time(NULL);
     p.refine = o->refine ? er_fund_refine_sampson : NULL;
     p.check_degenerate = !o->allowdeg;
+    p.robust = o->robust;
     return run(pos, &p, err);
 }
 
@@ -139,6 +142,10 @@ int main(int argc, char **argv)
          "random seed (0 = from the clock)", 0},
         {"refine", ER_OPT_FLAG, &o.refine, NULL, 0, 0, NULL, NULL,
          "refine F by the Sampson error (Ceres) after the 8-point refit", 0},
+        {"robust", ER_OPT_FLAG, &o.robust, NULL, 0, 0, NULL, NULL,
+         "the final F is the robust fit over every distinct match (Cauchy loss on the "
+         "Sampson residual, Levenberg-Marquardt on a rank-2 F) instead of the 8-point refit "
+         "of ORSA's inliers", 0},
         {"allow-degenerate", ER_OPT_FLAG, &o.allowdeg, NULL, 0, 0, NULL, NULL,
          "output F even when one homography explains the inliers", 0},
     };
@@ -152,7 +159,10 @@ int main(int argc, char **argv)
         "stdout: matches=, inliers=, log10_nfa=, precision_px=, rms_error_px=,\n"
         "  max_error_px=, iterations=, epipole0=, epipole1= (x y, or at_infinity dx dy),\n"
         "  final_log10_nfa=, final_inliers=, final_precision_px= (the output F judged over\n"
-        "  every distinct match, ambiguous ones included, as IPOL's reference counts)\n",
+        "  every distinct match, ambiguous ones included, as IPOL's reference counts);\n"
+        "  sigma_px= (noise of the inliers' Sampson residual, MAD),\n"
+        "  rows_uncertainty_px= (predicted rows error over a 5x5 grid of im0, RMS, px),\n"
+        "  rows_uncertainty_corner_px= (its largest at im0's corners)\n",
         opts, (int)(sizeof opts / sizeof *opts), 5, 5, "iiioo"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "er_constants.h"
 #include "er_cli.h"
 #include "er_compose.h"
 #include "er_draw.h"
@@ -144,7 +145,7 @@ static int write_map(const char *path, const er_polar *p, int k, er_error *err)
         if (p->dir[k] > 0)
             fprintf(f, "%.17g %.17g\n", p->theta[k][i], p->r0[k][i]);
         else /* e + (r0 - j) u = e + (-r0 + j) (-u): the same formula */
-            fprintf(f, "%.17g %.17g\n", p->theta[k][i] + 3.14159265358979323846, -p->r0[k][i]);
+            fprintf(f, "%.17g %.17g\n", p->theta[k][i] + ER_PI, -p->r0[k][i]);
     return er_atomic_commit(&a, err);
 }
 
@@ -179,10 +180,10 @@ static void figures(const er_polar *p, const er_match *m, int n)
             !er_polar_locate(p, 1, m[i].x1, m[i].y1, &r1, &c1))
             continue;
         a0 = theta_at(p, r0);
-        dt = remainder(a0 - theta_at(p, r1), 2 * 3.14159265358979323846);
-        if (fabs(dt) > 0.5 * 3.14159265358979323846) {
+        dt = remainder(a0 - theta_at(p, r1), 2 * ER_PI);
+        if (fabs(dt) > 0.5 * ER_PI) {
             conflicts++;
-            dt = remainder(dt, 3.14159265358979323846);
+            dt = remainder(dt, ER_PI);
         }
         i0 = (int)floor(r0) < p->rows - 1 ? (int)floor(r0) : p->rows - 2;
         step = fabs(p->theta[0][i0 + 1] - p->theta[0][i0]);

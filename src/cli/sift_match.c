@@ -5,6 +5,7 @@
  * IJCV 60(2), 2004, doi:10.1023/B:VISI.0000029664.99615.94.
  * Keypoints and descriptors by OpenCV (er_sift.h); matching here (er_nn.h).
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,7 @@
 #include "er_png.h"
 #include "er_reduce.h"
 #include "er_sift.h"
+#include "er_subpixel.h"
 
 #define PROG "sift_match"
 
@@ -43,13 +45,70 @@ static er_image *load_grey(const char *path, double max_pixels, double *sx, doub
     return r;
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 /* Exhaustive search up to this many keypoints in both images, FLANN above
  * ('auto'): 5000 x 5000 exhaustive pairs take about 0.2 s. */
 #define AUTO_EXACT_MAX 5000
 
+/* The matches' x1 refined to sub-pixel accuracy (er_subpixel.h); the
+ * matches whose refinement fails are removed.  Prints refined=, rejected=
+ * and the median move of x1. */
+static int refine_matches(er_match *m, int *n, const er_features *f0, const er_features *f1,
+                          const er_image *g0, const er_image *g1, er_error *err)
+{
+    er_subpixel_params p;
+    er_keypoint *k0 = malloc((size_t)(*n ? *n : 1) * sizeof *k0);
+    er_keypoint *k1 = malloc((size_t)(*n ? *n : 1) * sizeof *k1);
+    unsigned char *kept = malloc((size_t)(*n ? *n : 1));
+    er_match *before = malloc((size_t)(*n ? *n : 1) * sizeof *before);
+    int i, j, nk, r = ER_ERR;
+    if (!k0 || !k1 || !kept || !before) {
+        er_fail(err, ER_ERR_ALLOC, "out of memory refining the matches");
+        goto done;
+    }
+    er_subpixel_params_default(&p);
+    memcpy(before, m, (size_t)*n * sizeof *m);
+    if (er_subpixel_frames(k0, k1, m, *n, f0, f1, err) != ER_OK)
+        goto done;
+    if ((nk = er_subpixel_refine(m, kept, *n, k0, k1, g0, g1, &p, err)) < 0)
+        goto done;
+    {
+        /* the median move, in the matched images' pixels */
+        double *d = malloc((size_t)(*n ? *n : 1) * sizeof *d);
+        int nd = 0;
+        if (!d) {
+            er_fail(err, ER_ERR_ALLOC, "out of memory refining the matches");
+            goto done;
+        }
+        for (i = 0; i < *n; i++)
+            if (kept[i])
+                d[nd++] = hypot(m[i].x1 - before[i].x1, m[i].y1 - before[i].y1);
+        qsort(d, (size_t)nd, sizeof *d, cmp_double);
+        printf("refined=%d\nrejected=%d\nrefined_median_move_px=%.4f\n", nk, *n - nk,
+               nd ? d[nd / 2] : 0.0);
+        free(d);
+    }
+    for (i = j = 0; i < *n; i++)
+        if (kept[i])
+            m[j++] = m[i];
+    *n = j;
+    r = ER_OK;
+done:
+    free(k0);
+    free(k1);
+    free(kept);
+    free(before);
+    return r;
+}
+
 static int run(const char *in0, const char *in1, const char *out, double ratio,
                int mutual, int max_features, double max_pixels, const char *matcher,
-               int checks, er_error *err)
+               int checks, int subpixel, er_error *err)
 {
     double sx[2] = {1, 1}, sy[2] = {1, 1};
     const char *in[2] = {in0, in1};
@@ -72,12 +131,6 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
             goto done;
     if (er_sift_detect_pair(&f[0], &f[1], g[0], g[1], max_features, err) != ER_OK)
         goto done;
-    for (k = 0; k < 2; k++)
-        for (i = 0; i < f[k]->n; i++) {
-            f[k]->kp[i].x = (float)er_reduce_to_full(f[k]->kp[i].x, sx[k]);
-            f[k]->kp[i].y = (float)er_reduce_to_full(f[k]->kp[i].y, sy[k]);
-            f[k]->kp[i].scale *= (float)(0.5 * (sx[k] + sy[k]));
-        }
     {
         int flann = strcmp(matcher, "flann") == 0 ||
                     (strcmp(matcher, "auto") == 0 && f[0]->n > AUTO_EXACT_MAX &&
@@ -86,6 +139,17 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
                    : er_nn_match(&m, &n, f[0], f[1], ratio, mutual, err)) != ER_OK)
             goto done;
         printf("matcher=%s\n", flann ? "flann" : "exact");
+    }
+    if (subpixel && refine_matches(m, &n, f[0], f[1], g[0], g[1], err) != ER_OK)
+        goto done;
+    /* the coordinates of the images SIFT ran on, taken back to the files' */
+    for (i = 0; i < n; i++) {
+        m[i].x0 = (float)er_reduce_to_full(m[i].x0, sx[0]);
+        m[i].y0 = (float)er_reduce_to_full(m[i].y0, sy[0]);
+        m[i].x1 = subpixel ? er_reduce_to_full(m[i].x1, sx[1])
+                           : (float)er_reduce_to_full(m[i].x1, sx[1]);
+        m[i].y1 = subpixel ? er_reduce_to_full(m[i].y1, sy[1])
+                           : (float)er_reduce_to_full(m[i].y1, sy[1]);
     }
     if (er_matches_write(out, m, n, err) != ER_OK)
         goto done;
@@ -105,7 +169,7 @@ typedef struct {
     double ratio;
     int mutual, max_features, checks;
     double max_pixels;
-    const char *matcher;
+    const char *matcher, *subpixel;
 } opts_t;
 
 static int body(char **pos, int npos, void *ctx, er_error *err)
@@ -113,14 +177,14 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     const opts_t *o = ctx;
     (void)npos;
     return run(pos[0], pos[1], pos[2], o->ratio, o->mutual, o->max_features, o->max_pixels,
-               o->matcher, o->checks, err);
+               o->matcher, o->checks, strcmp(o->subpixel, "affine") == 0, err);
 }
 
 int main(int argc, char **argv)
 {
     opts_t o;
     const er_opt opts[] = {
-        {"ratio", ER_OPT_DOUBLE, &o.ratio, "0.6", 1e-6, 1.0, NULL, "R",
+        {"ratio", ER_OPT_DOUBLE, &o.ratio, "0.8", 1e-6, 1.0, NULL, "R",
          "Lowe's ratio: keep a match when d1 < R d2", 0},
         {"mutual", ER_OPT_FLAG, &o.mutual, NULL, 0, 0, NULL, NULL,
          "keep only mutual nearest neighbours", 0},
@@ -131,6 +195,10 @@ int main(int argc, char **argv)
          "keypoints in both images)", 0},
         {"flann-checks", ER_OPT_INT, &o.checks, "256", 1, 100000, NULL, "C",
          "leaves FLANN visits per query (more: closer to exhaustive)", 0},
+        {"subpixel", ER_OPT_CHOICE, &o.subpixel, "affine", 0, 0, "affine|none", NULL,
+         "x1 refined by affine patch alignment (Lucas-Kanade from the keypoints' scales and "
+         "orientations; the matches that do not converge removed), or left at SIFT's keypoint",
+         0},
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
          "match on copies reduced to at most P pixels (Gaussian prefilter), the match "
          "coordinates taken back to the full images (0 = full size)", 0},
@@ -140,7 +208,9 @@ int main(int argc, char **argv)
         "SIFT keypoints of both images (OpenCV), matched by nearest neighbour and ratio test.",
         "  im0.png, im1.png  input images (any PNG; colour is converted to grey)\n"
         "  matches.txt       output, one match per line: x0 y0 x1 y1\n"
-        "stdout: keypoints0=, keypoints1=, matches=, matched_size0=, matched_size1= lines\n"
+        "stdout: keypoints0=, keypoints1=, matches=, matched_size0=, matched_size1= lines;\n"
+        "  with --subpixel affine also refined=, rejected= (matches removed) and\n"
+        "  refined_median_move_px= (median move of x1, matched images' pixels)\n"
         "(matched_size: the size SIFT ran at, the image's own unless --max-pixels)\n",
         opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio"};
     return er_cli_run(&cli, argc, argv, body, &o);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "er_fund_robust.h"
 #include "er_fundamental.h"
 #include "er_homography.h"
 #include "er_linalg.h"
@@ -22,6 +23,8 @@ void er_fund_params_default(er_fund_params *p)
     p->refine = NULL; /* measured: no gain on gt-warped (README.txt) */
     p->check_degenerate = 1;
     p->degenerate_fraction = 0.9;
+    p->robust = 0; /* measured on gt-warped: the 8-point refit of the refined
+                      matches' inliers is as good or better (README.txt) */
 }
 
 /* ---- the F problem for ORSA: 7-point samples, max of the two distances */
@@ -142,6 +145,7 @@ typedef struct {
     unsigned char *din;  /* ORSA's flags over d */
     er_match *inl;       /* the inliers */
     int k;
+    int w0, h0;          /* size of image 0 */
     er_rng rng;
 } fund_work;
 
@@ -276,6 +280,19 @@ static int stage_refit(fund_work *w, er_fund_result *res, const er_fund_params *
     memcpy(res->F, F8, sizeof F8);
     if (p->refine && p->refine(res->F, w->inl, w->k, err) != ER_OK)
         return ER_ERR;
+    {
+        /* the robust fit, or (p->robust = 0) only the uncertainty of F */
+        er_fund_robust_params rp;
+        er_fund_robust_result rr;
+        er_fund_robust_params_default(&rp);
+        if (!p->robust)
+            rp.iterations = 0;
+        if (er_fund_robust(res->F, &rr, w->d, w->nd, w->din, w->w0, w->h0, &rp, err) != ER_OK)
+            return ER_ERR;
+        res->sigma = rr.sigma;
+        res->rows_std_rms = rr.rows_std_rms;
+        res->rows_std_corner = rr.rows_std_corner;
+    }
     return ER_OK;
 }
 
@@ -404,6 +421,8 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
         return er_fail(err, ER_ERR, "only %d matches: at least 8 distinct matches are needed", n);
     w.m = m;
     w.n = n;
+    w.w0 = w0;
+    w.h0 = h0;
     w.kind = malloc((size_t)n);
     w.idx = malloc((size_t)n * sizeof *w.idx);
     w.scratch = malloc((size_t)n * sizeof *w.scratch);

@@ -31,6 +31,13 @@ typedef struct {
     int check_degenerate;    /* 1: refuse planar / pure-rotation configurations */
     double degenerate_fraction; /* fraction of inliers explained by one
                                    homography above which F is refused (0.9) */
+    int robust;              /* 1: the final F is the robust fit of
+                                er_fund_robust.h over every distinct match
+                                (Cauchy loss on the Sampson residual); 0
+                                (suggested, measured as good or better on
+                                gt-warped): the 8-point refit of the inliers
+                                (the published pipeline).  The uncertainty
+                                of the final F is computed either way. */
 } er_fund_params;
 
 /* Suggested values. */
@@ -51,6 +58,10 @@ typedef struct {
      * matches and the threshold of its best cut */
     double final_log10_nfa, final_precision;
     int final_inliers;
+    /* the noise of the Sampson residual (MAD),
+     * the predicted rows error (std of the epipolar line's position in image
+     * 1) over a 5x5 grid of image 0 (RMS) and its largest at the corners */
+    double sigma, rows_std_rms, rows_std_corner;
 } er_fund_result;
 
 /* Estimate F from n matches between images of sizes (w0, h0) and (w1, h1).

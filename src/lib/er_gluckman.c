@@ -23,6 +23,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "er_constants.h"
 #include "er_fundamental.h"
 #include "er_linalg.h"
 #include "er_gluckman.h"
@@ -124,10 +125,10 @@ int er_rectify_gluckman(double *H0, double *H1, const er_rect_input *in, er_erro
         fy = c1y - b * dist;
         th1 = atan2(a, -b); /* direction (-b, a) of the line */
         /* keep the rotation within (-90, 90] degrees */
-        if (th1 > 0.5 * 3.14159265358979323846)
-            th1 -= 3.14159265358979323846;
-        if (th1 <= -0.5 * 3.14159265358979323846)
-            th1 += 3.14159265358979323846;
+        if (th1 > 0.5 * ER_PI)
+            th1 -= ER_PI;
+        if (th1 <= -0.5 * ER_PI)
+            th1 += ER_PI;
         rigid(T1, fx, fy, th1);
     }
     if (!er_mat3_inverse(T0i, T0) || !er_mat3_inverse(T1i, T1))

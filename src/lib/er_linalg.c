@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define ER_PI 3.14159265358979323846
+#include "er_constants.h"
 
 void er_mat3_mul(double *C, const double *A, const double *B)
 {

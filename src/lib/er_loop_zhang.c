@@ -29,6 +29,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "er_constants.h"
 #include "er_fundamental.h"
 #include "er_linalg.h"
 #include "er_loop_zhang.h"
@@ -139,7 +140,7 @@ int er_rectify_loop_zhang(double *H0, double *H1, const er_rect_input *in, er_er
         best = objective(f, th);
     }
     /* exact minimisation over the angle (period pi) */
-    th = er_minimize_1d(objective_fn, f, th, 0, 3.14159265358979323846, 3600, 1, 60, &best);
+    th = er_minimize_1d(objective_fn, f, th, 0, ER_PI, 3600, 1, 60, &best);
     if (!isfinite(objective(f, th)))
         return er_fail(err, ER_ERR, "Loop-Zhang: no valid projective transform");
     z[0] = cos(th);

@@ -8,7 +8,7 @@
 
 #include "er_fundamental.h"
 
-#define PI 3.14159265358979323846
+#include "er_constants.h"
 
 /* The radii [a, b] (a >= 0) where the half-line e + r (c, s) meets the
  * image domain [-0.5, w - 0.5] x [-0.5, h - 0.5]; 0 when it misses it. */
@@ -53,10 +53,10 @@ static double angle1(const double *F, int sign, double th0)
 
 static double unwrap(double a, double ref)
 {
-    while (a - ref > PI)
-        a -= 2 * PI;
-    while (a - ref < -PI)
-        a += 2 * PI;
+    while (a - ref > ER_PI)
+        a -= 2 * ER_PI;
+    while (a - ref < -ER_PI)
+        a += 2 * ER_PI;
     return a;
 }
 
@@ -72,8 +72,8 @@ static void wedge(double *a, double *b, const double *e, int w, int h)
     double X[4] = {-0.5, w - 0.5, w - 0.5, -0.5}, Y[4] = {-0.5, -0.5, h - 0.5, h - 0.5};
     int k;
     if (inside(e, w, h)) {
-        *a = ref - PI;
-        *b = ref + PI;
+        *a = ref - ER_PI;
+        *b = ref + ER_PI;
         return;
     }
     *a = HUGE_VAL;

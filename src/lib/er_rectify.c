@@ -202,8 +202,19 @@ int er_disparity_range(er_disparity *d, const double *H0, const double *H1,
         qsort(v, (size_t)k, sizeof *v, cmp_double);
         d->raw_min = v[0];
         d->raw_max = v[k - 1];
-        lo = quantile(v, k, ER_DISPARITY_QUANTILE);
-        hi = quantile(v, k, 1 - ER_DISPARITY_QUANTILE);
+        {
+            /* Tukey's far-out fences first: a few false inliers far along
+             * their epipolar lines must not stretch the percentiles */
+            double q1 = quantile(v, k, 0.25), q3 = quantile(v, k, 0.75);
+            double f0 = q1 - ER_DISPARITY_FENCE * (q3 - q1), f1 = q3 + ER_DISPARITY_FENCE * (q3 - q1);
+            int a = 0, b = k;
+            while (a < b && v[a] < f0)
+                a++;
+            while (b > a && v[b - 1] > f1)
+                b--;
+            lo = quantile(v + a, b - a, ER_DISPARITY_QUANTILE);
+            hi = quantile(v + a, b - a, 1 - ER_DISPARITY_QUANTILE);
+        }
         margin = ER_DISPARITY_MARGIN * (hi - lo) + ER_DISPARITY_MARGIN_PX;
         d->min = lo - margin;
         d->max = hi + margin;
@@ -385,10 +396,16 @@ static int frame_window(double *const *Hk, int *W, int *H, double *t, const er_r
         double rx0 = 0, ry0 = 0, rx1 = 0, ry1 = 0;
         double bx0 = g.have_inliers ? g.bx0 : 1, bx1 = g.have_inliers ? g.bx1 : 0;
         if (largest_valid(&rx0, &ry0, &rx1, &ry1, &g, bx0, g.by0, bx1, g.by1)) {
-            x0 = rx0 + 0.5;  /* stay half a pixel inside */
+            x0 = rx0 + 0.5;  /* stay half a pixel inside, */
             x1 = rx1 - 0.5;
             y0 = ry0 + 0.5;
             y1 = ry1 - 0.5;
+            if (g.have_inliers) { /* but never cut an inlier off */
+                x0 = fmin(x0, g.bx0);
+                x1 = fmax(x1, g.bx1);
+                y0 = fmin(y0, g.by0);
+                y1 = fmax(y1, g.by1);
+            }
         } else if (g.have_inliers) {
             x0 = g.bx0 - 2;
             x1 = g.bx1 + 2;

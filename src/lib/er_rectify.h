@@ -75,7 +75,8 @@ int er_rect_check_inliers(const double *F, const er_match *m, int n, er_error *e
 
 /* The disparity d = x1' - x0' of the inliers after rectification:
  * raw min and max, and a robust range [min, max]: the 0.5th to 99.5th
- * percentiles widened on each side by ER_DISPARITY_MARGIN times their width
+ * percentiles of those inside Tukey's far-out fences (Q1 - 3 IQR, Q3 + 3
+ * IQR: Tukey, "Exploratory data analysis", 1977, 2.5) widened on each side by ER_DISPARITY_MARGIN times their width
  * plus ER_DISPARITY_MARGIN_PX pixels (false inliers lying on their epipolar
  * lines inflate the raw range), with the fraction of the inliers inside it
  * and the centre of the percentiles.  On the gt-warped pairs it holds >= 99.1%
@@ -83,6 +84,7 @@ int er_rect_check_inliers(const double *F, const er_match *m, int n, er_error *e
  * percentiles (scripts/bench_framing.py). */
 #define ER_DISPARITY_QUANTILE 0.005
 #define ER_DISPARITY_MARGIN 0.035
+#define ER_DISPARITY_FENCE 3.0
 #define ER_DISPARITY_MARGIN_PX 2.0
 typedef struct {
     double raw_min, raw_max, min, max, inside_fraction, centre;
