@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
+"""F at the noise floor: each step's worth on the ground-truth pairs of
+../shared/data/gt-warped (dense true matches over the whole image).
+
+    python3 scripts/bench_f_noise.py [--seeds 1,2,3,4,5,6,7,42] [--method loop_zhang]
+
+For each pair, each pipeline variant and each ORSA seed: the inliers, ORSA's
+log10 NFA, the predicted rows error (orsa_fundamental's rows_uncertainty_px)
+and the dense rows error after the rectifier (RMS, 95th percentile, max of
+y0' - y1' over the true matches), then per variant the median and worst RMS
+over the seeds and the CPU time of sift_match + orsa_fundamental (median).
+Variants: SIFT's keypoints or the sub-pixel matches (sift_match --subpixel),
+the 8-point refit of the inliers or the robust fit (orsa_fundamental --robust).
+"""
+import argparse
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+from benchlib import apply_h
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(ROOT, "bin")
+SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-warped")
+VARIANTS = [("keypoints, 8-point", ["--subpixel", "none"], []),
+            ("keypoints, robust", ["--subpixel", "none"], ["--robust"]),
+            ("sub-pixel, 8-point (default)", ["--subpixel", "affine"], []),
+            ("sub-pixel, robust", ["--subpixel", "affine"], ["--robust"])]
+
+
+def timed(*args):
+    """Run; its key=value output and the CPU seconds of the child."""
+    t0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    p = subprocess.run([str(a) for a in args], capture_output=True, text=True)
+    t1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode != 0:
+        raise RuntimeError(p.stderr.strip())
+    cpu = (t1.ru_utime - t0.ru_utime) + (t1.ru_stime - t0.ru_stime)
+    return dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l), cpu
+
+
+def rows_errors(H0, H1, g):
+    a, b = apply_h(H0, g[:, 0:2]), apply_h(H1, g[:, 2:4])
+    e = np.abs(a[:, 1] - b[:, 1])
+    return float(np.sqrt(np.mean(e ** 2))), float(np.percentile(e, 95)), float(e.max())
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seeds", default="1,2,3,4,5,6,7,42")
+    ap.add_argument("--method", default="loop_zhang")
+    a = ap.parse_args()
+    if not os.path.isdir(SHARED):
+        print("bench_f_noise: %s is absent" % SHARED)
+        return 1
+    seeds = [int(s) for s in a.seeds.split(",")]
+    with tempfile.TemporaryDirectory() as d:
+        f = lambda n: os.path.join(d, n)  # noqa: E731
+        for name in sorted(os.listdir(SHARED)):
+            pdir = os.path.join(SHARED, name)
+            im0, im1 = os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png")
+            g = np.loadtxt(os.path.join(pdir, "gt_matches.txt"))
+            print("== %s (%d dense true matches), rectifier %s" % (name, len(g), a.method))
+            for label, sopt, fopt in VARIANTS:
+                ks, tsift = timed(os.path.join(BIN, "sift_match"), *sopt, im0, im1, f("m.txt"))
+                rms, cpu = [], []
+                for seed in seeds:
+                    k, tf = timed(os.path.join(BIN, "orsa_fundamental"), "--seed", seed, *fopt,
+                                  im0, im1, f("m.txt"), f("F.txt"), f("i.txt"))
+                    timed(os.path.join(BIN, "rectify_" + a.method), im0, im1, f("F.txt"),
+                          f("i.txt"), f("H0.txt"), f("H1.txt"))
+                    e = rows_errors(np.loadtxt(f("H0.txt")), np.loadtxt(f("H1.txt")), g)
+                    rms.append(e[0])
+                    cpu.append(tsift + tf)
+                    print("  %-29s seed %3d  matches %4s inliers %4s  log10 NFA %7s  predicted "
+                          "%.4f  dense rows RMS %.4f p95 %.4f max %.4f px"
+                          % (label, seed, ks["matches"], k["inliers"], k["log10_nfa"],
+                             float(k["rows_uncertainty_px"]), *e))
+                print("  %-29s median %.4f worst %.4f px (worst/median %.2f), sift + F CPU "
+                      "%.2f s (median)" % (label, np.median(rms), max(rms),
+                                           max(rms) / np.median(rms), np.median(cpu)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
