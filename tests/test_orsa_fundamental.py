@@ -197,3 +197,29 @@ def test_gt_warped_seeds_svd_converges():
                     os.path.join(d, "i.txt"))
             assert p.returncode == 0, (pair, ratio, seed, p.stderr)
             assert int(kv(p.stdout)["inliers"]) > 100, (pair, ratio, seed, p.stdout)
+
+
+def test_final_local_optimisation_never_worse():
+    """The run ends on the best model its inliers reach: over seeds 1-8 on
+    carcassonne, log10_nfa (after the final local optimisation) <=
+    sampled_log10_nfa (when the sampling ended), strictly lower for some
+    seed, and the median over the seeds no worse than --exhaustive's minus
+    two orders of magnitude (measured: -636.3 against -637.6)."""
+    allm = shared("ipol-orsa", "carcassonne_all.txt")
+    d = tmpdir()
+    im0, im1 = blank(d, "a.png", 657, 427), blank(d, "b.png", 657, 427)
+    F, inl = os.path.join(d, "F.txt"), os.path.join(d, "inl.txt")
+    after, exh, improved = [], [], 0
+    for seed in range(1, 9):
+        k = kv(run(PROG, "--seed", seed, im0, im1, allm, F, inl, check=0).stdout)
+        a, b = float(k["log10_nfa"]), float(k["sampled_log10_nfa"])
+        assert a <= b, (seed, a, b)
+        improved += a < b
+        after.append(a)
+        k = kv(run(PROG, "--exhaustive", "--seed", seed, im0, im1, allm, F, inl, check=0).stdout)
+        exh.append(float(k["log10_nfa"]))
+        assert int(k["inliers"]) >= 300, k
+    assert improved >= 1, after
+    after.sort()
+    exh.sort()
+    assert after[4] <= exh[4] + 2, (after, exh)

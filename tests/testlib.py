@@ -47,9 +47,10 @@ def run(prog, *args, check=None):
     return p
 
 
-def fit_pair(d, im0, im1):
+def fit_pair(d, im0, im1, subpixel="affine"):
     """The pair as PNGs in d (converted by to_png when not PNG), its SIFT
-    matches (ratio 0.8) and ORSA's F and inliers: (ims, m, F, inliers)."""
+    matches (ratio 0.8, sift_match --subpixel) and ORSA's F and inliers:
+    (ims, m, F, inliers)."""
     ims = []
     for k, src in enumerate((im0, im1)):
         if src.endswith(".png"):
@@ -58,7 +59,7 @@ def fit_pair(d, im0, im1):
             ims.append(os.path.join(d, "in%d.png" % k))
             run("to_png", src, ims[-1], check=0)
     m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "i.txt"))
-    run("sift_match", "--ratio", 0.8, ims[0], ims[1], m, check=0)
+    run("sift_match", "--ratio", 0.8, "--subpixel", subpixel, ims[0], ims[1], m, check=0)
     run("orsa_fundamental", ims[0], ims[1], m, F, inl, check=0)
     return ims, m, F, inl
 

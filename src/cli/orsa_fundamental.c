@@ -86,6 +86,7 @@ static int run(char **pos, const er_fund_params *p, er_error *err)
            res.n_distinct, res.n_ambiguous, res.ninliers);
     printf("log10_nfa=%.4g\nprecision_px=%.6g\nrms_error_px=%.6g\nmax_error_px=%.6g\n",
            res.log10_nfa, res.precision, res.rms_error, res.max_error);
+    printf("sampled_log10_nfa=%.4g\n", res.log10_nfa_sampled);
     printf("final_log10_nfa=%.4g\nfinal_inliers=%d\nfinal_precision_px=%.6g\n",
            res.final_log10_nfa, res.final_inliers, res.final_precision);
     printf("iterations=%d\nhomography_fraction=%.4g\n", res.iterations,
@@ -158,6 +159,8 @@ int main(int argc, char **argv)
         "  inliers.txt       output, the kept lines of matches.txt, in order\n"
         "stdout: matches=, inliers=, log10_nfa=, precision_px=, rms_error_px=,\n"
         "  max_error_px=, iterations=, epipole0=, epipole1= (x y, or at_infinity dx dy),\n"
+        "  sampled_log10_nfa= (ORSA's best when its sampling ended; log10_nfa= is after\n"
+        "  the final local optimisation, never worse),\n"
         "  final_log10_nfa=, final_inliers=, final_precision_px= (the output F judged over\n"
         "  every distinct match, ambiguous ones included, as IPOL's reference counts);\n"
         "  sigma_px= (noise of the inliers' Sampson residual, MAD),\n"

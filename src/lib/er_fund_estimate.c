@@ -255,6 +255,7 @@ static int stage_orsa(fund_work *w, er_fund_result *res, unsigned char *inlier, 
     }
     res->iterations = orr.iterations;
     res->log10_nfa = orr.log10_nfa;
+    res->log10_nfa_sampled = orr.log10_nfa_sampled;
     res->precision = orr.precision;
     if (p->ransac_threshold <= 0 && !(orr.log10_nfa < 0))
         return er_fail(err, ER_ERR, "no meaningful fundamental matrix (best log10 NFA = %.1f)",

@@ -49,6 +49,8 @@ typedef struct {
     int n_ambiguous;        /* set aside: a point matched to several points */
     int ninliers;
     double log10_nfa, precision;
+    double log10_nfa_sampled; /* ORSA's best when its sampling ended, before
+                                 the final local optimisation */
     double rms_error, max_error; /* of the inliers, max of the two distances */
     int iterations;
     double homography_fraction;  /* inliers explained by one homography */

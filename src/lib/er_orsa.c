@@ -253,14 +253,29 @@ int er_orsa_evaluate(double *log10_nfa, int *ninliers, double *threshold,
     return ER_OK;
 }
 
-/* Local optimisation: refit the best model on its inliers while the NFA
- * decreases (at most 4 rounds).  Returns the new best log10 NFA. */
-static double local_opt(er_orsa_result *res, const er_orsa_problem *pb,
-                        orsa_ws *ws, double cap, double best, int *idx,
-                        double *model)
+/* Make 'model' (of errors in ws->err, best cut at eps) the best. */
+static void take_model(er_orsa_result *res, const er_orsa_problem *pb, const orsa_ws *ws,
+                       const double *model, double eps)
+{
+    int i;
+    memcpy(res->model, model, (size_t)pb->model_size * sizeof(double));
+    res->ninliers = 0;
+    for (i = 0; i < pb->n; i++) {
+        float e = ws->err[i] < ORSA_EPS ? ORSA_EPS : ws->err[i];
+        res->inlier[i] = e <= eps;
+        res->ninliers += res->inlier[i];
+    }
+    res->precision = eps;
+}
+
+/* Refit the best model on its inliers while the NFA decreases (at most
+ * ORSA_LO_ROUNDS rounds).  Returns the new best log10 NFA. */
+#define ORSA_LO_ROUNDS 4
+static double refit_rounds(er_orsa_result *res, const er_orsa_problem *pb, orsa_ws *ws,
+                           double cap, double best, int *idx, double *model)
 {
     int round, i;
-    for (round = 0; round < 4; round++) {
+    for (round = 0; round < ORSA_LO_ROUNDS; round++) {
         int k = 0, kb;
         double v, eps;
         for (i = 0; i < pb->n; i++)
@@ -273,14 +288,54 @@ static double local_opt(er_orsa_result *res, const er_orsa_problem *pb,
         if (!(v < best) || kb == 0)
             break;
         best = v;
-        memcpy(res->model, model, (size_t)pb->model_size * sizeof(double));
-        res->ninliers = 0;
-        for (i = 0; i < pb->n; i++) {
-            float e = ws->err[i] < ORSA_EPS ? ORSA_EPS : ws->err[i];
-            res->inlier[i] = e <= eps;
-            res->ninliers += res->inlier[i];
+        take_model(res, pb, ws, model, eps);
+    }
+    return best;
+}
+
+/* Local optimisation (Chum, Matas, Kittler, DAGM 2003, "LO-RANSAC", its
+ * inner RANSAC): the refit rounds, then ORSA_LO_SAMPLES least-squares fits
+ * of random non-minimal subsets of the best model's inliers (ORSA_LO_SIZE
+ * minimal samples' worth, at most half the inliers), each better one
+ * refitted in turn.  A minimal sample's noise leaves the refit rounds in
+ * the basin of a worse inlier set; the subsets jump out of it.  Returns the
+ * new best log10 NFA. */
+#define ORSA_LO_SAMPLES 10
+#define ORSA_LO_SIZE 4
+/* the final local optimisation of the best model, after the sampling: the
+ * run ends on the best model its own inliers reach, whatever the schedule */
+#define ORSA_LO_FINAL 100
+static double local_opt(er_orsa_result *res, const er_orsa_problem *pb, orsa_ws *ws,
+                        double cap, double best, int *idx, double *model, er_rng *rng,
+                        int samples)
+{
+    int t, i;
+    best = refit_rounds(res, pb, ws, cap, best, idx, model);
+    for (t = 0; t < samples; t++) {
+        int k = 0, q, kb;
+        double v, eps;
+        for (i = 0; i < pb->n; i++)
+            if (res->inlier[i])
+                idx[k++] = i;
+        q = ORSA_LO_SIZE * pb->sample_size;
+        if (q > k / 2)
+            q = k / 2;
+        if (q <= pb->sample_size)
+            break;
+        for (i = 0; i < q; i++) { /* partial Fisher-Yates */
+            int r = i + (int)er_rng_below(rng, (uint32_t)(k - i)), tmp = idx[i];
+            idx[i] = idx[r];
+            idx[r] = tmp;
         }
-        res->precision = eps;
+        if (!pb->refit(pb->ctx, idx, q, model))
+            continue;
+        pb->errors(pb->ctx, model, ws->err, ws->side);
+        v = best_nfa(ws, cap, best, &kb, &eps);
+        if (!(v < best) || kb == 0)
+            continue;
+        best = v;
+        take_model(res, pb, ws, model, eps);
+        best = refit_rounds(res, pb, ws, cap, best, idx, model);
     }
     return best;
 }
@@ -365,7 +420,8 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
                 }
                 res->precision = eps;
                 if (!ransac && best < 0 && pb->refit)
-                    best = local_opt(res, pb, &ws, cap, best, lo_idx, lo_model);
+                    best = local_opt(res, pb, &ws, cap, best, lo_idx, lo_model, par->rng,
+                                     ORSA_LO_SAMPLES);
                 if (ransac) {
                     /* adaptive stop, confidence 0.99 (Fischler & Bolles) */
                     double w = (double)k / n, den = log(1 - pow(w, s));
@@ -396,6 +452,9 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
         }
     }
     res->iterations = total;
+    res->log10_nfa_sampled = best;
+    if (found && !ransac && best < 0 && pb->refit)
+        best = local_opt(res, pb, &ws, cap, best, lo_idx, lo_model, par->rng, ORSA_LO_FINAL);
     if (!found) {
         er_fail(err, ER_ERR, "no sample gave a model (degenerate data)");
         goto done;

@@ -26,7 +26,11 @@
  *       time a new best meaningful model is found, it is refitted on its
  *       inliers while that lowers the NFA (local optimisation, Chum, Matas,
  *       Kittler, "Locally optimized RANSAC", DAGM 2003), which recovers the
- *       inliers that the noise of a minimal sample misses.
+ *       inliers that the noise of a minimal sample misses; then 10 fits of
+ *       random subsets of its inliers (LO-RANSAC's inner samples), and 100
+ *       more for the best model once the sampling ends, each better one
+ *       refitted in turn.  The NFA never gets worse (res->log10_nfa <=
+ *       res->log10_nfa_sampled).
  */
 #ifndef ER_ORSA_H
 #define ER_ORSA_H
@@ -71,6 +75,8 @@ typedef struct {
     unsigned char *inlier;  /* n flags (given by the caller) */
     int ninliers;
     double log10_nfa;       /* of the best model (also for RANSAC) */
+    double log10_nfa_sampled; /* of the best model when the sampling ended,
+                                 before the final local optimisation */
     double precision;       /* inlier threshold: e_k of the best model */
     int iterations;         /* samples actually drawn */
 } er_orsa_result;
