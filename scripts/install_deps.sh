@@ -12,13 +12,14 @@
 # The set is the smallest that works on Debian 12 (bookworm):
 #   build:  gcc g++ make pkg-config
 #   libpng: libpng-dev
-#   OpenCV: libopencv-features2d-dev (SIFT), libopencv-imgcodecs-dev (JPEG, TIFF,
+#   OpenCV: libopencv-features2d-dev (SIFT), libopencv-calib3d-dev (StereoSGBM,
+#           the disparity program), libopencv-imgcodecs-dev (JPEG, TIFF,
 #           BMP input); not libopencv-dev, which pulls in Qt and VTK
 #   Ceres:  libceres-dev (non-linear least squares)
 #   Python: python3 (demo, wrapper and test runner; standard library only)
 set -eu
 
-PKGS="gcc g++ make pkg-config libpng-dev libopencv-features2d-dev libopencv-imgcodecs-dev libceres-dev python3"
+PKGS="gcc g++ make pkg-config libpng-dev libopencv-features2d-dev libopencv-imgcodecs-dev libopencv-calib3d-dev libceres-dev python3"
 for a in "$@"; do
     case "$a" in
         --test) PKGS="$PKGS chromium python3-matplotlib" ;;

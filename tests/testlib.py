@@ -115,8 +115,9 @@ def write_png16(path, w, h, values):
 
 
 def read_png(path):
-    """Decode an 8-bit grey or RGB non-interlaced PNG (what the project writes):
-    returns (w, h, c, bytearray of samples)."""
+    """Decode an 8- or 16-bit grey or RGB non-interlaced PNG (what the
+    project writes): returns (w, h, c, samples), a bytearray for 8 bits, a
+    list of ints for 16."""
     with open(path, "rb") as f:
         data = f.read()
     assert data[:8] == b"\x89PNG\r\n\x1a\n", path
@@ -127,22 +128,23 @@ def read_png(path):
         body = data[pos + 8:pos + 8 + n]
         if t == b"IHDR":
             w, h, depth, ctype, _, _, il = struct.unpack(">IIBBBBB", body)
-            assert depth == 8 and ctype in (0, 2) and il == 0
+            assert depth in (8, 16) and ctype in (0, 2) and il == 0
         elif t == b"IDAT":
             idat += body
         pos += 12 + n
     c = 1 if ctype == 0 else 3
+    bpp = c * depth // 8
     raw = zlib.decompress(idat)
-    stride = w * c
+    stride = w * bpp
     out = bytearray(h * stride)
     prev = bytearray(stride)
     for y in range(h):
         ft = raw[y * (stride + 1)]
         line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
         for i in range(stride):
-            a = line[i - c] if i >= c else 0
+            a = line[i - bpp] if i >= bpp else 0
             b = prev[i]
-            cc = prev[i - c] if i >= c else 0
+            cc = prev[i - bpp] if i >= bpp else 0
             if ft == 1:
                 line[i] = (line[i] + a) & 255
             elif ft == 2:
@@ -156,6 +158,8 @@ def read_png(path):
                 line[i] = (line[i] + pr) & 255
         out[y * stride:(y + 1) * stride] = line
         prev = line
+    if depth == 16:
+        return w, h, c, [out[2 * i] << 8 | out[2 * i + 1] for i in range(len(out) // 2)]
     return w, h, c, out
 
 

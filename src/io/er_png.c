@@ -200,10 +200,11 @@ int er_png_read(er_image **out, const char *path, er_error *err)
     return ER_OK;
 }
 
-/* Write w x h x c (1 or 3) 8-bit samples given row by row by get_row. */
+/* Write w x h x c (1 or 3) samples of 'depth' bits (8 or 16, then
+ * big-endian as PNG stores them) given row by row by get_row. */
 typedef void (*row_fn)(const void *ctx, int y, unsigned char *row);
 
-static int write_rows(const char *path, int w, int h, int c, int level,
+static int write_rows(const char *path, int w, int h, int c, int depth, int level,
                       row_fn get_row, const void *ctx, er_error *err)
 {
     er_atomic a;
@@ -222,7 +223,7 @@ static int write_rows(const char *path, int w, int h, int c, int level,
     pctx.msg[0] = '\0';
     png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &pctx, on_error, on_warning);
     info = png ? png_create_info_struct(png) : NULL;
-    row = malloc((size_t)w * c);
+    row = malloc((size_t)w * c * (depth / 8));
     if (!png || !info || !row) {
         png_destroy_write_struct(&png, &info);
         free(row);
@@ -242,7 +243,7 @@ static int write_rows(const char *path, int w, int h, int c, int level,
      * choice among five per row: 2-3 times faster, files a few % larger */
     if (level >= 0 && level <= 3)
         png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8,
+    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, depth,
                  c == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
@@ -283,7 +284,7 @@ int er_png_write(const char *path, const er_image *im, int level, er_error *err)
 {
     if (!im)
         return er_fail(err, ER_ERR, "er_png_write: no image");
-    return write_rows(path, im->w, im->h, im->c, level, float_row, im, err);
+    return write_rows(path, im->w, im->h, im->c, 8, level, float_row, im, err);
 }
 
 int er_png_write8(const char *path, const unsigned char *data, int w, int h,
@@ -292,5 +293,30 @@ int er_png_write8(const char *path, const unsigned char *data, int w, int h,
     bytes_ctx b;
     b.data = data;
     b.rowbytes = (size_t)w * c;
-    return write_rows(path, w, h, c, level, byte_row, &b, err);
+    return write_rows(path, w, h, c, 8, level, byte_row, &b, err);
+}
+
+typedef struct {
+    const uint16_t *data;
+    size_t n; /* samples per row */
+} u16_ctx;
+
+static void u16_row(const void *ctx, int y, unsigned char *row)
+{
+    const u16_ctx *b = ctx;
+    const uint16_t *s = b->data + (size_t)y * b->n;
+    size_t x;
+    for (x = 0; x < b->n; x++) {
+        row[2 * x] = (unsigned char)(s[x] >> 8);
+        row[2 * x + 1] = (unsigned char)(s[x] & 0xff);
+    }
+}
+
+int er_png_write16(const char *path, const uint16_t *data, int w, int h, int c, int level,
+                   er_error *err)
+{
+    u16_ctx b;
+    b.data = data;
+    b.n = (size_t)w * c;
+    return write_rows(path, w, h, c, 16, level, u16_row, &b, err);
 }

@@ -17,6 +17,8 @@
 #ifndef ER_PNG_H
 #define ER_PNG_H
 
+#include <stdint.h>
+
 #include "er_image.h"
 
 #define ER_PNG_MAX_CHUNK (8L << 20)
@@ -33,5 +35,9 @@ int er_png_write(const char *path, const er_image *im, int level, er_error *err)
 /* Write w x h pixels of c (1 or 3) 8-bit samples, interleaved, row-major. */
 int er_png_write8(const char *path, const unsigned char *data, int w, int h,
                   int c, int level, er_error *err);
+
+/* The same with 16-bit samples (written big-endian, as PNG stores them). */
+int er_png_write16(const char *path, const uint16_t *data, int w, int h, int c, int level,
+                   er_error *err);
 
 #endif

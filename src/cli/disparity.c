@@ -1,0 +1,214 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* disparity - what a dense stereo matcher makes of a rectified pair.
+ *
+ * OpenCV's semi-global matcher (glue/er_sgbm.h) on the rectified images,
+ * with its search range taken from the rectification itself: the robust
+ * disparity range of the inliers through H0 and H1 (er_disparity_range,
+ * lib/er_rectify.h, the figure the rectifiers print), never typed by hand.
+ * Outputs (lib/er_disparity.h): the disparity as a 16-bit PNG, a colour
+ * preview with its legend, and the flow of the original image 0's pixels
+ * to their matches in original image 1 (KITTI's flow PNG).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "er_cli.h"
+#include "er_disparity.h"
+#include "er_image.h"
+#include "er_io.h"
+#include "er_png.h"
+#include "er_rectify.h"
+#include "er_reduce.h"
+#include "er_sgbm.h"
+
+#define PROG "disparity"
+
+typedef struct {
+    const char *preview, *flow;
+    int size0[2], size1[2], block, level;
+    double max_pixels;
+} opts_t;
+
+/* The grey image of a PNG. */
+static er_image *load_grey(const char *path, er_error *err)
+{
+    er_image *im = NULL, *g;
+    if (er_png_read(&im, path, err) != ER_OK)
+        return NULL;
+    g = er_image_grey(im, err);
+    er_image_delete(im);
+    return g;
+}
+
+static int write_flow(const char *path, const float *uv, int w, int h, int level,
+                      er_error *err)
+{
+    uint16_t *px = malloc((size_t)w * h * 3 * sizeof *px);
+    long i;
+    int r;
+    if (!px)
+        return er_fail(err, ER_ERR_ALLOC, "out of memory writing the flow");
+    for (i = 0; i < (long)w * h; i++) {
+        int ok = isfinite(uv[2 * i]) && isfinite(uv[2 * i + 1]) && fabs(uv[2 * i]) < 511 &&
+                 fabs(uv[2 * i + 1]) < 511;
+        px[3 * i] = ok ? (uint16_t)floor(64.0 * uv[2 * i] + 32768.5) : 0;
+        px[3 * i + 1] = ok ? (uint16_t)floor(64.0 * uv[2 * i + 1] + 32768.5) : 0;
+        px[3 * i + 2] = (uint16_t)ok;
+    }
+    r = er_png_write16(path, px, w, h, 3, level, err);
+    free(px);
+    return r;
+}
+
+static int run(char **pos, int npos, void *ctx, er_error *err)
+{
+    const opts_t *o = ctx;
+    er_image *g[2] = {NULL, NULL}, *red;
+    er_match *inl = NULL;
+    er_disparity range;
+    er_sgbm_params sp;
+    double H0[9], H1[9], s;
+    float *disp = NULL, *uv = NULL;
+    uint16_t *code = NULL;
+    unsigned char *rgb = NULL;
+    int k, n = 0, w, h, dmin, dmax, r = ER_ERR;
+    long i;
+    (void)npos;
+    if (er_matrix_read(H0, 3, 3, pos[2], err) != ER_OK ||
+        er_matrix_read(H1, 3, 3, pos[3], err) != ER_OK ||
+        er_matches_read(&inl, NULL, &n, pos[4], err) != ER_OK)
+        goto done;
+    if (n < 1) {
+        er_fail(err, ER_ERR, "%s: no inliers, no disparity range", pos[4]);
+        goto done;
+    }
+    if ((r = er_disparity_range(&range, H0, H1, inl, n)) != ER_OK) {
+        er_fail(err, r, "out of memory computing the disparity range");
+        r = ER_ERR;
+        goto done;
+    }
+    r = ER_ERR;
+    for (k = 0; k < 2; k++)
+        if (!(g[k] = load_grey(pos[k], err)))
+            goto done;
+    if (g[0]->w != g[1]->w || g[0]->h != g[1]->h) {
+        er_fail(err, ER_ERR, "the rectified images differ in size (%dx%d, %dx%d)", g[0]->w,
+                g[0]->h, g[1]->w, g[1]->h);
+        goto done;
+    }
+    /* the matcher's memory grows with pixels x disparities: reduced copies */
+    er_reduce_size(g[0]->w, g[0]->h, o->max_pixels, &w, &h);
+    s = (double)w / g[0]->w; /* matched width / rectified width */
+    for (k = 0; k < 2 && (w != g[0]->w || h != g[0]->h); k++) {
+        if (!(red = er_reduce(g[k], w, h, err)))
+            goto done;
+        er_image_delete(g[k]);
+        g[k] = red;
+    }
+    if (er_disparity_search(&dmin, &dmax, range.min, range.max, s, w, err) != ER_OK)
+        goto done;
+    disp = malloc((size_t)w * h * sizeof *disp);
+    code = malloc((size_t)w * h * sizeof *code);
+    if (!disp || !code) {
+        er_fail(err, ER_ERR_ALLOC, "out of memory (%dx%d disparities)", w, h);
+        goto done;
+    }
+    er_sgbm_params_default(&sp);
+    sp.block = o->block;
+    if (er_sgbm(disp, g[0], g[1], dmin, dmax, &sp, err) != ER_OK)
+        goto done;
+    for (i = 0; i < (long)w * h; i++) /* in rectified pixels */
+        disp[i] = (float)(disp[i] / s);
+    if (o->size0[0] > 0 && o->size1[0] > 0 &&
+        er_disparity_mask(disp, w, h, 1 / s, H0, H1, o->size0, o->size1, err) < 0)
+        goto done;
+    for (i = 0; i < (long)w * h; i++)
+        code[i] = er_disparity_code(disp[i]);
+    if (er_png_write16(pos[5], code, w, h, 1, o->level, err) != ER_OK)
+        goto done;
+    if (o->preview) {
+        const int bar = er_disparity_legend_height(w);
+        rgb = malloc((size_t)w * (h + bar) * 3);
+        if (!rgb) {
+            er_fail(err, ER_ERR_ALLOC, "out of memory for the preview");
+            goto done;
+        }
+        er_disparity_colour(rgb, disp, w, h, dmin / s, dmax / s);
+        if (er_png_write8(o->preview, rgb, w, h + bar, 3, o->level, err) != ER_OK)
+            goto done;
+    }
+    if (o->flow) {
+        long nf;
+        if (o->size0[0] < 1 || o->size0[1] < 1) {
+            er_fail(err, ER_ERR_USAGE, "--flow needs --size0 W H (original image 0's size)");
+            goto done;
+        }
+        if (er_image_check_size(o->size0[0], o->size0[1], err) != ER_OK)
+            goto done;
+        uv = malloc((size_t)o->size0[0] * o->size0[1] * 2 * sizeof *uv);
+        if (!uv) {
+            er_fail(err, ER_ERR_ALLOC, "out of memory for the flow");
+            goto done;
+        }
+        nf = er_disparity_flow(uv, o->size0[0], o->size0[1], disp, w, h, 1 / s, H0, H1, err);
+        if (nf < 0 || write_flow(o->flow, uv, o->size0[0], o->size0[1], o->level, err))
+            goto done;
+        printf("flow_fraction=%.4f\n", (double)nf / ((double)o->size0[0] * o->size0[1]));
+    }
+    printf("search_range=%d %d\nmatched_size=%d %d\nscale=%.6g\n", dmin, dmax, w, h, 1 / s);
+    printf("valid_fraction=%.4f\n", er_disparity_valid_fraction(disp, (long)w * h));
+    printf("legend=%.6g %.6g %.6g\n", dmin / s, dmax / s,
+           er_disparity_legend_step(dmin / s, dmax / s));
+    r = ER_OK;
+done:
+    er_image_delete(g[0]);
+    er_image_delete(g[1]);
+    free(inl);
+    free(disp);
+    free(code);
+    free(rgb);
+    free(uv);
+    return r;
+}
+
+int main(int argc, char **argv)
+{
+    opts_t o;
+    const er_opt opts[] = {
+        {"preview", ER_OPT_STRING, &o.preview, NULL, 0, 0, NULL, "FILE",
+         "also write a colour preview (dark blue: smallest disparity, yellow: largest, black: "
+         "invalid) with its legend below it (ticks at the multiples of legend's step)", 'o'},
+        {"flow", ER_OPT_STRING, &o.flow, NULL, 0, 0, NULL, "FILE",
+         "also write, for each pixel of original image 0, its match in original image 1 as "
+         "KITTI's flow PNG (needs --size0)", 'o'},
+        {"size0", ER_OPT_INT2, o.size0, "0 0", 0, 1e9, NULL, "W H",
+         "the size of original image 0 (for --flow, and with --size1 the borders)", 0},
+        {"size1", ER_OPT_INT2, o.size1, "0 0", 0, 1e9, NULL, "W H",
+         "the size of original image 1: with --size0, disparities whose pixel or match lies "
+         "outside the original images (the black borders) are invalid", 0},
+        {"block", ER_OPT_INT, &o.block, "5", 1, 31, NULL, "B",
+         "the matcher's block size, odd (OpenCV's blockSize)", 0},
+        {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "2000000", 1e4, 1e9, NULL, "P",
+         "match copies reduced to at most P pixels (the semi-global matcher's memory grows with "
+         "pixels x disparities: 2 Mpx x 256 disparities is about 1 GB)", 0},
+        ER_OPT_COMPRESSION(&o.level),
+    };
+    const er_cli cli = {
+        PROG, "rect0.png rect1.png H0.txt H1.txt inliers.txt disp.png",
+        "Dense disparity of a rectified pair (OpenCV's StereoSGBM, left-right checked), its "
+        "search range from the rectification.",
+        "  rect0.png, rect1.png  the rectified images (warp_epipolar by H0, H1), one size\n"
+        "  H0.txt, H1.txt        the rectifying homographies (the rectifier's output)\n"
+        "  inliers.txt           the inliers (x0 y0 x1 y1): their disparities through H0,\n"
+        "                        H1 give the search range (0.5-99.5th percentiles with the\n"
+        "                        rectifiers' margin, then 1 px more on each side)\n"
+        "  disp.png              output: 16-bit grey PNG of d = x1' - x0' (rectified pixels),\n"
+        "                        d = (v - 32768) / 16, v = 0 invalid, at the matched size\n"
+        "stdout: search_range= (matched pixels), matched_size=, scale= (rectified / matched),\n"
+        "  valid_fraction=, legend= (min max step, rectified pixels); with --flow also\n"
+        "  flow_fraction= (the original pixels given a match)\n",
+        opts, (int)(sizeof opts / sizeof *opts), 6, 6, "iiiiio"};
+    return er_cli_run(&cli, argc, argv, run, &o);
+}

@@ -1,0 +1,79 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* er_disparity.h - what a dense stereo matcher makes of a rectified pair:
+ * its search range from the rectification, its disparity in a file, in
+ * colour, and carried back to the original image.
+ *
+ * Disparity: d = x1' - x0' between the rectified images (the sign of the
+ * rectifiers' disparity_min= / disparity_max=), for the pixel (x0', y) of
+ * rectified image 0 and its match (x0' + d, y) in rectified image 1.
+ *
+ * 16-bit file (as KITTI's and Middlebury's tools read a disparity PNG, with
+ * a sign): v = round(16 d) + 32768 (1/16 px, the matcher's own step), v = 0
+ * invalid; so d = (v - 32768) / 16 for |d| < 2048.
+ *
+ * Back in the original images (er_disparity_flow): for the pixel p0 of
+ * original image 0, q0 = H0 p0, its disparity d at q0 (bilinear among valid
+ * neighbours), q1 = q0 + (d, 0), p1 = H1^-1 q1: the matching point of p0 in
+ * original image 1, stored as the flow p1 - p0 in KITTI's optical-flow PNG
+ * (16-bit RGB: R = 64 u + 32768, G = 64 v + 32768, B = 1 valid / 0 not;
+ * Geiger, Lenz, Urtasun, CVPR 2012, devkit).
+ */
+#ifndef ER_DISPARITY_H
+#define ER_DISPARITY_H
+
+#include <stdint.h>
+
+#include "er_error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The 16-bit code of a disparity (NAN: 0) and back (0: NAN). */
+uint16_t er_disparity_code(float d);
+float er_disparity_decode(uint16_t v);
+
+/* The integer search range [*dmin, *dmax] of a matcher for the robust range
+ * [lo, hi] of the rectification (er_disparity_range, lib/er_rectify.h: the
+ * inliers' 0.5-99.5th percentiles with their margin), at the scale s
+ * (matched width / rectified width): floor and ceil, widened by 1 px on each
+ * side for the matcher's sub-pixel fit at the ends.  ER_ERR with a message
+ * when the range is not finite or wider than half the matched width w. */
+int er_disparity_search(int *dmin, int *dmax, double lo, double hi, double s, int w,
+                        er_error *err);
+
+/* Fraction of the valid (finite) values among n. */
+double er_disparity_valid_fraction(const float *disp, long n);
+
+/* The colour preview (W x (H + bar) x 3 bytes into rgb, bar = the legend's
+ * height, er_disparity_legend_height(W)): a perceptual ramp from dark blue
+ * (dmin) through green to yellow (dmax), black for invalid pixels, and
+ * below it the legend: the ramp from dmin to dmax, with white ticks at the
+ * multiples of the step er_disparity_legend_step(dmin, dmax). */
+int er_disparity_legend_height(int W);
+double er_disparity_legend_step(double dmin, double dmax);
+void er_disparity_colour(unsigned char *rgb, const float *disp, int W, int H, double dmin,
+                         double dmax);
+
+/* Invalidate (NAN) the disparities of a W x H map (computed on a copy
+ * reduced by s, in rectified pixels, as above) whose pixel of rectified
+ * image 0 or whose match in rectified image 1 falls outside its original
+ * image (w0 x h0, w1 x h1) through H0^-1, H1^-1: what the matcher found in
+ * the black borders.  Returns the number invalidated, or ER_ERR (a singular
+ * homography). */
+long er_disparity_mask(float *disp, int W, int H, double s, const double *H0,
+                       const double *H1, const int *size0, const int *size1, er_error *err);
+
+/* The flow of the w0 x h0 pixels of original image 0 (uv: 2 floats per
+ * pixel, NAN when unknown) from the disparity of rectified image 0 (W x H,
+ * in rectified pixels; sampled at (q0 + 0.5) / s - 0.5 when it was computed
+ * on a copy reduced by s, s = 1 otherwise) and the rectifying homographies.
+ * Returns the number of pixels with a flow, or ER_ERR (H1 singular). */
+long er_disparity_flow(float *uv, int w0, int h0, const float *disp, int W, int H, double s,
+                       const double *H0, const double *H1, er_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
