@@ -54,7 +54,12 @@ PARALLEL_MAX_PIXELS = 4000000
 # The composites are for the page: reduced to this many pixels at most.
 COMPOSITE_MAX_PIXELS = 16000000
 METHOD_FILES = ("H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "rectified_1.png",
-                "original_0.png", "original_1.png", "composite.png", "map0.txt", "map1.txt")
+                "original_0.png", "original_1.png", "composite.png", "map0.txt", "map1.txt",
+                "plain_0.png", "plain_1.png", "disparity.png", "disparity_preview.png")
+# The disparity (OpenCV's semi-global matcher) runs on copies of the rectified
+# pair reduced to this many pixels: its memory grows with pixels x
+# disparities, and a preview needs no more (disparity --max-pixels)
+DISPARITY_MAX_PIXELS = 1000000
 TOP_FILES = ("input_0.png", "input_1.png", "matches.txt", "inliers.txt", "F.txt",
              "inputs_matches.png", "algo_info.txt", "summary.json", "index.html",
              "demo_failure.txt")
@@ -220,7 +225,10 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
         prog.step("  warp_epipolar %d" % side, t.warp_epipolar,
                   (i0, i1)[side], f("H%d.txt" % side), f("rectified_%d.png" % side),
                   size=size, lines=LINES, inliers=inl if have_inl else None,
-                  side=side, original=f("original_%d.png" % side))
+                  side=side, original=f("original_%d.png" % side),
+                  plain=f("plain_%d.png" % side) if have_inl else None)
+    if have_inl:
+        entry["disparity"] = disparity(t, prog, out, d)
     prog.step("  compose_pair", t.compose_pair, f("rectified_0.png"), f("rectified_1.png"),
               f("composite.png"), lines=LINES, max_pixels=COMPOSITE_MAX_PIXELS)
     entry.update({
@@ -255,6 +263,30 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
             entry[key] = k[key]
     if "focals_px" in k:
         entry["focals_px"] = epirect.floats(k["focals_px"])
+
+
+def disparity(t, prog, out, d):
+    """The semi-global matcher on the rectified pair (without overlays, then
+    removed): its preview and figures, or the reason it could not run."""
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    sizes = [epirect.png_size(os.path.join(out, "input_%d.png" % k)) for k in (0, 1)]
+    try:
+        k = prog.step("  disparity", t.disparity, f("plain_0.png"), f("plain_1.png"),
+                      f("H0.txt"), f("H1.txt"), os.path.join(out, "inliers.txt"),
+                      f("disparity.png"), preview=f("disparity_preview.png"),
+                      size0=list(sizes[0]), size1=list(sizes[1]),
+                      max_pixels=DISPARITY_MAX_PIXELS)
+        legend = epirect.floats(k["legend"])
+        return {"valid_fraction": float(k["valid_fraction"]),
+                "search_range": [int(v) for v in k["search_range"].split()],
+                "matched_size": [int(v) for v in k["matched_size"].split()],
+                "legend": legend, "error": ""}
+    except epirect.ToolError as e:
+        return {"valid_fraction": None, "error": e.message}
+    finally:
+        for side in (0, 1):
+            if os.path.exists(f("plain_%d.png" % side)):
+                os.remove(f("plain_%d.png" % side))
 
 
 def match_and_fit(t, prog, a, out, summary, need_f):
@@ -294,6 +326,8 @@ def algo_info(summary, messages):
     for n in ALL_METHODS:
         m = s["methods"].get(n)
         items.append((n + "_ok", 1 if m and m["status"] == "ok" else 0))
+        items.append((n + "_disparity_ok", 1 if m and m["status"] == "ok" and
+                      (m.get("disparity") or {}).get("valid_fraction") is not None else 0))
         if not m:
             continue
         items.append((n + "_status", m["status"]))

@@ -56,6 +56,22 @@ def test_default_pair_end_to_end():
             assert os.path.getsize(os.path.join(out, name, f)) > 0, (name, f)
     info = dict(l.split("=", 1) for l in open(os.path.join(out, "algo_info.txt")).read().split("\n") if l)
     assert info["loop_zhang_status"] == "ok" and int(info["inliers"]) == s["inliers"]
+    # the disparity of each homography method: a preview and its figures, or
+    # the reason why not (and IPOL's gallery condition says which)
+    with_disp = 0
+    for name, m in s["methods"].items():
+        if name == "polar":
+            continue
+        dp = m["disparity"]
+        assert info[name + "_disparity_ok"] == ("1" if dp["valid_fraction"] is not None else "0")
+        if dp["valid_fraction"] is None:
+            assert dp["error"].startswith("disparity: "), dp
+            continue
+        with_disp += 1
+        assert 0.05 < dp["valid_fraction"] <= 1, (name, dp)
+        assert os.path.getsize(os.path.join(out, name, "disparity_preview.png")) > 0
+        assert not os.path.exists(os.path.join(out, name, "plain_0.png"))  # removed
+    assert with_disp >= 2, s["methods"]
     # progress: one line per step with its time
     assert re.search(r"sift_match\s+ok \(\d+\.\d+ s\)", _cache["stdout"])
 
@@ -223,6 +239,7 @@ def test_results_page_in_browser():
     m = re.search(r"<title>(.*?)</title>", p.stdout)
     assert m, "no page title in the DOM: " + p.stderr[-500:]
     assert m.group(1).startswith("images ok: "), m.group(1)
+    assert html.count("disparity_preview.png") >= 2, "no disparity preview on the page"
     assert int(m.group(1).split(": ")[1]) >= 10
     shot_dir = os.path.join(BUILD, "screenshots")
     os.makedirs(shot_dir, exist_ok=True)

@@ -20,6 +20,8 @@ COLUMNS = [
     ("|midline length ratio - 1|",
      lambda m: max(abs(a - 1) for a in m.get("midline_length_ratio", [float("nan")])), "%.4f"),
     ("disparity range (px)", lambda m: m["disparity_range"][1] - m["disparity_range"][0], "%.2f"),
+    ("unmatched by SGBM", lambda m: 1 - ((m.get("disparity") or {}).get("valid_fraction") or
+                                         float("nan")), "%.3f"),
     ("time (s)", lambda m: m["seconds"], "%.2f"),
 ]
 
@@ -45,6 +47,24 @@ def _best(summary, ok):
 def _pair(d, a, b, alt):
     return ("<div class='pair'><div><img src='%s/%s' alt='%s 0'></div>"
             "<div><img src='%s/%s' alt='%s 1'></div></div>" % (d, a, alt, d, b, alt))
+
+
+def _disparity(n, m):
+    """What a dense matcher makes of the method's pair: its preview and figures."""
+    dp = m.get("disparity")
+    if not dp:
+        return ""
+    if dp.get("error"):
+        return "<p class='warning'>No disparity: %s</p>" % _e(dp["error"])
+    lo, hi, step = dp["legend"]
+    return ("<h3>Disparity (OpenCV's semi-global matcher)</h3><p>%.0f%% of the pixels "
+            "matched (left-right checked), searched over %.1f to %.1f px (the inliers' robust "
+            "range); dark blue %.1f px to yellow %.1f px, ticks every %g px, black: no match; "
+            "computed on %dx%d copies.  16-bit file: <a href='%s/disparity.png'>disparity.png"
+            "</a> (d = (v - 32768) / 16, 0 invalid).</p>"
+            "<img src='%s/disparity_preview.png' alt='%s disparity'>"
+            % (100 * dp["valid_fraction"], lo, hi, lo, hi, step, dp["matched_size"][0],
+               dp["matched_size"][1], n, n, n))
 
 
 def render(out, summary, lines):
@@ -120,6 +140,7 @@ def render(out, summary, lines):
                     _num((m.get("disparity_raw") or [None])[0], "%.1f"),
                     _num((m.get("disparity_raw") or [None, None])[1], "%.1f")))
         b.append("<img src='%s/composite.png' alt='%s composite'>" % (n, n))
+        b.append(_disparity(n, m))
         b.append(_pair(n, "original_0.png", "original_1.png", n + " original"))
     with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "page.html")) as f:
         tpl = string.Template(f.read())

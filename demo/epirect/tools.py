@@ -135,6 +135,9 @@ class Tools:
     def warp_epipolar(self, im, H, out, **options):
         return self.call("warp_epipolar", im, H, out, **options)
 
+    def disparity(self, rect0, rect1, H0, H1, inliers, out, **options):
+        return self.call("disparity", rect0, rect1, H0, H1, inliers, out, **options)
+
     def compose_pair(self, left, right, out, **options):
         return self.call("compose_pair", left, right, out, **options)
 

@@ -26,7 +26,7 @@
 typedef struct {
     int size[2], lines, side, noaa, supersample, level, threads, timing;
     double fill;
-    const char *interp, *mask, *matches, *inliers, *original;
+    const char *interp, *mask, *matches, *inliers, *original, *plain;
 } opts_t;
 
 /* Larger crosses on large images. */
@@ -126,6 +126,16 @@ static int stage_warp(warp_run *r, er_error *err)
     return ER_OK;
 }
 
+/* The output before its overlays (--plain: the input of a stereo matcher). */
+static int stage_plain(warp_run *r, er_error *err)
+{
+    const opts_t *o = r->o;
+    if (!o->plain)
+        return ER_OK;
+    return r->cv ? er_png_write8(o->plain, r->cv->rgb, r->W, r->Hh, 3, o->level, err)
+                 : er_png_write8(o->plain, r->grey, r->W, r->Hh, 1, o->level, err);
+}
+
 /* The lines (rows y_k of the output, l = H^T (0, 1, -y_k)^T on the original)
  * and the crosses: all matches (outliers red) or the inliers alone. */
 static void stage_overlays(warp_run *r)
@@ -177,7 +187,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     r.pos = pos;
     r.nsamples = 1;
     r.interp = er_interp_named(r.o->interp);
-    if (stage_read(&r, err) == ER_OK && stage_warp(&r, err) == ER_OK) {
+    if (stage_read(&r, err) == ER_OK && stage_warp(&r, err) == ER_OK &&
+        stage_plain(&r, err) == ER_OK) {
         stage_overlays(&r);
         code = stage_write(&r, err);
     }
@@ -208,6 +219,9 @@ int main(int argc, char **argv)
          "interpolation: bilinear, Keys bicubic (a=-0.5), quintic B-spline", 0},
         {"fill", ER_OPT_DOUBLE, &o.fill, "0", 0, 255, NULL, "V",
          "value of the pixels that map outside the input", 0},
+        {"plain", ER_OPT_STRING, &o.plain, NULL, 0, 0, NULL, "FILE",
+         "also write the output without its overlays (lines, crosses): what a stereo "
+         "matcher reads", 'o'},
         {"mask", ER_OPT_STRING, &o.mask, NULL, 0, 0, NULL, "FILE",
          "also write the validity mask (255 inside the input, 0 outside)", 'o'},
         {"supersample", ER_OPT_FLAG, &o.supersample, NULL, 0, 0, NULL, NULL,
