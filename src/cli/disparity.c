@@ -26,7 +26,7 @@
 #define PROG "disparity"
 
 typedef struct {
-    const char *preview, *flow;
+    const char *preview, *flow, *lens;
     int size0[2], size1[2], block, level;
     double max_pixels;
 } opts_t;
@@ -70,6 +70,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     er_disparity range;
     er_sgbm_params sp;
     double H0[9], H1[9], s;
+    er_lens L[2];
     float *disp = NULL, *uv = NULL;
     uint16_t *code = NULL;
     unsigned char *rgb = NULL;
@@ -83,6 +84,11 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     if (n < 1) {
         er_fail(err, ER_ERR, "%s: no inliers, no disparity range", pos[4]);
         goto done;
+    }
+    if (o->lens) { /* H0, H1 map undistorted pixels: so do the inliers */
+        if (er_lens_read(L, o->lens, err) != ER_OK)
+            goto done;
+        er_lens_undistort_matches(inl, n, L);
     }
     if ((r = er_disparity_range(&range, H0, H1, inl, n)) != ER_OK) {
         er_fail(err, r, "out of memory computing the disparity range");
@@ -122,7 +128,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     for (i = 0; i < (long)w * h; i++) /* in rectified pixels */
         disp[i] = (float)(disp[i] / s);
     if (o->size0[0] > 0 && o->size1[0] > 0 &&
-        er_disparity_mask(disp, w, h, 1 / s, H0, H1, o->size0, o->size1, err) < 0)
+        er_disparity_mask(disp, w, h, 1 / s, H0, H1, o->lens ? L : NULL, o->size0, o->size1,
+                          err) < 0)
         goto done;
     for (i = 0; i < (long)w * h; i++)
         code[i] = er_disparity_code(disp[i]);
@@ -152,7 +159,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
             er_fail(err, ER_ERR_ALLOC, "out of memory for the flow");
             goto done;
         }
-        nf = er_disparity_flow(uv, o->size0[0], o->size0[1], disp, w, h, 1 / s, H0, H1, err);
+        nf = er_disparity_flow(uv, o->size0[0], o->size0[1], disp, w, h, 1 / s, H0, H1,
+                               o->lens ? L : NULL, err);
         if (nf < 0 || write_flow(o->flow, uv, o->size0[0], o->size0[1], o->level, err))
             goto done;
         printf("flow_fraction=%.4f\n", (double)nf / ((double)o->size0[0] * o->size0[1]));
@@ -193,6 +201,7 @@ int main(int argc, char **argv)
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "2000000", 1e4, 1e9, NULL, "P",
          "match copies reduced to at most P pixels (the semi-global matcher's memory grows with "
          "pixels x disparities: 2 Mpx x 256 disparities is about 1 GB)", 0},
+        ER_OPT_LENS(&o.lens),
         ER_OPT_COMPRESSION(&o.level),
     };
     const er_cli cli = {

@@ -38,6 +38,10 @@ typedef struct {
 #define ER_OPT_COMPRESSION(level)                                                   \
     {"compression", ER_OPT_INT, (level), "1", 0, 9, NULL, "L",                      \
      "PNG (zlib) compression level", 0}
+#define ER_OPT_LENS(file)                                                           \
+    {"lens", ER_OPT_STRING, (file), NULL, 0, 0, NULL, "FILE",                       \
+     "the lenses of both images (orsa_fundamental --lens: 'division lambda cx cy r0', "   \
+     "one line per image): F and H relate undistorted pixels", 'i'}
 #define ER_OPT_INLIERS(file)                                                        \
     {"inliers", ER_OPT_STRING, (file), NULL, 0, 0, NULL, "FILE",                    \
      "inliers: green crosses; with --matches the others are red", 'i'}

@@ -21,10 +21,11 @@ static void print_epipole(const char *name, const double *e)
     printf("%s=%s\n", name, buf);
 }
 
-static int run(char **pos, const char *frame, double margin, er_rectifier method,
-               int exact, er_error *err)
+static int run(char **pos, const char *frame, double margin, const char *lens,
+               er_rectifier method, int exact, er_error *err)
 {
     er_rect_input in;
+    er_lens L[2];
     er_match *m = NULL;
     double H0[9], H1[9], cond;
     int r = ER_ERR, bad;
@@ -58,6 +59,12 @@ static int run(char **pos, const char *frame, double margin, er_rectifier method
     if (bad >= 0) {
         er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[3], bad + 1);
         goto done;
+    }
+    if (lens) { /* F relates the undistorted points: so do the inliers */
+        if (er_lens_read(L, lens, err) != ER_OK)
+            goto done;
+        er_lens_undistort_matches(m, in.n, L);
+        in.lens = L;
     }
     if (er_rect_check_inliers(in.F, m, in.n, err) != ER_OK) {
         char msg[sizeof err->msg];
@@ -111,7 +118,7 @@ done:
 }
 
 typedef struct {
-    const char *frame;
+    const char *frame, *lens;
     double margin;
     er_rectifier method;
     int exact;
@@ -121,7 +128,7 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
 {
     const opts_t *o = ctx;
     (void)npos;
-    return run(pos, o->frame, o->margin, o->method, o->exact, err);
+    return run(pos, o->frame, o->margin, o->lens, o->method, o->exact, err);
 }
 
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
@@ -133,6 +140,7 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
          "output framing: both images whole, largest common valid region, input size", 0},
         {"margin", ER_OPT_DOUBLE, &o.margin, "0.02", 0, 10, NULL, "M",
          "refuse epipoles within M image diagonals of an image", 0},
+        ER_OPT_LENS(&o.lens),
     };
     er_cli cli;
     o.method = method;
@@ -144,11 +152,13 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
     cli.files =
         "  im0.png, im1.png  the images (only their sizes are read)\n"
         "  F.txt             fundamental matrix, x1^T F x0 = 0 (3 lines of 3 numbers)\n"
-        "  inliers.txt       matches x0 y0 x1 y1 consistent with F\n"
+        "  inliers.txt       matches x0 y0 x1 y1 consistent with F (recorded pixels: with\n"
+        "                    --lens they are undistorted first)\n"
         "  H0.txt, H1.txt    output homographies: original -> rectified pixel coordinates\n"
         "stdout: output_size=W H (both rectified images), rect_error_mean_px=,\n"
         "  rect_error_rms_px=, rect_error_max_px= (|y0' - y1'| on the inliers),\n"
-        "  disparity_min=, disparity_max= (x1' - x0'), epipole0=, epipole1=\n";
+        "  disparity_min=, disparity_max= (x1' - x0'), epipole0=, epipole1=\n"
+        "  (with --lens: H maps undistorted pixels; the errors are the undistorted inliers')\n";
     cli.opts = opts;
     cli.nopts = (int)(sizeof opts / sizeof *opts);
     cli.npos_min = cli.npos_max = 6;

@@ -54,7 +54,28 @@ static void print_epipole(const char *name, const double *e)
     printf("%s=%s\n", name, buf);
 }
 
-static int run(char **pos, const er_fund_params *p, er_error *err)
+/* The inliers undistorted by the estimated lenses (x0 y0 x1 y1 per line),
+ * what the rectifiers take with F when a lens was estimated. */
+static int write_undistorted(const char *path, const er_match *m, const unsigned char *inl,
+                             int n, const er_lens *L, er_error *err)
+{
+    er_match *u = malloc((size_t)(n ? n : 1) * sizeof *u);
+    int i, k = 0, r;
+    if (!u)
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    for (i = 0; i < n; i++)
+        if (inl[i]) {
+            er_lens_undistort(&u[k].x0, &u[k].y0, &L[0], m[i].x0, m[i].y0);
+            er_lens_undistort(&u[k].x1, &u[k].y1, &L[1], m[i].x1, m[i].y1);
+            k++;
+        }
+    r = er_matches_write(path, u, k, err);
+    free(u);
+    return r;
+}
+
+static int run(char **pos, const er_fund_params *p, const char *lens, const char *und,
+               er_error *err)
 {
     int w0, h0, w1, h1, n = 0, *lines = NULL, bad, r = ER_ERR;
     er_match *m = NULL;
@@ -82,6 +103,10 @@ static int run(char **pos, const er_fund_params *p, er_error *err)
         goto done;
     if (write_kept_lines(pos[4], pos[2], lines, inl, n, err) != ER_OK)
         goto done;
+    if (lens && er_lens_write(lens, res.lens, err) != ER_OK)
+        goto done;
+    if (und && write_undistorted(und, m, inl, n, res.lens, err) != ER_OK)
+        goto done;
     printf("matches=%d\ndistinct_matches=%d\nambiguous_matches=%d\ninliers=%d\n", n,
            res.n_distinct, res.n_ambiguous, res.ninliers);
     printf("log10_nfa=%.4g\nprecision_px=%.6g\nrms_error_px=%.6g\nmax_error_px=%.6g\n",
@@ -93,6 +118,12 @@ static int run(char **pos, const er_fund_params *p, er_error *err)
            res.homography_fraction);
     printf("sigma_px=%.6g\nrows_uncertainty_px=%.6g\nrows_uncertainty_corner_px=%.6g\n",
                res.sigma, res.rows_std_rms, res.rows_std_corner);
+    if (p->distortion != ER_DISTORTION_NONE)
+        printf("lens_lambda=%.6g\nlens_displacement_px=%.4g %.4g\nlens_log10_nfa=%.4g %.4g\n"
+               "lens_tests=%d\n", res.lens[0].lambda,
+               er_lens_max_displacement(&res.lens[0], w0, h0),
+               er_lens_max_displacement(&res.lens[1], w1, h1), res.lens_log10_nfa[0],
+               res.lens_log10_nfa[1], res.lens_tests);
     print_epipole("epipole0", res.e0);
     print_epipole("epipole1", res.e1);
     r = ER_OK;
@@ -106,6 +137,7 @@ done:
 typedef struct {
     double precision, ransac;
     int iterations, seed, refine, allowdeg, exhaustive, robust;
+    const char *distortion, *lens, *undistorted;
 } opts_t;
 
 static int body(char **pos, int npos, void *ctx, er_error *err)
@@ -122,7 +154,14 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     p.refine = o->refine ? er_fund_refine_sampson : NULL;
     p.check_degenerate = !o->allowdeg;
     p.robust = o->robust;
-    return run(pos, &p, err);
+    p.distortion = strcmp(o->distortion, "auto") == 0     ? ER_DISTORTION_AUTO
+                   : strcmp(o->distortion, "shared") == 0 ? ER_DISTORTION_SHARED
+                                                          : ER_DISTORTION_NONE;
+    if (p.distortion != ER_DISTORTION_NONE && !o->lens)
+        return er_fail(err, ER_ERR_USAGE, "--distortion %s needs --lens FILE (F relates the "
+                       "undistorted points: the rectifiers and the warp take the lens with it)",
+                       o->distortion);
+    return run(pos, &p, o->lens, o->undistorted, err);
 }
 
 int main(int argc, char **argv)
@@ -147,6 +186,15 @@ int main(int argc, char **argv)
          "the final F is the robust fit over every distinct match (Cauchy loss on the "
          "Sampson residual, Levenberg-Marquardt on a rank-2 F) instead of the 8-point refit "
          "of ORSA's inliers", 0},
+        {"distortion", ER_OPT_CHOICE, &o.distortion, "none", 0, 0, "none|shared|auto", NULL,
+         "radial lens distortion estimated with F (division model, one lambda for both "
+         "images, centre at the image centre): none; shared (always); auto (kept when its NFA, "
+         "its search's tests counted, beats the pinhole's by 20 orders).  With a lens, F "
+         "relates the undistorted points: rectifiers, metrics and warp take --lens", 0},
+        {"lens", ER_OPT_STRING, &o.lens, NULL, 0, 0, NULL, "FILE",
+         "write the lenses (two lines 'division lambda cx cy r0', lambda 0: pinhole)", 'o'},
+        {"undistorted", ER_OPT_STRING, &o.undistorted, NULL, 0, 0, NULL, "FILE",
+         "write the inliers undistorted (x0 y0 x1 y1), the rectifiers' input with F", 'o'},
         {"allow-degenerate", ER_OPT_FLAG, &o.allowdeg, NULL, 0, 0, NULL, NULL,
          "output F even when one homography explains the inliers", 0},
     };
@@ -165,7 +213,9 @@ int main(int argc, char **argv)
         "  every distinct match, ambiguous ones included, as IPOL's reference counts);\n"
         "  sigma_px= (noise of the inliers' Sampson residual, MAD),\n"
         "  rows_uncertainty_px= (predicted rows error over a 5x5 grid of im0, RMS, px),\n"
-        "  rows_uncertainty_corner_px= (its largest at im0's corners)\n",
+        "  rows_uncertainty_corner_px= (its largest at im0's corners); with --distortion\n"
+        "  shared|auto: lens_lambda=, lens_displacement_px= (largest in each image),\n"
+        "  lens_log10_nfa= (pinhole, best lambda), lens_tests=\n",
         opts, (int)(sizeof opts / sizeof *opts), 5, 5, "iiioo"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

@@ -16,6 +16,10 @@
 
 #define PROG "rectify_metrics"
 
+typedef struct {
+    const char *lens;
+} opts_t;
+
 static int run(char **pos, int npos, void *ctx, er_error *err)
 {
     int w[2], h[2], n = 0, k;
@@ -23,8 +27,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     er_match *m = NULL;
     er_rect_errors e;
     er_metrics mt[2];
+    const opts_t *o = ctx;
     (void)npos;
-    (void)ctx;
     for (k = 0; k < 2; k++)
         if (er_png_read_size(&w[k], &h[k], pos[k], err) != ER_OK ||
             er_matrix_read(H[k], 3, 3, pos[2 + k], err) != ER_OK)
@@ -52,6 +56,14 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         free(m);
         return er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[4], k + 1);
     }
+    if (o->lens) {
+        er_lens L[2];
+        if (er_lens_read(L, o->lens, err) != ER_OK) {
+            free(m);
+            return ER_ERR;
+        }
+        er_lens_undistort_matches(m, n, L);
+    }
     er_rect_errors_compute(&e, H[0], H[1], m, n);
     free(m);
     printf("inliers=%d\n", n);
@@ -70,15 +82,17 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
 
 int main(int argc, char **argv)
 {
+    opts_t o;
+    const er_opt opts[] = {ER_OPT_LENS(&o.lens)};
     const er_cli cli = {
         PROG, "im0.png im1.png H0.txt H1.txt inliers.txt",
         "Figures of a pair of rectifying homographies.",
         "  im0.png, im1.png  the original images (only their sizes are read)\n"
         "  H0.txt, H1.txt    homographies, original -> rectified pixel coordinates\n"
-        "  inliers.txt       matches x0 y0 x1 y1\n"
+        "  inliers.txt       matches x0 y0 x1 y1 (recorded pixels; undistorted with --lens)\n"
         "stdout: rect_error_{mean,rms,max}_px=, disparity_min=, disparity_max=, and\n"
         "  for image 0 then image 1: orthogonality_deg=, aspect_ratio=, area_ratio=,\n"
         "  projective_distortion=, area_term=\n",
-        NULL, 0, 5, 5, "iiiii"};
-    return er_cli_run(&cli, argc, argv, run, NULL);
+        opts, 1, 5, 5, "iiiii"};
+    return er_cli_run(&cli, argc, argv, run, &o);
 }

@@ -26,7 +26,7 @@
 typedef struct {
     int size[2], lines, side, noaa, supersample, level, threads, timing;
     double fill;
-    const char *interp, *mask, *matches, *inliers, *original, *plain;
+    const char *interp, *mask, *matches, *inliers, *original, *plain, *lens;
 } opts_t;
 
 /* Larger crosses on large images. */
@@ -48,6 +48,8 @@ typedef struct {
     long valid;
     er_warp_levels levels;
     er_interp interp;
+    er_lens L;      /* the lens of this image (--lens, --side) */
+    int have_lens;  /* its lambda is not 0 */
 } warp_run;
 
 /* The homography, the overlay files, the image, the output size. */
@@ -63,6 +65,13 @@ static int stage_read(warp_run *r, er_error *err)
         (o->inliers && er_matches_read(&r->inl, NULL, &r->ni, o->inliers, err) != ER_OK) ||
         er_png_read(&r->in, r->pos[0], err) != ER_OK)
         return ER_ERR;
+    if (o->lens) {
+        er_lens L[2];
+        if (er_lens_read(L, o->lens, err) != ER_OK)
+            return ER_ERR;
+        r->L = L[o->side];
+        r->have_lens = L[o->side].lambda != 0;
+    }
     r->W = o->size[0] > 0 ? o->size[0] : r->in->w;
     r->Hh = o->size[1] > 0 ? r->o->size[1] : r->in->h;
     return er_image_check_size(r->W, r->Hh, err);
@@ -80,7 +89,7 @@ static double now(void)
 static int stage_warp(warp_run *r, er_error *err)
 {
     const opts_t *o = r->o;
-    int y, levels = !o->noaa && !o->supersample;
+    int y, levels = !o->noaa && !o->supersample && !r->have_lens;
     double t0;
     if (o->original) { /* the original, for its overlays, before preparing */
         r->orig = er_canvas_new(r->in->w, r->in->h, err);
@@ -110,7 +119,10 @@ static int stage_warp(warp_run *r, er_error *err)
         r->grey = malloc((size_t)r->W * r->Hh);
     if ((o->mask && !r->mask) || (!r->cv && !r->grey))
         return er_fail(err, ER_ERR_ALLOC, "out of memory for a %dx%d output", r->W, r->Hh);
-    r->valid = levels
+    r->valid = r->have_lens
+        ? er_warp_lens_to_bytes(r->cv ? r->cv->rgb : r->grey, r->cv ? 3 : 1, r->mask, r->W,
+                                r->Hh, r->in, r->Hi, &r->L, r->interp, (float)o->fill)
+        : levels
         ? er_warp_levels_to_bytes(r->cv ? r->cv->rgb : r->grey, r->cv ? 3 : 1, r->mask, r->W,
                                   r->Hh, &r->levels, r->Hi, r->interp, (float)o->fill,
                                   o->threads, &r->nsamples)
@@ -136,6 +148,53 @@ static int stage_plain(warp_run *r, er_error *err)
                  : er_png_write8(o->plain, r->grey, r->W, r->Hh, 1, o->level, err);
 }
 
+/* The row yk of the output on the original image recorded through the
+ * lens: the curve distort(H^-1 (x, yk)), as a polyline of 128 segments. */
+static void lens_curve(warp_run *r, double yk, const unsigned char *col)
+{
+    double px = 0, py = 0;
+    int i, have = 0;
+    for (i = 0; i <= 128; i++) {
+        double x = -0.5 + (r->W) * i / 128.0, w = r->Hi[6] * x + r->Hi[7] * yk + r->Hi[8];
+        double u, v, qx, qy;
+        int ok = w != 0;
+        if (ok) {
+            u = (r->Hi[0] * x + r->Hi[1] * yk + r->Hi[2]) / w;
+            v = (r->Hi[3] * x + r->Hi[4] * yk + r->Hi[5]) / w;
+            ok = er_lens_distort(&qx, &qy, &r->L, u, v);
+        }
+        if (ok && have)
+            er_canvas_line(r->orig, px, py, qx, qy, col);
+        if (ok) {
+            px = qx;
+            py = qy;
+        }
+        have = ok;
+    }
+}
+
+/* The crosses of the rectified image for a lens: at H undistort(x), from
+ * undistorted copies of the matches (the original keeps the recorded ones). */
+static void lens_matches(warp_run *r, const er_match *pts, int npts, const er_match *inl,
+                         int ni)
+{
+    er_lens L2[2];
+    er_match *a = malloc((size_t)(npts ? npts : 1) * sizeof *a);
+    er_match *b = inl ? malloc((size_t)(ni ? ni : 1) * sizeof *b) : NULL;
+    if (a && (!inl || b)) {
+        L2[0] = L2[1] = r->L;
+        memcpy(a, pts, (size_t)npts * sizeof *a);
+        er_lens_undistort_matches(a, npts, L2);
+        if (b) {
+            memcpy(b, inl, (size_t)ni * sizeof *b);
+            er_lens_undistort_matches(b, ni, L2);
+        }
+        er_canvas_matches(r->cv, r->H, a, npts, b, ni, r->o->side, cross_size(r->cv));
+    }
+    free(a);
+    free(b);
+}
+
 /* The lines (rows y_k of the output, l = H^T (0, 1, -y_k)^T on the original)
  * and the crosses: all matches (outliers red) or the inliers alone. */
 static void stage_overlays(warp_run *r)
@@ -149,13 +208,18 @@ static void stage_overlays(warp_run *r)
         const double *H = r->H;
         if (r->cv)
             er_canvas_line(r->cv, -1, yk, r->W, yk, col);
-        if (r->orig)
+        if (r->orig && !r->have_lens)
             er_canvas_hline(r->orig, H[3] - yk * H[6], H[4] - yk * H[7], H[5] - yk * H[8], col);
+        else if (r->orig)
+            lens_curve(r, yk, col);
     }
     if (pts) { /* all matches (outliers red) or the inliers alone */
         const er_match *inl = r->m ? r->inl : NULL;
         int ni = r->m ? r->ni : 0;
-        er_canvas_matches(r->cv, r->H, pts, npts, inl, ni, o->side, cross_size(r->cv));
+        if (r->have_lens) /* the rectified image shows the undistorted points */
+            lens_matches(r, pts, npts, inl, ni);
+        else
+            er_canvas_matches(r->cv, r->H, pts, npts, inl, ni, o->side, cross_size(r->cv));
         if (r->orig)
             er_canvas_matches(r->orig, NULL, pts, npts, inl, ni, o->side,
                               cross_size(r->orig));
@@ -219,6 +283,10 @@ int main(int argc, char **argv)
          "interpolation: bilinear, Keys bicubic (a=-0.5), quintic B-spline", 0},
         {"fill", ER_OPT_DOUBLE, &o.fill, "0", 0, 255, NULL, "V",
          "value of the pixels that map outside the input", 0},
+        {"lens", ER_OPT_STRING, &o.lens, NULL, 0, 0, NULL, "FILE",
+         "the image was recorded through the lens of --side in FILE (orsa_fundamental "
+         "--lens): H maps its undistorted pixels, the output samples distort(H^-1 q) (no "
+         "anti-aliasing), lines on the original are curves", 'i'},
         {"plain", ER_OPT_STRING, &o.plain, NULL, 0, 0, NULL, "FILE",
          "also write the output without its overlays (lines, crosses): what a stereo "
          "matcher reads", 'o'},

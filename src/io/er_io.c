@@ -363,3 +363,54 @@ int er_matrix_write(const char *path, const double *M, int rows, int cols,
 }
 
 
+
+int er_lens_write(const char *path, const er_lens *L, er_error *err)
+{
+    er_atomic a;
+    FILE *f;
+    int k;
+    for (k = 0; k < 2; k++)
+        if (!(isfinite(L[k].lambda) && isfinite(L[k].cx) && isfinite(L[k].cy) && L[k].r0 > 0))
+            return er_fail(err, ER_ERR, "%s: refusing to write a non-finite lens", path);
+    f = er_atomic_open(&a, path, err);
+    if (!f)
+        return ER_ERR_IO;
+    for (k = 0; k < 2; k++)
+        fprintf(f, "division %.17g %.17g %.17g %.17g\n", L[k].lambda, L[k].cx, L[k].cy,
+                L[k].r0);
+    return er_atomic_commit(&a, err);
+}
+
+int er_lens_read(er_lens *L, const char *path, er_error *err)
+{
+    char *text = er_read_file(path, NULL, err), *rest, *line;
+    int k = 0, ln = 0, r = ER_OK;
+    if (!text)
+        return err ? err->code : ER_ERR_IO;
+    rest = text;
+    while (r == ER_OK && (line = er_text_next_line(&rest, &ln)) != NULL) {
+        char word[16], extra;
+        double v[4];
+        if (sscanf(line, " %15s", word) != 1 || word[0] == '#')
+            continue;
+        if (k == 2 || sscanf(line, " %15s %lf %lf %lf %lf %c", word, &v[0], &v[1], &v[2], &v[3],
+                             &extra) != 5 || strcmp(word, "division") != 0)
+            r = er_fail(err, ER_ERR, "%s:%d: expected 'division lambda cx cy r0' (two lines, "
+                        "image 0 then image 1)", path, ln);
+        else if (!(isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]) && v[3] > 0 &&
+                   isfinite(v[3]) && fabs(v[0]) < 10))
+            r = er_fail(err, ER_ERR, "%s:%d: lambda must be finite (|lambda| < 10), the centre "
+                        "finite and r0 positive", path, ln);
+        else {
+            L[k].lambda = v[0];
+            L[k].cx = v[1];
+            L[k].cy = v[2];
+            L[k].r0 = v[3];
+            k++;
+        }
+    }
+    if (r == ER_OK && k != 2)
+        r = er_fail(err, ER_ERR, "%s: %d lens line(s), 2 expected (image 0, image 1)", path, k);
+    free(text);
+    return r;
+}

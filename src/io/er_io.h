@@ -20,6 +20,7 @@
 #include <stdio.h>
 
 #include "er_error.h"
+#include "er_lens.h"
 #include "er_match.h"
 
 
@@ -57,6 +58,10 @@ int er_matrix_write(const char *path, const double *M, int rows, int cols,
 
 /* Read a whole file into a new NUL-terminated string (caller frees). */
 char *er_read_file(const char *path, size_t *len, er_error *err);
+
+/* The lenses of images 0 and 1 (L[2]) in the file format of er_lens.h. */
+int er_lens_write(const char *path, const er_lens *L, er_error *err);
+int er_lens_read(er_lens *L, const char *path, er_error *err);
 
 /* The next line of a text buffer, cut in place (its '\n' replaced by '\0');
  * *rest moves past it and *ln counts it.  NULL at the end of the text. */

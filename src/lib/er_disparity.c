@@ -132,7 +132,8 @@ static double sample(const float *d, int W, int H, double u, double v)
 }
 
 long er_disparity_flow(float *uv, int w0, int h0, const float *disp, int W, int H, double s,
-                       const double *H0, const double *H1, er_error *err)
+                       const double *H0, const double *H1, const er_lens *lens,
+                       er_error *err)
 {
     double H1i[9];
     long n = 0;
@@ -146,10 +147,15 @@ long er_disparity_flow(float *uv, int w0, int h0, const float *disp, int W, int 
             float *o = uv + 2 * ((long)y * w0 + x);
             double u0, v0, u1, v1, d;
             o[0] = o[1] = NAN;
-            if (!er_homog_apply(&u0, &v0, H0, x, y))
+            double xu = x, yu = y;
+            if (lens)
+                er_lens_undistort(&xu, &yu, &lens[0], x, y);
+            if (!er_homog_apply(&u0, &v0, H0, xu, yu))
                 continue;
             d = sample(disp, W, H, (u0 + 0.5) / s - 0.5, (v0 + 0.5) / s - 0.5);
             if (!isfinite(d) || !er_homog_apply(&u1, &v1, H1i, u0 + d, v0))
+                continue;
+            if (lens && !er_lens_distort(&u1, &v1, &lens[1], u1, v1))
                 continue;
             o[0] = (float)(u1 - x);
             o[1] = (float)(v1 - y);
@@ -158,16 +164,17 @@ long er_disparity_flow(float *uv, int w0, int h0, const float *disp, int W, int 
     return n;
 }
 
-/* 1 when H^-1 (u, v) lies in the w x h image. */
-static int inside(const double *Hi, double u, double v, const int *size)
+/* 1 when H^-1 (u, v) (distorted by L when not NULL) lies in the w x h image. */
+static int inside(const double *Hi, double u, double v, const er_lens *L, const int *size)
 {
     double x, y;
-    return er_homog_apply(&x, &y, Hi, u, v) && x >= -0.5 && y >= -0.5 &&
-           x <= size[0] - 0.5 && y <= size[1] - 0.5;
+    return er_homog_apply(&x, &y, Hi, u, v) && (!L || er_lens_distort(&x, &y, L, x, y)) &&
+           x >= -0.5 && y >= -0.5 && x <= size[0] - 0.5 && y <= size[1] - 0.5;
 }
 
 long er_disparity_mask(float *disp, int W, int H, double s, const double *H0,
-                       const double *H1, const int *size0, const int *size1, er_error *err)
+                       const double *H1, const er_lens *lens, const int *size0,
+                       const int *size1, er_error *err)
 {
     double H0i[9], H1i[9];
     long n = 0;
@@ -180,7 +187,8 @@ long er_disparity_mask(float *disp, int W, int H, double s, const double *H0,
             double u = (x + 0.5) * s - 0.5, v = (y + 0.5) * s - 0.5;
             if (!isfinite(*d))
                 continue;
-            if (!inside(H0i, u, v, size0) || !inside(H1i, u + *d, v, size1)) {
+            if (!inside(H0i, u, v, lens ? &lens[0] : NULL, size0) ||
+                !inside(H1i, u + *d, v, lens ? &lens[1] : NULL, size1)) {
                 *d = NAN;
                 n++;
             }

@@ -24,6 +24,7 @@
 #include <stdint.h>
 
 #include "er_error.h"
+#include "er_lens.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -62,15 +63,20 @@ void er_disparity_colour(unsigned char *rgb, const float *disp, int W, int H, do
  * the black borders.  Returns the number invalidated, or ER_ERR (a singular
  * homography). */
 long er_disparity_mask(float *disp, int W, int H, double s, const double *H0,
-                       const double *H1, const int *size0, const int *size1, er_error *err);
+                       const double *H1, const er_lens *lens, const int *size0,
+                       const int *size1, er_error *err);
 
 /* The flow of the w0 x h0 pixels of original image 0 (uv: 2 floats per
  * pixel, NAN when unknown) from the disparity of rectified image 0 (W x H,
  * in rectified pixels; sampled at (q0 + 0.5) / s - 0.5 when it was computed
  * on a copy reduced by s, s = 1 otherwise) and the rectifying homographies.
+ * lens: NULL (pinhole) or the lenses of both images (er_lens.h): H0, H1
+ * then map undistorted pixels, and the original pixels are undistorted
+ * before H0 and distorted after H1^-1 (the same for the mask above).
  * Returns the number of pixels with a flow, or ER_ERR (H1 singular). */
 long er_disparity_flow(float *uv, int w0, int h0, const float *disp, int W, int H, double s,
-                       const double *H0, const double *H1, er_error *err);
+                       const double *H0, const double *H1, const er_lens *lens,
+                       er_error *err);
 
 #ifdef __cplusplus
 }

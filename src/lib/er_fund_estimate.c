@@ -9,6 +9,7 @@
 #include "er_fund_robust.h"
 #include "er_fundamental.h"
 #include "er_homography.h"
+#include "er_lens.h"
 #include "er_linalg.h"
 #include "er_orsa.h"
 #include "er_rng.h"
@@ -23,6 +24,7 @@ void er_fund_params_default(er_fund_params *p)
     p->refine = NULL; /* measured: no gain on gt-warped (README.txt) */
     p->check_degenerate = 1;
     p->degenerate_fraction = 0.9;
+    p->distortion = ER_DISTORTION_NONE;
     p->robust = 0; /* measured on gt-warped: the 8-point refit of the refined
                       matches' inliers is as good or better (README.txt) */
 }
@@ -405,9 +407,11 @@ static int stage_degeneracy(fund_work *w, er_fund_result *res, const er_fund_par
     return ER_OK;
 }
 
-int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
-                     const er_match *m, int n, int w0, int h0, int w1, int h1,
-                     const er_fund_params *p, er_error *err)
+/* The pinhole pipeline on matches already checked (undistorted ones may lie
+ * outside the images). */
+static int estimate(er_fund_result *res, unsigned char *inlier,
+                    const er_match *m, int n, int w0, int h0, int w1, int h1,
+                    const er_fund_params *p, er_error *err)
 {
     fund_work w;
     int r = ER_ERR;
@@ -415,9 +419,6 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
     memset(&w, 0, sizeof w);
     if (n > 0)
         memset(inlier, 0, (size_t)n);
-    if (er_matches_check(m, n, w0, h0, w1, h1) >= 0)
-        return er_fail(err, ER_ERR, "match %d is outside the images or not finite",
-                       er_matches_check(m, n, w0, h0, w1, h1) + 1);
     if (n < 8)
         return er_fail(err, ER_ERR, "only %d matches: at least 8 distinct matches are needed", n);
     w.m = m;
@@ -459,5 +460,173 @@ done:
     free(w.d);
     free(w.din);
     free(w.inl);
+    return r;
+}
+
+/* ---- lens distortion estimated with F (er_lens.h) ----------------------- */
+
+/* The matches undistorted by a lens per image. */
+static void undistort_all(er_match *u, const er_match *m, int n, const er_lens *L0,
+                          const er_lens *L1)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        er_lens_undistort(&u[i].x0, &u[i].y0, L0, m[i].x0, m[i].y0);
+        er_lens_undistort(&u[i].x1, &u[i].y1, L1, m[i].x1, m[i].y1);
+    }
+}
+
+typedef struct {
+    const er_match *m;      /* all the matches */
+    int n;
+    const unsigned char *inl; /* the pinhole inliers */
+    er_match *u, *ui;       /* scratch: n undistorted, and their inliers */
+    int w0, h0, w1, h1, evaluations;
+} lens_search;
+
+/* log10 NFA of the shared lambda: from the loose pinhole set (the matches
+ * within ER_LENS_LOOSE_PX of the pinhole F: the distortion puts the good
+ * matches of the periphery there), ER_LENS_ROUNDS rounds of the 8-point F of
+ * the set undistorted, judged over every undistorted match by ORSA's
+ * criterion, the set becoming the inliers of its best cut (a local
+ * optimisation, as ORSA's); the best NFA of the rounds. */
+#define ER_LENS_LOOSE_PX 4.0
+#define ER_LENS_ROUNDS 4
+static double lens_nfa(double lambda, void *ctx)
+{
+    lens_search *ls = ctx;
+    er_lens L0, L1;
+    er_orsa_problem pb;
+    fprob fp;
+    double F[9], nfa, thr, best = HUGE_VAL;
+    int i, k = 0, kin, round;
+    er_lens_init(&L0, ls->w0, ls->h0, lambda);
+    er_lens_init(&L1, ls->w1, ls->h1, lambda);
+    undistort_all(ls->u, ls->m, ls->n, &L0, &L1);
+    for (i = 0; i < ls->n; i++)
+        if (ls->inl[i])
+            ls->ui[k++] = ls->u[i];
+    ls->evaluations++;
+    fp.m = ls->u;
+    fp.n = ls->n;
+    orsa_problem(&pb, &fp, ls->w0, ls->h0, ls->w1, ls->h1);
+    for (round = 0; round < ER_LENS_ROUNDS; round++) {
+        if (er_fund_8point(F, ls->ui, k, 1, NULL) != ER_OK ||
+            er_orsa_evaluate(&nfa, &kin, &thr, &pb, F, 0, NULL) != ER_OK || kin < 8)
+            break;
+        if (!(nfa < best - 1e-9))
+            break;
+        best = nfa;
+        {
+            float *e = malloc((size_t)ls->n * sizeof *e);
+            unsigned char *side = malloc((size_t)ls->n);
+            if (!e || !side) {
+                free(e);
+                free(side);
+                break;
+            }
+            f_errors(&fp, F, e, side);
+            for (i = 0, k = 0; i < ls->n; i++)
+                if (e[i] <= thr)
+                    ls->ui[k++] = ls->u[i];
+            free(e);
+            free(side);
+        }
+    }
+    return best;
+}
+
+int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
+                     const er_match *m, int n, int w0, int h0, int w1, int h1,
+                     const er_fund_params *p, er_error *err)
+{
+    lens_search ls;
+    unsigned char *loose;
+    double lambda, nfa0, nfa1;
+    er_lens L0, L1;
+    er_match *u;
+    int r, bad = er_matches_check(m, n, w0, h0, w1, h1);
+    if (bad >= 0) {
+        memset(res, 0, sizeof *res);
+        if (n > 0)
+            memset(inlier, 0, (size_t)n);
+        return er_fail(err, ER_ERR, "match %d is outside the images or not finite", bad + 1);
+    }
+    r = estimate(res, inlier, m, n, w0, h0, w1, h1, p, err);
+    er_lens_init(&res->lens[0], w0, h0, 0);
+    er_lens_init(&res->lens[1], w1, h1, 0);
+    if (r != ER_OK || p->distortion == ER_DISTORTION_NONE)
+        return r;
+    /* the shared lambda of the best NFA, from the pinhole inliers: a grid
+     * over [-ER_LENS_LAMBDA_MAX, ER_LENS_LAMBDA_MAX], then golden section */
+    memset(&ls, 0, sizeof ls);
+    ls.m = m;
+    ls.n = n;
+    loose = malloc((size_t)n);
+    if (!loose)
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    {
+        int i;
+        for (i = 0; i < n; i++) {
+            double d0, d1;
+            er_fund_distances(&d0, &d1, res->F, &m[i]);
+            loose[i] = inlier[i] || fmax(d0, d1) <= ER_LENS_LOOSE_PX;
+        }
+    }
+    ls.inl = loose;
+    ls.w0 = w0;
+    ls.h0 = h0;
+    ls.w1 = w1;
+    ls.h1 = h1;
+    ls.u = malloc((size_t)n * sizeof *ls.u);
+    ls.ui = malloc((size_t)n * sizeof *ls.ui);
+    if (!ls.u || !ls.ui) {
+        free(ls.u);
+        free(ls.ui);
+        free(loose);
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    }
+    nfa0 = lens_nfa(0, &ls);
+    lambda = er_minimize_1d(lens_nfa, &ls, 0, -ER_LENS_LAMBDA_MAX, ER_LENS_LAMBDA_MAX,
+                            ER_LENS_GRID, 0, 30, &nfa1);
+    free(ls.ui);
+    free(loose);
+    u = ls.u;
+    res->lens_tests = ls.evaluations;
+    res->lens_log10_nfa[0] = nfa0;
+    res->lens_log10_nfa[1] = nfa1;
+    /* a contrario model choice: lambda is kept when its NFA, multiplied by
+     * the number of lambdas tried (the tests of the search), still beats the
+     * pinhole's by ER_LENS_MIN_GAIN orders */
+    if (p->distortion == ER_DISTORTION_AUTO &&
+        !(nfa1 + log10((double)ls.evaluations) + ER_LENS_MIN_GAIN < nfa0)) {
+        free(u);
+        return ER_OK;
+    }
+    {
+        er_fund_result r2;
+        unsigned char *in2 = malloc((size_t)n);
+        double nfa_pin = nfa0, nfa_sh = nfa1;
+        int tests = ls.evaluations;
+        if (!in2) {
+            free(u);
+            return er_fail(err, ER_ERR_ALLOC, "out of memory");
+        }
+        er_lens_init(&L0, w0, h0, lambda);
+        er_lens_init(&L1, w1, h1, lambda);
+        undistort_all(u, m, n, &L0, &L1);
+        r = estimate(&r2, in2, u, n, w0, h0, w1, h1, p, err);
+        if (r == ER_OK) {
+            *res = r2;
+            memcpy(inlier, in2, (size_t)n);
+            res->lens[0] = L0;
+            res->lens[1] = L1;
+            res->lens_tests = tests;
+            res->lens_log10_nfa[0] = nfa_pin;
+            res->lens_log10_nfa[1] = nfa_sh;
+        }
+        free(in2);
+    }
+    free(u);
     return r;
 }

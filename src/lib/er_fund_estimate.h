@@ -12,11 +12,42 @@
 #include <stdint.h>
 
 #include "er_error.h"
+#include "er_lens.h"
 #include "er_match.h"
 
 /* A non-linear refinement of F on n matches (F in: estimate, out: refined);
  * reached through this pointer so that the library needs no solver. */
 typedef int (*er_fund_refiner)(double *F, const er_match *m, int n, er_error *err);
+
+/* Lens distortion estimated with F (er_lens.h: the division model, one
+ * lambda shared by both images, centre at the image centre):
+ *   ER_DISTORTION_NONE    pinhole cameras (the published pipeline);
+ *   ER_DISTORTION_SHARED  lambda always estimated;
+ *   ER_DISTORTION_AUTO    (suggested) estimated, kept when the data call for
+ *                         it: see ER_LENS_MIN_GAIN. */
+typedef enum {
+    ER_DISTORTION_NONE,
+    ER_DISTORTION_SHARED,
+    ER_DISTORTION_AUTO
+} er_distortion;
+
+/* The search of lambda: a grid of ER_LENS_GRID + 1 values over [-MAX, MAX]
+ * (lambda = -0.6 scales the corners' radius by 1 / (1 - 0.6) = 2.5, +0.6 by
+ * 1 / 1.6: beyond real lenses short of fisheyes), refined by golden section.
+ * Each lambda is judged by ORSA's criterion, the NFA (er_orsa.h) over every
+ * undistorted match, of the 8-point F locally optimised from the matches
+ * within a few pixels of the pinhole F (er_fund_estimate.c, lens_nfa). */
+#define ER_LENS_LAMBDA_MAX 0.6
+#define ER_LENS_GRID 48
+/* The a contrario model choice: the lens is kept when log10 NFA(lambda) +
+ * log10(lambdas tried) + ER_LENS_MIN_GAIN < log10 NFA(0): the search's own
+ * tests counted (Moisan-Stival's NFA is a number of tests times a
+ * probability), and a margin of orders of magnitude that pinhole pairs do
+ * not reach: measured (scripts/bench_lens.py), the pinhole gt-warped pairs
+ * gain 1-2 orders, the distorted gt-distorted ones 150-270, the nearly
+ * rectified chess-raw rig 13-16 with a lambda it determines poorly (rows
+ * along the baseline: the distortion's vertical shifts nearly cancel). */
+#define ER_LENS_MIN_GAIN 20.0
 
 typedef struct {
     int iterations;          /* ORSA samples at most, 10000 suggested */
@@ -38,6 +69,8 @@ typedef struct {
                                 gt-warped): the 8-point refit of the inliers
                                 (the published pipeline).  The uncertainty
                                 of the final F is computed either way. */
+    er_distortion distortion; /* ER_DISTORTION_NONE here (today's results);
+                                 orsa_fundamental chooses its own default */
 } er_fund_params;
 
 /* Suggested values. */
@@ -64,6 +97,12 @@ typedef struct {
      * the predicted rows error (std of the epipolar line's position in image
      * 1) over a 5x5 grid of image 0 (RMS) and its largest at the corners */
     double sigma, rows_std_rms, rows_std_corner;
+    /* the lenses of images 0 and 1 (lambda 0: pinhole); when lambda != 0, F
+     * relates the undistorted points, and the inliers' errors, NFA and
+     * precision are those of the undistorted matches */
+    er_lens lens[2];
+    int lens_tests;              /* lambdas evaluated by the search */
+    double lens_log10_nfa[2];    /* of lambda = 0 and of the best lambda */
 } er_fund_result;
 
 /* Estimate F from n matches between images of sizes (w0, h0) and (w1, h1).

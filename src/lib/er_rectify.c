@@ -99,8 +99,9 @@ int er_rect_orient(double *H0, double *H1, const er_rect_input *in, er_error *er
 
 #define NB 64 /* border samples per edge */
 
-/* The border of the w x h pixel domain mapped by H: 4 NB points. */
-static int border(double *px, double *py, const double *H, int w, int h)
+/* The border of the w x h pixel domain (undistorted by L when not NULL)
+ * mapped by H: 4 NB points. */
+static int border(double *px, double *py, const double *H, int w, int h, const er_lens *L)
 {
     int e, i, k = 0;
     for (e = 0; e < 4; e++)
@@ -112,6 +113,8 @@ static int border(double *px, double *py, const double *H, int w, int h)
             case 2: x = w - 0.5 - t * w; y = h - 0.5; break;
             default: x = -0.5; y = h - 0.5 - t * h; break;
             }
+            if (L)
+                er_lens_undistort(&x, &y, L, x, y);
             if (!er_homog_apply(&px[k], &py[k], H, x, y))
                 return 0;
             k++;
@@ -239,7 +242,7 @@ static int geometry(frame_geom *g, double *const *Hk, const er_rect_input *in)
 {
     int k, i, ws[2] = {in->w0, in->w1}, hs[2] = {in->h0, in->h1};
     for (k = 0; k < 2; k++)
-        if (!border(g->px[k], g->py[k], Hk[k], ws[k], hs[k]))
+        if (!border(g->px[k], g->py[k], Hk[k], ws[k], hs[k], in->lens ? &in->lens[k] : NULL))
             return 0;
     g->bx0 = g->by0 = HUGE_VAL;
     g->bx1 = g->by1 = -HUGE_VAL;

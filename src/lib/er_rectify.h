@@ -17,6 +17,7 @@
 #define ER_RECTIFY_H
 
 #include "er_error.h"
+#include "er_lens.h"
 #include "er_match.h"
 
 #ifdef __cplusplus
@@ -33,6 +34,10 @@ typedef struct {
     const er_match *m;      /* inliers */
     int n;
     int w0, h0, w1, h1;     /* image sizes */
+    const er_lens *lens;    /* NULL (pinhole), or the lenses of images 0 and 1
+                               (er_lens.h): F and the inliers m are then in
+                               undistorted coordinates, and the images' borders
+                               are undistorted for the framing */
     char *report;           /* NULL, or ER_REPORT_SIZE chars where a method
                                may write extra key=value lines */
 } er_rect_input;

@@ -31,6 +31,7 @@
 
 #include "er_error.h"
 #include "er_image.h"
+#include "er_lens.h"
 
 typedef enum { ER_INTERP_BILINEAR, ER_INTERP_BICUBIC, ER_INTERP_SPLINE } er_interp;
 
@@ -122,5 +123,15 @@ long er_warp_line_to_bytes(unsigned char *out, int c_out, int W, const er_image 
  * outside the input domain.  Returns 1 inside, 0 outside. */
 int er_warp_sample(float *out, const er_image *prepared, double u, double v, er_interp interp,
                    float fill);
+
+/* The resampling of an image recorded through a lens L (er_lens.h): the
+ * output pixel q takes the value of the input at distort(H^-1 q), H mapping
+ * undistorted input pixels to output pixels; bytes as er_warp_to_bytes
+ * (c_out = 3 with a grey input replicates it; 'fill' outside), without
+ * anti-aliasing (the rectifications of real lenses shrink little).  Returns
+ * the number of pixels inside the input, -1 for another channel count. */
+long er_warp_lens_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
+                           const er_image *prepared, const double *Hi, const er_lens *L,
+                           er_interp interp, float fill);
 
 #endif
