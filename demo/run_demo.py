@@ -60,7 +60,7 @@ METHOD_FILES = ("H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "re
 # pair reduced to this many pixels: its memory grows with pixels x
 # disparities, and a preview needs no more (disparity --max-pixels)
 DISPARITY_MAX_PIXELS = 1000000
-TOP_FILES = ("input_0.png", "input_1.png", "matches.txt", "inliers.txt", "F.txt",
+TOP_FILES = ("input_0.png", "input_1.png", "matches.txt", "inliers.txt", "F.txt", "lens.txt",
              "inputs_matches.png", "algo_info.txt", "summary.json", "index.html",
              "demo_failure.txt")
 
@@ -170,6 +170,10 @@ def copy_input(t, prog, src, dst, k):
 
 def rectify_polar(t, prog, out, entry):
     """The polar rectification: its own outputs and figures (no homography)."""
+    if os.path.exists(os.path.join(out, "lens.txt")):
+        entry["error"] = ("the polar rectification does not take a lens yet: the pair was "
+                          "found distorted (run with --distortion none for it)")
+        return
     d = os.path.join(out, "polar")
     os.makedirs(d, exist_ok=True)
     f = lambda n: os.path.join(d, n)  # noqa: E731
@@ -208,27 +212,31 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
     inl = os.path.join(out, "inliers.txt")
     have_inl = os.path.exists(inl)
     t0 = time.time()
+    lens = os.path.join(out, "lens.txt")
+    lens = lens if name != "calibrated" and os.path.exists(lens) else None
     if name == "calibrated":
         k = prog.step("rectify_calibrated", t.rectify_calibrated, i0, i1, cameras[0],
                       cameras[1], f("H0.txt"), f("H1.txt"), f("Pn0.txt"), f("Pn1.txt"),
                       frame=a.frame, matches=inl if have_inl else None)
     else:
         k = prog.step("rectify_" + name, t.rectify, name, i0, i1, os.path.join(out, "F.txt"),
-                      inl, f("H0.txt"), f("H1.txt"), frame=a.frame)
+                      inl, f("H0.txt"), f("H1.txt"), frame=a.frame, lens=lens)
     seconds = time.time() - t0
     size = [int(v) for v in k["output_size"].split()]
     km = {}
     if have_inl:
         km = prog.step("  rectify_metrics", t.rectify_metrics, i0, i1, f("H0.txt"),
-                       f("H1.txt"), inl)
+                       f("H1.txt"), inl, lens=lens)
     for side in (0, 1):
         prog.step("  warp_epipolar %d" % side, t.warp_epipolar,
                   (i0, i1)[side], f("H%d.txt" % side), f("rectified_%d.png" % side),
                   size=size, lines=LINES, inliers=inl if have_inl else None,
                   side=side, original=f("original_%d.png" % side),
-                  plain=f("plain_%d.png" % side) if have_inl else None)
+                  plain=f("plain_%d.png" % side) if have_inl else None, lens=lens)
     if have_inl:
-        entry["disparity"] = disparity(t, prog, out, d)
+        entry["disparity"] = disparity(t, prog, out, d, lens)
+    if lens:
+        entry["lens"] = True
     prog.step("  compose_pair", t.compose_pair, f("rectified_0.png"), f("rectified_1.png"),
               f("composite.png"), lines=LINES, max_pixels=COMPOSITE_MAX_PIXELS)
     entry.update({
@@ -265,7 +273,7 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
         entry["focals_px"] = epirect.floats(k["focals_px"])
 
 
-def disparity(t, prog, out, d):
+def disparity(t, prog, out, d, lens):
     """The semi-global matcher on the rectified pair (without overlays, then
     removed): its preview and figures, or the reason it could not run."""
     f = lambda n: os.path.join(d, n)  # noqa: E731
@@ -275,7 +283,7 @@ def disparity(t, prog, out, d):
                       f("H0.txt"), f("H1.txt"), os.path.join(out, "inliers.txt"),
                       f("disparity.png"), preview=f("disparity_preview.png"),
                       size0=list(sizes[0]), size1=list(sizes[1]),
-                      max_pixels=DISPARITY_MAX_PIXELS)
+                      max_pixels=DISPARITY_MAX_PIXELS, lens=lens)
         legend = epirect.floats(k["legend"])
         return {"valid_fraction": float(k["valid_fraction"]),
                 "search_range": [int(v) for v in k["search_range"].split()],
@@ -298,9 +306,18 @@ def match_and_fit(t, prog, a, out, summary, need_f):
     for k in (0, 1):
         summary["matched_size%d" % k] = epirect.floats(km.get("matched_size%d" % k, ""))
     try:
-        return prog.step("orsa_fundamental", t.orsa_fundamental, f("input_0.png"),
-                         f("input_1.png"), f("matches.txt"), f("F.txt"), f("inliers.txt"),
-                         precision=a.precision)
+        est = a.distortion == "estimate"
+        k = prog.step("orsa_fundamental", t.orsa_fundamental, f("input_0.png"),
+                      f("input_1.png"), f("matches.txt"), f("F.txt"), f("inliers.txt"),
+                      precision=a.precision, distortion="auto" if est else None,
+                      lens=f("lens.txt") if est else None)
+        lam = float(k.get("lens_lambda", "0"))
+        summary["lens"] = {"lambda": lam, "displacement_px": epirect.floats(
+            k.get("lens_displacement_px", "0 0")), "log10_nfa": epirect.floats(
+            k.get("lens_log10_nfa", "nan nan"))} if est else None
+        if est and lam == 0:
+            os.remove(f("lens.txt"))  # pinhole: today's files, no lens to pass on
+        return k
     except epirect.ToolError:
         if need_f:  # the calibrated method alone does not need F
             raise
@@ -425,6 +442,9 @@ def parse_args(argv):
     ap.add_argument("--ratio", type=float, default=0.8,
                     help="SIFT ratio (default 0.8: the default pair needs it)")
     ap.add_argument("--precision", type=float, default=0.0)
+    ap.add_argument("--distortion", default="estimate", choices=["estimate", "none"],
+                    help="lens distortion: estimate (default; a radial model with F, kept "
+                         "only when the matches call for it) or none (pinhole cameras)")
     ap.add_argument("--frame", default="valid", choices=["full", "valid", "input"],
                     help="framing of the rectified pair (default valid: every inlier, "
                          "no black border where possible, at the content's resolution)")

@@ -249,3 +249,26 @@ def test_results_page_in_browser():
     assert os.path.getsize(shot) > 10000, "no screenshot"
     os.remove(check)
     print("screenshot: %s" % shot)
+
+
+def test_distorted_pair_lens_found():
+    """A pair recorded through a radial distortion (../shared gt-distorted):
+    the demo finds the lens, every homography method rectifies through it
+    (inlier rows error well under the pinhole's 0.5 px), the page says so;
+    the default pair keeps no lens."""
+    pdir = shared("gt-distorted", "cones_distorted")
+    out = os.path.join(tmpdir(), "dist")
+    p = demo(os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png"), "--out", out)
+    assert p.returncode == 0, p.stdout + p.stderr
+    s = json.load(open(os.path.join(out, "summary.json")))
+    assert s["lens"]["lambda"] < -0.05, s["lens"]
+    assert os.path.exists(os.path.join(out, "lens.txt"))
+    for name in ("hartley", "loop_zhang", "gluckman", "quasi_euclidean"):
+        m = s["methods"][name]
+        assert m["status"] == "ok" and m.get("lens"), (name, m)
+        assert m["rect_error_px"]["rms"] < 0.2, (name, m["rect_error_px"])
+    assert "polar" in s["methods"][("polar")]["error"]  # no lens for polar yet: said
+    assert "Lens distortion found" in open(os.path.join(out, "index.html")).read()
+    sd = json.load(open(os.path.join(default_run(), "summary.json")))
+    assert sd["lens"]["lambda"] == 0, sd["lens"]
+    assert not os.path.exists(os.path.join(default_run(), "lens.txt"))

@@ -81,6 +81,15 @@ def render(out, summary, lines):
                 "Epipole 0: %s, epipole 1: %s." % (
                     s["image0"]["w"], s["image0"]["h"], s["image1"]["w"], s["image1"]["h"],
                     s["matches"], s["inliers"], _e(str(s["epipole0"])), _e(str(s["epipole1"]))))
+    lens = s.get("lens")
+    if lens and lens["lambda"] != 0:
+        overview += (" Lens distortion found and removed: division model, lambda %.4f (the "
+                     "same for both images), largest displacement %.1f px in image 0, %.1f px "
+                     "in image 1 (log10 NFA %.1f with it, %.1f without)." % (
+                         lens["lambda"], lens["displacement_px"][0], lens["displacement_px"][1],
+                         lens["log10_nfa"][1], lens["log10_nfa"][0]))
+    elif lens:
+        overview += " No lens distortion found (pinhole model kept by the NFA test)."
     if s.get("matched_size0") and s["matched_size0"] != [s["image0"]["w"], s["image0"]["h"]]:
         overview += (" SIFT ran on copies reduced to %dx%d and %dx%d (the matches are taken "
                      "back to the full images)." % tuple(s["matched_size0"] + s["matched_size1"]))

@@ -129,8 +129,8 @@ class Tools:
     def rectify_calibrated(self, im0, im1, P0, P1, H0, H1, Pn0=None, Pn1=None, **options):
         return self.call("rectify_calibrated", im0, im1, P0, P1, H0, H1, Pn0, Pn1, **options)
 
-    def rectify_metrics(self, im0, im1, H0, H1, inliers):
-        return self.call("rectify_metrics", im0, im1, H0, H1, inliers)
+    def rectify_metrics(self, im0, im1, H0, H1, inliers, **options):
+        return self.call("rectify_metrics", im0, im1, H0, H1, inliers, **options)
 
     def warp_epipolar(self, im, H, out, **options):
         return self.call("warp_epipolar", im, H, out, **options)

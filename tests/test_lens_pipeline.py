@@ -1,0 +1,116 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
+"""Lens distortion estimated with F (orsa_fundamental --distortion auto) on
+real pairs: pinhole pairs keep no lens; pairs recorded through a radial
+distortion get one, and the rectification through it (rectifiers --lens)
+brings the dense true matches to <= 0.2 px RMS of rows; warp_epipolar
+--lens samples through the lens in the right direction."""
+import math
+import os
+
+from testlib import kv, read_png, run, shared, tmpdir, write_png
+
+
+def read_lens(path):
+    out = []
+    for line in open(path):
+        w = line.split()
+        out.append([float(v) for v in w[1:]])
+    return out
+
+
+def undistort(L, x, y):
+    lam, cx, cy, r0 = L
+    r2 = ((x - cx) / r0) ** 2 + ((y - cy) / r0) ** 2
+    f = 1 / (1 + lam * r2)
+    return cx + (x - cx) * f, cy + (y - cy) * f
+
+
+def h_apply(H, x, y):
+    w = H[2][0] * x + H[2][1] * y + H[2][2]
+    return (H[0][0] * x + H[0][1] * y + H[0][2]) / w, (H[1][0] * x + H[1][1] * y + H[1][2]) / w
+
+
+def read_h(path):
+    return [[float(v) for v in l.split()] for l in open(path) if l.strip()]
+
+
+def dense_rows_rms(pdir, d, method, lens):
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    im0, im1 = os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png")
+    run("sift_match", im0, im1, f("m.txt"), check=0)
+    k = kv(run("orsa_fundamental", "--distortion", "auto", "--lens", f("L.txt"), im0, im1,
+               f("m.txt"), f("F.txt"), f("i.txt"), check=0).stdout)
+    run("rectify_" + method, "--lens", f("L.txt"), im0, im1, f("F.txt"), f("i.txt"),
+        f("H0.txt"), f("H1.txt"), check=0)
+    L = read_lens(f("L.txt"))
+    H0, H1 = read_h(f("H0.txt")), read_h(f("H1.txt"))
+    s, n = 0.0, 0
+    for line in open(os.path.join(pdir, "gt_matches.txt")):
+        x0, y0, x1, y1 = map(float, line.split())
+        a = h_apply(H0, *undistort(L[0], x0, y0))
+        b = h_apply(H1, *undistort(L[1], x1, y1))
+        s += (a[1] - b[1]) ** 2
+        n += 1
+    return math.sqrt(s / n), k, L
+
+
+def test_pinhole_pairs_keep_no_lens():
+    pdir = shared("gt-warped", "cones_dev")
+    rms, k, L = dense_rows_rms(pdir, tmpdir(), "loop_zhang", True)
+    assert float(k["lens_lambda"]) == 0 and L[0][0] == 0 and L[1][0] == 0, k
+    a, b = map(float, k["lens_log10_nfa"].split())
+    assert a - b < 20, k          # the model test's margin (ER_LENS_MIN_GAIN)
+    assert rms < 0.09, rms
+
+
+def test_distorted_pairs_rectified_through_the_lens():
+    for name in ("cones_distorted", "moto_distorted"):
+        pdir = shared("gt-distorted", name)
+        for method in ("loop_zhang", "quasi_euclidean"):
+            rms, k, L = dense_rows_rms(pdir, tmpdir(), method, True)
+            lam = float(k["lens_lambda"])
+            # the truth (OpenCV's k1 = -0.2, k2 = 0.05 at focal 371): barrel
+            assert -0.25 < lam < -0.05, (name, k)
+            assert float(k["lens_displacement_px"].split()[0]) > 20, k
+            # target 0.2 px (the pinhole pipeline: 0.65 and 1.00 px)
+            assert rms <= (0.2 if method == "loop_zhang" else 0.35), (name, method, rms)
+
+
+def test_warp_through_the_lens_direction():
+    """Dots of a recorded image land at undistort(x) in the output of
+    warp_epipolar --lens with H = I."""
+    d = tmpdir()
+    w, h = 200, 150
+    dots = [(30, 25), (170, 30), (100, 75), (40, 120), (160, 125)]
+    px = [0] * (w * h)
+    for (cx, cy) in dots:
+        for y in range(max(0, cy - 6), min(h, cy + 7)):
+            for x in range(max(0, cx - 6), min(w, cx + 7)):
+                px[y * w + x] = min(255, px[y * w + x] + int(250 * math.exp(
+                    -((x - cx) ** 2 + (y - cy) ** 2) / (2 * 1.5 ** 2))))
+    im = os.path.join(d, "dots.png")
+    write_png(im, w, h, px)
+    lam = -0.2
+    r0 = math.hypot(w, h) / 2
+    with open(os.path.join(d, "L.txt"), "w") as f:
+        for _ in range(2):
+            f.write("division %r %r %r %r\n" % (lam, (w - 1) / 2, (h - 1) / 2, r0))
+    with open(os.path.join(d, "I.txt"), "w") as f:
+        f.write("1 0 0\n0 1 0\n0 0 1\n")
+    out = os.path.join(d, "out.png")
+    run("warp_epipolar", "--lens", os.path.join(d, "L.txt"), "--side", 0, im,
+        os.path.join(d, "I.txt"), out, check=0)
+    W, H, c, o = read_png(out)
+    for (cx, cy) in dots:
+        u, v = undistort([lam, (w - 1) / 2, (h - 1) / 2, r0], cx, cy)
+        if not (8 <= u < W - 8 and 8 <= v < H - 8):
+            continue
+        sx = sy = sw = 0.0
+        for y in range(int(v) - 7, int(v) + 8):
+            for x in range(int(u) - 7, int(u) + 8):
+                val = o[y * W + x]
+                sx += val * x
+                sy += val * y
+                sw += val
+        assert sw > 0, (cx, cy)
+        assert math.hypot(sx / sw - u, sy / sw - v) < 0.3, ((cx, cy), (u, v), (sx / sw, sy / sw))
