@@ -55,7 +55,7 @@ PARALLEL_MAX_PIXELS = 4000000
 COMPOSITE_MAX_PIXELS = 16000000
 METHOD_FILES = ("H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "rectified_1.png",
                 "original_0.png", "original_1.png", "composite.png", "map0.txt", "map1.txt",
-                "plain_0.png", "plain_1.png", "disparity.png", "disparity_preview.png")
+                "plain_0.png", "plain_1.png", "disparity.png", "disparity_preview.png", "lens.txt")
 # The disparity (OpenCV's semi-global matcher) runs on copies of the rectified
 # pair reduced to this many pixels: its memory grows with pixels x
 # disparities, and a preview needs no more (disparity --max-pixels)
@@ -204,6 +204,13 @@ def rectify_polar(t, prog, out, entry):
     })
 
 
+def opencv_file(path):
+    """An OpenCV calibration file (YAML or XML), by its first bytes."""
+    with open(path, "rb") as fh:
+        head = fh.read(5)
+    return head in (b"%YAML", b"<?xml")
+
+
 def rectify_one(t, prog, name, a, cameras, out, entry):
     d = os.path.join(out, name)
     os.makedirs(d, exist_ok=True)
@@ -215,9 +222,13 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
     lens = os.path.join(out, "lens.txt")
     lens = lens if name != "calibrated" and os.path.exists(lens) else None
     if name == "calibrated":
+        # OpenCV's calibration files (intrinsics, extrinsics) carry the lenses
+        cv = all(opencv_file(c) for c in cameras)
         k = prog.step("rectify_calibrated", t.rectify_calibrated, i0, i1, cameras[0],
-                      cameras[1], f("H0.txt"), f("H1.txt"), f("Pn0.txt"), f("Pn1.txt"),
-                      frame=a.frame, matches=inl if have_inl else None)
+                      cameras[1], f("H0.txt"), f("H1.txt"), None if cv else f("Pn0.txt"),
+                      None if cv else f("Pn1.txt"), frame=a.frame,
+                      matches=inl if have_inl else None, lens=f("lens.txt") if cv else None)
+        lens = f("lens.txt") if cv else None
     else:
         k = prog.step("rectify_" + name, t.rectify, name, i0, i1, os.path.join(out, "F.txt"),
                       inl, f("H0.txt"), f("H1.txt"), frame=a.frame, lens=lens)

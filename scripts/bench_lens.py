@@ -86,6 +86,21 @@ def opencv_calibrated(pdir, g):
     return stats(a[:, 1] - b[:, 1])
 
 
+def calibrated_rows(g, H0, H1, L, im0, im1):
+    """Rows error of the corners through rectify_calibrated's lens and H
+    (undistorted by rectify_metrics --lens: our C model of OpenCV's)."""
+    import tempfile as tf
+    with tf.NamedTemporaryFile("w", suffix=".txt", delete=False) as fh:
+        np.savetxt(fh, g, fmt="%.6f")
+        path = fh.name
+    try:
+        k = run(os.path.join(BIN, "rectify_metrics"), "--lens", L, im0, im1, H0, H1, path)
+    finally:
+        os.remove(path)
+    return "RMS %.3f  max %.3f px (p95: not printed by rectify_metrics)" % (
+        float(k["rect_error_rms_px"]), float(k["rect_error_max_px"]))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--methods", default="loop_zhang,quasi_euclidean")
@@ -119,6 +134,12 @@ def main():
                     print("  %-16s %-22s %s" % (meth, "pinhole" if dist == "none"
                                                else "lens estimated (auto)", r))
             if calib:
+                f = lambda n: os.path.join(d, n)  # noqa: E731
+                run(os.path.join(BIN, "rectify_calibrated"), "--lens", f("CL.txt"), im0, im1,
+                    os.path.join(calib, "intrinsics.yml"), os.path.join(calib, "extrinsics.yml"),
+                    f("C0.txt"), f("C1.txt"))
+                ours_c = calibrated_rows(g, f("C0.txt"), f("C1.txt"), f("CL.txt"), im0, im1)
+                print("  %-16s %-22s %s" % ("rectify_calibrated", "OpenCV's files", ours_c))
                 try:
                     print("  %-16s %-22s %s" % ("OpenCV", "calibrated", opencv_calibrated(calib, g)))
                 except ImportError:

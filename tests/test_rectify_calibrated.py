@@ -99,3 +99,90 @@ def test_sign_conventions():
             H = read_matrix(Hp)
             a, b, c = apply_h(H, 320, 240), apply_h(H, 330, 240), apply_h(H, 320, 250)
             assert b[0] > a[0] and c[1] > a[1], (s0, s1, Hp)
+
+
+def _yaml(path, body):
+    with open(path, "w") as f:
+        f.write("%YAML:1.0\n---\n" + body)
+
+
+def _mat(name, rows, cols, vals):
+    return ("%s: !!opencv-matrix\n   rows: %d\n   cols: %d\n   dt: d\n   data: [ %s ]\n"
+            % (name, rows, cols, ", ".join(repr(float(v)) for v in vals)))
+
+
+def test_opencv_calibration_with_distortion():
+    """OpenCV's stereo_calib files of the raw rig (chess-raw): corners rows
+    RMS after the undistortion and the homographies <= 0.2 px and within 0.02
+    px of OpenCV's stereoRectify + undistortPoints (0.12 / 0.18 px, measured
+    side by side by scripts/bench_lens.py; ours 0.108 / 0.166)."""
+    from testlib import shared
+    c = shared("chess-raw")
+    d = tmpdir()
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    for pair, ref in (("06", 0.121), ("01", 0.186)):
+        ims = []
+        for side in ("left", "right"):
+            ims.append(f("%s%s.png" % (side, pair)))
+            run("to_png", os.path.join(c, "%s%s.jpg" % (side, pair)), ims[-1], check=0)
+        p = run(PROG, "--lens", f("L.txt"), "--matches", os.path.join(c, "corners%s.txt" % pair),
+                ims[0], ims[1], os.path.join(c, "intrinsics.yml"), os.path.join(c, "extrinsics.yml"),
+                f("H0.txt"), f("H1.txt"), check=0)
+        k = kv(p.stdout)
+        rms = float(k["rect_error_rms_px"])
+        assert rms <= 0.2 and rms <= ref + 0.02, (pair, rms)
+        assert open(f("L.txt")).read().startswith("opencv 535.747"), open(f("L.txt")).read()
+        # rectify_metrics through the same lens file agrees
+        km = kv(run("rectify_metrics", "--lens", f("L.txt"), ims[0], ims[1], f("H0.txt"),
+                    f("H1.txt"), os.path.join(c, "corners%s.txt" % pair), check=0).stdout)
+        assert abs(float(km["rect_error_rms_px"]) - rms) < 1e-6, (km, k)
+
+
+def test_opencv_files_xml_and_bad():
+    """The same calibration in OpenCV's XML; every bad file one clear line."""
+    d = tmpdir()
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    im = f("im.png")
+    write_png(im, 64, 48, [100] * (64 * 48))
+    K = [500, 0, 31.5, 0, 500, 23.5, 0, 0, 1]
+    D5 = [-0.2, 0.05, 0, 0, 0]
+    R = [1, 0, 0, 0, 1, 0, 0, 0, 1]
+    T = [-1, 0, 0]
+
+    def xml(path, items):
+        with open(path, "w") as fh:
+            fh.write('<?xml version="1.0"?>\n<opencv_storage>\n')
+            for name, rows, cols, vals in items:
+                fh.write('<%s type_id="opencv-matrix"><rows>%d</rows><cols>%d</cols><dt>d</dt>'
+                         '<data>%s</data></%s>\n' % (name, rows, cols,
+                                                     " ".join(repr(float(v)) for v in vals), name))
+            fh.write("</opencv_storage>\n")
+    xml(f("i.xml"), [("M1", 3, 3, K), ("D1", 1, 5, D5), ("M2", 3, 3, K), ("D2", 1, 5, D5)])
+    xml(f("e.xml"), [("R", 3, 3, R), ("T", 3, 1, T)])
+    out = (f("H0.txt"), f("H1.txt"))
+    k = kv(run(PROG, "--lens", f("L.txt"), im, im, f("i.xml"), f("e.xml"), *out, check=0).stdout)
+    assert float(k["condition_residual"]) < 1e-9, k
+    assert len(open(f("L.txt")).read().splitlines()) == 2
+    good_i = _mat("M1", 3, 3, K) + _mat("D1", 1, 5, D5) + _mat("M2", 3, 3, K) + _mat("D2", 1, 5, D5)
+    good_e = _mat("R", 3, 3, R) + _mat("T", 3, 1, T)
+    _yaml(f("e.yml"), good_e)
+    cases = [
+        (_mat("M1", 3, 3, K) + _mat("D1", 1, 5, D5) + _mat("M2", 3, 3, K), "no 'D2'"),
+        (good_i.replace("rows: 1\n   cols: 5", "rows: 1\n   cols: 6", 1).replace(
+            "0.0, 0.0, 0.0 ]", "0.0, 0.0, 0.0, 0.0 ]", 1), "6 coefficients"),
+        (good_i.replace("-0.2,", ".nan,", 1), "non-finite"),
+        (good_i + "image_width: 640\nimage_height: 480\n", "640x480 images"),
+        ("just: text\n", "no 'M1'"),
+    ]
+    for body, part in cases:
+        _yaml(f("i.yml"), body)
+        p = run(PROG, "--lens", f("L2.txt"), im, im, f("i.yml"), f("e.yml"), *out)
+        assert_error(p, PROG, 1, part)
+        assert not os.path.exists(f("L2.txt")), part
+    _yaml(f("i.yml"), good_i)
+    p = run(PROG, im, im, f("i.yml"), f("e.yml"), *out)   # distortion without --lens
+    assert p.returncode != 0 and "--lens" in p.stderr, p.stderr
+    p = run(PROG, im, im, f("i.yml"), os.path.join(CB, "P2.txt"), *out)
+    assert_error(p, PROG, 1, "not one of each")
+    p = run(PROG, im, im, f("missing.yml"), f("e.yml"), *out)
+    assert_error(p, PROG, 1, "cannot open")

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "er_calib_file.h"
 #include "er_calibrated.h"
 #include "er_cli.h"
 #include "er_fundamental.h"
@@ -29,9 +30,64 @@ static void mul34(double *Pn, const double *H, const double *P)
             Pn[4 * i + j] = H[3 * i] * P[j] + H[3 * i + 1] * P[4 + j] + H[3 * i + 2] * P[8 + j];
 }
 
-static int run(char **pos, int npos, const char *frame, int raw, int typo, double du0,
-               const char *matches, er_error *err)
+/* The pair's calibration in OpenCV's files (names ending .yml, .yaml, .xml,
+ * possibly .gz, or a text beginning "%YAML" or "<?xml"): the camera matrices Po_0 = M1 [I | 0], Po_1 = M2 [R | T] of
+ * the undistorted images, and their lenses. */
+static int is_opencv_file(const char *path)
 {
+    const char *ext[] = {".yml", ".yaml", ".xml", ".yml.gz", ".yaml.gz", ".xml.gz"};
+    size_t n = strlen(path), k;
+    char head[8] = "";
+    FILE *f;
+    for (k = 0; k < sizeof ext / sizeof *ext; k++) {
+        size_t e = strlen(ext[k]);
+        if (n > e && strcmp(path + n - e, ext[k]) == 0)
+            return 1;
+    }
+    /* or by its first bytes, whatever its name (IPOL names uploads input_k.txt) */
+    f = fopen(path, "rb");
+    if (!f)
+        return 0;
+    k = fread(head, 1, sizeof head - 1, f);
+    fclose(f);
+    head[k] = 0;
+    return strncmp(head, "%YAML", 5) == 0 || strncmp(head, "<?xml", 5) == 0;
+}
+
+static int read_opencv(double (*Po)[12], er_lens *L, int *distorted, char **pos,
+                       const int *w, const int *h, er_error *err)
+{
+    er_stereo_calib c;
+    int k, i, j;
+    if (er_calib_read(&c, pos[2], pos[3], err) != ER_OK)
+        return ER_ERR;
+    if (c.size[0] && (c.size[0] != w[0] || c.size[1] != h[0] || c.size[0] != w[1] ||
+                      c.size[1] != h[1]))
+        return er_fail(err, ER_ERR, "the calibration is of %dx%d images, the images are %dx%d "
+                       "and %dx%d", c.size[0], c.size[1], w[0], h[0], w[1], h[1]);
+    *distorted = 0;
+    for (k = 0; k < 2; k++) {
+        er_error e2;
+        if (er_lens_opencv(&L[k], c.M[k], c.D[k], c.nd[k], &e2) != ER_OK)
+            return er_fail(err, ER_ERR, "%s: camera %d: %s", pos[2], k + 1, e2.msg);
+        for (i = 0; i < c.nd[k]; i++)
+            *distorted |= c.D[k][i] != 0;
+    }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 4; j++) {
+            Po[0][4 * i + j] = j < 3 ? c.M[0][3 * i + j] : 0;
+            Po[1][4 * i + j] = c.M[1][3 * i] * (j < 3 ? c.R[j] : c.T[0]) +
+                               c.M[1][3 * i + 1] * (j < 3 ? c.R[3 + j] : c.T[1]) +
+                               c.M[1][3 * i + 2] * (j < 3 ? c.R[6 + j] : c.T[2]);
+        }
+    return ER_OK;
+}
+
+static int run(char **pos, int npos, const char *frame, int raw, int typo, double du0,
+               const char *matches, const char *lens_out, er_error *err)
+{
+    er_lens L[2];
+    int opencv = is_opencv_file(pos[2]) || is_opencv_file(pos[3]), distorted = 0;
     double Po[2][12], T[2][9], Pn[2][12], e0[3], e1[3];
     er_rect_input in;
     er_calib_options opt;
@@ -42,15 +98,35 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     er_frame_result fr;
     memset(&in, 0, sizeof in);
     if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
-        er_png_read_size(&in.w1, &in.h1, pos[1], err) != ER_OK ||
-        er_matrix_read(Po[0], 3, 4, pos[2], err) != ER_OK ||
-        er_matrix_read(Po[1], 3, 4, pos[3], err) != ER_OK)
+        er_png_read_size(&in.w1, &in.h1, pos[1], err) != ER_OK)
         return ER_ERR;
+    if (opencv) {
+        const int w[2] = {in.w0, in.w1}, h[2] = {in.h0, in.h1};
+        if (!is_opencv_file(pos[2]) || !is_opencv_file(pos[3]))
+            return er_fail(err, ER_ERR, "give two OpenCV files (intrinsics.yml extrinsics.yml) "
+                           "or two camera matrices (P0.txt P1.txt), not one of each");
+        if (read_opencv(Po, L, &distorted, pos, w, h, err) != ER_OK)
+            return ER_ERR;
+        if (distorted && !lens_out)
+            return er_fail(err, ER_ERR_USAGE, "%s: the calibration has lens distortion: give "
+                           "--lens FILE (the warp and the metrics take it with H0, H1)", pos[2]);
+    } else if (er_matrix_read(Po[0], 3, 4, pos[2], err) != ER_OK ||
+               er_matrix_read(Po[1], 3, 4, pos[3], err) != ER_OK) {
+        return ER_ERR;
+    } else if (lens_out) {
+        return er_fail(err, ER_ERR_USAGE, "--lens: camera matrices carry no lens (OpenCV's "
+                       "calibration files do)");
+    }
     if (matches && er_matches_read(&m, NULL, &n, matches, err) != ER_OK)
         return ER_ERR;
     if (m && (k = er_matches_check(m, n, in.w0, in.h0, in.w1, in.h1)) >= 0) {
         er_fail(err, ER_ERR, "%s: match %d is outside the images", matches, k + 1);
         goto done;
+    }
+    if (distorted) { /* the cameras are those of the undistorted images */
+        if (m)
+            er_lens_undistort_matches(m, n, L);
+        in.lens = L;
     }
     opt.paper_typo = typo;
     opt.du0 = du0;
@@ -80,6 +156,8 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     }
     if (er_matrix_write(pos[4], T[0], 3, 3, err) != ER_OK)
         goto done;
+    if (lens_out && er_lens_write(lens_out, L, err) != ER_OK)
+        goto done;
     if (er_matrix_write(pos[5], T[1], 3, 3, err) != ER_OK ||
         (npos == 8 && (er_matrix_write(pos[6], Pn[0], 3, 4, err) != ER_OK ||
                        er_matrix_write(pos[7], Pn[1], 3, 4, err) != ER_OK)))
@@ -107,7 +185,7 @@ done:
 }
 
 typedef struct {
-    const char *frame, *matches;
+    const char *frame, *matches, *lens;
     int raw, typo;
     double du0;
 } opts_t;
@@ -117,7 +195,7 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     const opts_t *o = ctx;
     if (npos == 7)
         return er_fail(err, ER_ERR_USAGE, "give both Pn0.txt and Pn1.txt, or neither");
-    return run(pos, npos, o->frame, o->raw, o->typo, o->du0, o->matches, err);
+    return run(pos, npos, o->frame, o->raw, o->typo, o->du0, o->matches, o->lens, err);
 }
 
 int main(int argc, char **argv)
@@ -128,6 +206,9 @@ int main(int argc, char **argv)
          "output framing (as the uncalibrated rectifiers, one offset for both)", 0},
         {"matches", ER_OPT_STRING, &o.matches, NULL, 0, 0, NULL, "FILE",
          "report the rectification error of these matches (x0 y0 x1 y1)", 'i'},
+        {"lens", ER_OPT_STRING, &o.lens, NULL, 0, 0, NULL, "FILE",
+         "with OpenCV's calibration files: write the lenses of both cameras (the file of "
+         "orsa_fundamental --lens, OpenCV's model); H0, H1 then map undistorted pixels", 'o'},
         {"raw", ER_OPT_FLAG, &o.raw, NULL, 0, 0, NULL, NULL,
          "write T1, T2, Pn1, Pn2 exactly as the paper's rectify (no orientation, framing)", 0},
         {"paper-typo", ER_OPT_FLAG, &o.typo, NULL, 0, 0, NULL, NULL,
@@ -140,7 +221,11 @@ int main(int argc, char **argv)
         "Rectification of a calibrated pair from its 3x4 camera matrices (Fusiello, "
         "Trucco, Verri 2000).",
         "  im0.png, im1.png  the images (only their sizes are read)\n"
-        "  P0.txt, P1.txt    3x4 camera matrices (3 lines of 4 numbers), x ~ P X\n"
+        "  P0.txt, P1.txt    3x4 camera matrices (3 lines of 4 numbers), x ~ P X; or\n"
+        "                    OpenCV's stereo calibration (.yml, .yaml, .xml: intrinsics\n"
+        "                    with M1 D1 M2 D2, extrinsics with R T, as its stereo_calib\n"
+        "                    writes them, read by cv::FileStorage): P0 = M1 [I|0],\n"
+        "                    P1 = M2 [R|T] of the undistorted images, the lenses to --lens\n"
         "  H0.txt, H1.txt    output homographies, original -> rectified pixels\n"
         "  Pn0.txt, Pn1.txt  optional output: the new camera matrices (3x4)\n"
         "stdout: output_size=W H, with --matches rect_error_{mean,rms,max}_px=,\n"

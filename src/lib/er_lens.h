@@ -23,17 +23,46 @@
 #ifndef ER_LENS_H
 #define ER_LENS_H
 
+#include "er_error.h"
 #include "er_match.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
+/* The models: Fitzgibbon's division model (above), estimated with F by
+ * orsa_fundamental; and OpenCV's (the calibrated case: its calibration files
+ * carry it), for a camera matrix K and n = 4, 5, 8, 12 or 14 coefficients
+ * k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4 [tx ty]]]] (OpenCV's
+ * calib3d documentation, "Camera calibration and 3D reconstruction"): the
+ * undistorted pixel u = K (x', y', 1) and the recorded pixel x = K (x'', y'', 1)
+ * with r^2 = x'^2 + y'^2 and
+ *   x'' = x' (1 + k1 r^2 + k2 r^4 + k3 r^6) / (1 + k4 r^2 + k5 r^4 + k6 r^6)
+ *         + 2 p1 x' y' + p2 (r^2 + 2 x'^2) + s1 r^2 + s2 r^4,
+ *   y'' = y' (same ratio) + p1 (r^2 + 2 y'^2) + 2 p2 x' y' + s3 r^2 + s4 r^4;
+ * the tilt (tx, ty) must be 0 here (a tilted sensor is refused when read).
+ * distort is this closed form; undistort inverts it by fixed-point
+ * iteration, as OpenCV's undistortPoints does (to 1e-12 of the normalised
+ * coordinates, at most 200 steps).  File line: opencv fx fy cx cy n k1 ... kn. */
+typedef enum { ER_LENS_DIVISION, ER_LENS_OPENCV } er_lens_kind;
+
+#define ER_LENS_MAX_COEFFS 14
+
 typedef struct {
-    double lambda, cx, cy, r0;
+    er_lens_kind kind;
+    double lambda, cx, cy, r0;     /* division */
+    double fx, fy, ocx, ocy;       /* opencv: K = [fx 0 ocx; 0 fy ocy; 0 0 1] */
+    double k[ER_LENS_MAX_COEFFS];  /* opencv: its coefficients (unused ones 0) */
+    int nk;                        /* opencv: 4, 5, 8, 12 or 14 */
 } er_lens;
 
-/* The pinhole lens of a w x h image: lambda 0, centre and radius as above. */
+/* An OpenCV lens from its camera matrix K (row-major 3x3: fx 0 cx 0 fy cy
+ * 0 0 1) and n coefficients; ER_ERR with a message for another n, a skewed
+ * or non-finite K, or a tilt. */
+int er_lens_opencv(er_lens *L, const double *K, const double *coeffs, int n, er_error *err);
+
+/* The division lens of a w x h image (lambda 0: pinhole), centre and
+ * radius as above. */
 void er_lens_init(er_lens *L, int w, int h, double lambda);
 
 /* u = undistort(x) (eq. 3). */
