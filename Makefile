@@ -16,8 +16,10 @@ CC      ?= cc
 CXX     ?= c++
 # Debian's own Python (its apt packages: matplotlib for the figures), else any
 PYTHON  ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
-CFLAGS   = -std=c99 -Wall -Wextra -pedantic -O2 $(SAN_FLAGS)
-CXXFLAGS = -std=c++17 -Wall -Wextra -O2 $(SAN_FLAGS)
+# -MMD -MP: each object's header dependencies, written beside it (.d) and
+# included below, so that touching a header rebuilds what includes it only
+CFLAGS   = -std=c99 -Wall -Wextra -pedantic -O2 -MMD -MP $(SAN_FLAGS)
+CXXFLAGS = -std=c++17 -Wall -Wextra -O2 -MMD -MP $(SAN_FLAGS)
 LDFLAGS  = $(SAN_FLAGS)
 
 # Libraries, found with pkg-config.  Debian ships opencv4.pc only in the big
@@ -102,7 +104,7 @@ endif
 
 $(PROGS): %: $(BINDIR)/%
 
-$(B)/lib/%.o: src/lib/%.c src/lib/*.h | deps
+$(B)/lib/%.o: src/lib/%.c | deps
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(INC_LIB) -c $< -o $@
 
@@ -112,19 +114,19 @@ $(B)/lib/%.o: src/lib/%.c src/lib/*.h | deps
 # contraction under -std=c99)
 $(B)/lib/er_warp.o $(B)/lib/er_warp_levels.o: CFLAGS += -O3
 
-$(B)/io/%.o: src/io/%.c src/lib/*.h src/io/*.h | deps
+$(B)/io/%.o: src/io/%.c | deps
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) $(INC_IO) -c $< -o $@
 
-$(B)/cli/%.o: src/cli/%.c src/*/*.h | deps
+$(B)/cli/%.o: src/cli/%.c | deps
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) $(INC_ALL) -c $< -o $@
 
-$(B)/glue/er_opencv_%.o: src/glue/er_opencv_%.cpp src/lib/*.h src/glue/*.h | deps
+$(B)/glue/er_opencv_%.o: src/glue/er_opencv_%.cpp | deps
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) -pthread $(CV_CFLAGS) $(INC_GLUE) -c $< -o $@
 
-$(B)/glue/er_ceres_%.o: src/glue/er_ceres_%.cpp src/lib/*.h src/glue/*.h | deps
+$(B)/glue/er_ceres_%.o: src/glue/er_ceres_%.cpp | deps
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $(CERES_CFLAGS) $(INC_GLUE) -c $< -o $@
 
@@ -141,7 +143,7 @@ $(B)/libercli.a: $(CLI_OBJ)
 	ar rcs $@ $^
 
 $(C_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/cli/%.o $(LIBS_A) | $(BINDIR)
-	$(CC) $(CFLAGS) $^ $(PNG_LIBS) -pthread -o $@
+	$(CC) $(LDFLAGS) $^ $(PNG_LIBS) -pthread -o $@
 
 .SECONDEXPANSION:
 $(GLUE_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/cli/%.o $$(GLUE_$$*) $(LIBS_A) | $(BINDIR)
@@ -149,10 +151,10 @@ $(GLUE_PROGS:%=$(BINDIR)/%): $(BINDIR)/%: $(B)/cli/%.o $$(GLUE_$$*) $(LIBS_A) | 
 
 # test_lib_plain links the algorithm library alone, with the C compiler and
 # the maths library: no libpng, no OpenCV, no Ceres, no glog
-$(B)/test_lib_plain: tests/test_lib_plain.c tests/*.h $(B)/liber.a | $(B)
+$(B)/test_lib_plain: tests/test_lib_plain.c $(B)/liber.a | $(B)
 	$(CC) $(CFLAGS) $(INC_LIB) -Itests $< $(B)/liber.a -lm -pthread -o $@
 
-$(B)/test_%: tests/test_%.c tests/*.h $$(GLUE_test_$$*) $(LIBS_A) | $(B)
+$(B)/test_%: tests/test_%.c $$(GLUE_test_$$*) $(LIBS_A) | $(B)
 	$(CC) $(CFLAGS) $(PNG_CFLAGS) $(INC_ALL) -Itests -DER_TESTS_DIR=\"$(CURDIR)/tests\" -c $< -o $@.o
 	$(if $(GLUE_test_$*),$(CXX),$(CC)) $(LDFLAGS) $@.o $(GLUE_test_$*) $(LIBS_A) $(PNG_LIBS) \
 	    $(if $(GLUE_test_$*),$(CERES_LIBS)) -lz -pthread -o $@
@@ -221,3 +223,6 @@ build/fuzz/%: tests/fuzz/%.c tests/fuzz/fuzz_common.h $(FUZZ_LIB_SRC) src/*/*.h 
 
 clean:
 	rm -rf build bin
+
+# the header dependencies of every object and test (-MMD -MP)
+-include $(wildcard $(B)/*/*.d $(B)/*.d)
