@@ -38,7 +38,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import epirect  # noqa: E402
-from epirect import page  # noqa: E402
+from epirect import page, verdict  # noqa: E402
 
 UNCALIBRATED = list(epirect.METHODS) + ["polar"]
 ALL_METHODS = UNCALIBRATED + ["calibrated"]
@@ -347,7 +347,9 @@ def algo_info(summary, messages):
     """key=value lines for IPOL: figures, <method>_ok = 1 | 0 (the results'
     visibility conditions), message (warnings and refusals, one line)."""
     s = summary
-    items = [("matches", s["matches"]), ("inliers", s["inliers"]),
+    rec = s.get("recommendation") or {}
+    items = [("recommended", rec.get("method") or "none"),
+             ("matches", s["matches"]), ("inliers", s["inliers"]),
              ("precision_px", s["precision_px"]), ("log10_nfa", s["log10_nfa"]),
              ("final_log10_nfa", s["final_log10_nfa"]),
              ("epipole0", s["epipole0"]), ("epipole1", s["epipole1"])]
@@ -359,6 +361,7 @@ def algo_info(summary, messages):
         if not m:
             continue
         items.append((n + "_status", m["status"]))
+        items.append((n + "_verdict", (m.get("verdict") or {}).get("level", "unusable")))
         if m["status"] == "ok":
             items.append((n + "_rect_error_rms_px", "%.6g" % m["rect_error_px"]["rms"]))
             items.append((n + "_output_size", "%d %d" % tuple(m["output_size"])))
@@ -370,7 +373,9 @@ def algo_info(summary, messages):
 
 def messages_of(summary):
     """The sentences of the page's message: refusals and warnings."""
-    out = []
+    rec = summary.get("recommendation") or {}
+    out = ["Recommended: %s (%s)." % (page.TITLES[rec["method"]], rec["reason"])
+           if rec.get("method") else rec.get("reason", "").capitalize() + "."] if rec else []
     for n, m in summary["methods"].items():
         if m["status"] != "ok":
             out.append("%s: %s." % (page.TITLES[n], m["error"].split(": ", 1)[-1]))
@@ -409,6 +414,8 @@ def run(a, out):
     summary["epipole0"] = kf.get("epipole0")
     summary["epipole1"] = kf.get("epipole1")
     summary["precision_px"] = float(kf.get("precision_px", "nan"))
+    summary["rows_uncertainty_px"] = float(kf.get("rows_uncertainty_px", "nan"))
+    summary["rows_uncertainty_corner_px"] = float(kf.get("rows_uncertainty_corner_px", "nan"))
     summary["log10_nfa"] = float(kf.get("log10_nfa", "nan"))
     summary["final_log10_nfa"] = float(kf.get("final_log10_nfa", "nan"))
     if os.path.exists(f("inliers.txt")):
@@ -429,6 +436,7 @@ def run(a, out):
     workers = CHAINS_IN_PARALLEL if pixels <= PARALLEL_MAX_PIXELS else 1
     with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
         list(pool.map(one, methods))
+    verdict.judge(summary)
     messages = messages_of(summary)
     summary["messages"] = messages
     write_text(f("summary.json"), json.dumps(summary, indent=1, allow_nan=True) + "\n")

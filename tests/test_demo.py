@@ -223,8 +223,12 @@ def test_results_page_in_browser():
     html = html.replace("</body>", "<script>window.addEventListener('load',function(){"
                         "var bad=[],im=document.images;for(var i=0;i<im.length;i++){"
                         "if(!im[i].complete||im[i].naturalWidth===0)"
-                        "bad.push(im[i].getAttribute('src'));}document.title=bad.length?"
-                        "'IMAGES BROKEN: '+bad.join(' '):'images ok: '+im.length;});"
+                        "bad.push(im[i].getAttribute('src'));}"
+                        "var r=document.getElementById('recommendation');"
+                        "var pos=r?Math.round(r.getBoundingClientRect().bottom):-1;"
+                        "document.title=(bad.length?"
+                        "'IMAGES BROKEN: '+bad.join(' '):'images ok: '+im.length)+"
+                        "' recommendation-bottom: '+pos;});"
                         "</script></body>")
     with open(check, "w") as f:
         f.write(html)
@@ -239,8 +243,12 @@ def test_results_page_in_browser():
     m = re.search(r"<title>(.*?)</title>", p.stdout)
     assert m, "no page title in the DOM: " + p.stderr[-500:]
     assert m.group(1).startswith("images ok: "), m.group(1)
+    # the recommendation visible without scrolling in a 1400x900 window
+    # (--dump-dom lays the page out at the default 800x600: as strict)
+    bottom = int(m.group(1).split("recommendation-bottom: ")[1])
+    assert 0 < bottom <= 600, m.group(1)
     assert html.count("disparity_preview.png") >= 2, "no disparity preview on the page"
-    assert int(m.group(1).split(": ")[1]) >= 10
+    assert int(m.group(1).split(": ")[1].split()[0]) >= 10
     shot_dir = os.path.join(BUILD, "screenshots")
     os.makedirs(shot_dir, exist_ok=True)
     shot = os.path.join(shot_dir, "index.png")

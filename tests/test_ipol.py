@@ -103,6 +103,9 @@ def check_success(work, code, info, params, stderr):
     links = re.findall(r"(?:src|href)='([^']+)'", page)
     assert links, "no image on the page"
     for f in links:
+        if f.startswith("#"):  # an anchor of the page itself
+            assert ("id='%s'" % f[1:]) in page, "the page links a missing anchor: " + f
+            continue
         assert os.path.isfile(os.path.join(work, f)), "the page links a missing file: " + f
 
 

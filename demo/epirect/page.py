@@ -32,12 +32,17 @@ def _num(v, fmt):
     return "-" if v is None or v != v else fmt % v
 
 
+def _level(m):
+    return (m.get("verdict") or {}).get("level", "good" if not m.get("warnings") else "usable")
+
+
 def _best(summary, ok):
-    """Per column, the method with the lowest value among the undistorted ones."""
+    """Per column, the method with the lowest value among the good results
+    (epirect.verdict), so that the marks agree with the verdicts."""
     best = {}
     for i, (_, fn, _) in enumerate(COLUMNS):
         vals = [(fn(summary["methods"][n]), n) for n in ok
-                if not summary["methods"][n].get("warnings")]
+                if _level(summary["methods"][n]) == "good"]
         vals = [(v, n) for v, n in vals if v == v]
         if len(vals) >= 2:  # a best needs a comparison
             best[i] = min(vals)[1]
@@ -94,6 +99,16 @@ def render(out, summary, lines):
         overview += (" SIFT ran on copies reduced to %dx%d and %dx%d (the matches are taken "
                      "back to the full images)." % tuple(s["matched_size0"] + s["matched_size1"]))
     b = []
+    rec = s.get("recommendation")
+    if rec:
+        if rec.get("method"):
+            m = s["methods"][rec["method"]]
+            b.append("<div class='recommend' id='recommendation'><b>Recommended: %s</b> - %s.%s"
+                     "</div>" % (_e(TITLES[rec["method"]]), _e(rec["reason"]),
+                                 " <a href='#%s'>See it below.</a>" % rec["method"]))
+        else:
+            b.append("<div class='recommend none' id='recommendation'><b>%s.</b></div>"
+                     % _e(rec["reason"][:1].upper() + rec["reason"][1:]))
     if os.path.exists(os.path.join(out, "inputs_matches.png")):
         b.append("<h2>Input pair and matches (inliers green, outliers red)</h2>"
                  "<img src='inputs_matches.png' alt='input pair'>")
@@ -102,24 +117,35 @@ def render(out, summary, lines):
     if shown:
         b.append("<h2>Original pair with epipolar lines (%s)</h2>" % _e(TITLES[shown[0]]))
         b.append(_pair(shown[0], "original_0.png", "original_1.png", "original"))
-    b.append("<h2>Comparison</h2><table><tr><th>method</th>%s</tr>" %
+    b.append("<h2>Comparison</h2><table><tr><th>method</th><th>verdict</th>%s</tr>" %
              "".join("<th>%s</th>" % _e(c[0]) for c in COLUMNS))
     for n, m in methods.items():
         if m["status"] != "ok":
             b.append("<tr><td>%s</td><td class='failed' colspan='%d' style='text-align:left'>"
-                     "failed: %s</td></tr>" % (_e(TITLES[n]), len(COLUMNS), _e(m["error"])))
+                     "failed: %s</td></tr>" % (_e(TITLES[n]), len(COLUMNS) + 1, _e(m["error"])))
             continue
         cells = "".join("<td%s>%s</td>" % (" class='best'" if best.get(i) == n else "",
                                            _num(fn(m), fmt))
                         for i, (_, fn, fmt) in enumerate(COLUMNS))
-        b.append("<tr><td>%s</td>%s</tr>" % (_e(TITLES[n]), cells))
-    b.append("</table><p>Best value of each column in bold, among the results without a "
-             "distortion warning (when there are two at least).</p>")
+        b.append("<tr><td>%s</td><td class='v-%s'>%s</td>%s</tr>"
+                 % (_e(TITLES[n]), _level(m), _level(m), cells))
+    b.append("</table><p>Verdict: good, usable (read the reasons) or unusable, by one rule "
+             "for every method (demo/epirect/verdict.py).  Best value of each column in bold, "
+             "among the good results (when there are two at least).  Rows error: |y0' - y1'| "
+             "of the inliers after rectification; orthogonality, aspect, area, midline: how "
+             "much each image is sheared, stretched, scaled, squashed; disparity range: the "
+             "search a stereo matcher needs; unmatched by SGBM: the fraction of pixels OpenCV's "
+             "semi-global matcher leaves without a disparity.</p>")
     for n, m in methods.items():
-        b.append("<h2>%s</h2>" % _e(TITLES[n]))
+        b.append("<h2 id='%s'>%s</h2>" % (n, _e(TITLES[n])))
         if m["status"] != "ok":
             b.append("<p class='failed'>This method failed: %s</p>" % _e(m["error"]))
             continue
+        v = m.get("verdict")
+        if v:
+            b.append("<p class='v-%s'>Verdict: <b>%s</b>%s</p>" % (
+                v["level"], v["level"], (": " + _e("; ".join(v["reasons"])) + ".")
+                if v["reasons"] else "."))
         for w in m.get("warnings", []):
             b.append("<p class='warning'>Warning: %s</p>" % _e(w))
         if m.get("kind") == "polar":

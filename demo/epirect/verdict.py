@@ -1,0 +1,133 @@
+# SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
+"""epirect.verdict - one documented rule that says, for every method's
+result, whether to trust it (good / usable / unusable, with its reasons),
+and which method to use for the pair.
+
+The rule reads only the figures the programs print (summary.json).  Each
+test below gives a reason and a level; the verdict is the worst level.
+
+  F (the same for every uncalibrated method):
+    inliers < 15, or ORSA precision > 3 px                    -> unusable
+    inliers < 40, inlier fraction < 0.3, precision > 1.5 px,
+    or predicted rows error at the corners > 1 px             -> usable
+  rows error on the inliers (RMS, rectified pixels), e = max(0.3, precision):
+    > min(3 e, 2 px)                                          -> unusable
+    > 1.5 e                                                   -> usable
+  distortion of either image (rectify_metrics):
+    |orthogonality - 90| > 20 deg, |midline ratio - 1| > 1,
+    aspect ratio off by more than 3x                          -> unusable
+    > 5 deg, > 0.15, off by more than 1.3x                    -> usable
+  canvas: the smaller coverage of the canvas by an image < 0.15 -> unusable,
+    < 0.5 -> usable
+  quasi-Euclidean: its focal on a bound of the search ((w + h) / 3 or
+    3 (w + h), within 1%)                                     -> usable
+  dense matching (disparity): matched fraction < 0.1 -> usable
+
+The recommendation: the best verdict, and among equal verdicts the first of
+PREFERENCE: the calibrated method when cameras are given (metric, exact),
+then Loop-Zhang (no shear; lowest bad-pixel rate of the matcher on gt-warped,
+scripts/bench_disparity.py), Gluckman-Nayar, Hartley, quasi-Euclidean,
+polar.  No good or usable result: no recommendation, with the reason.
+"""
+import math
+
+GOOD, USABLE, UNUSABLE = "good", "usable", "unusable"
+_RANK = {GOOD: 0, USABLE: 1, UNUSABLE: 2}
+PREFERENCE = ["calibrated", "loop_zhang", "gluckman", "hartley", "quasi_euclidean", "polar"]
+
+
+def _finite(v):
+    return v is not None and isinstance(v, (int, float)) and math.isfinite(v)
+
+
+def f_reasons(summary):
+    """The reasons that concern F, with their levels."""
+    out = []
+    n, m = summary.get("inliers", 0), summary.get("matches", 0)
+    prec = summary.get("precision_px")
+    if n < 15:
+        out.append((UNUSABLE, "only %d inliers: F is not determined" % n))
+    elif n < 40:
+        out.append((USABLE, "%d inliers only: F is weakly determined" % n))
+    if m and n / m < 0.3:
+        out.append((USABLE, "%.0f%% of the matches are inliers" % (100.0 * n / m)))
+    if _finite(prec) and prec > 3:
+        out.append((UNUSABLE, "ORSA's precision is %.1f px: the matches do not fit one "
+                    "epipolar geometry" % prec))
+    elif _finite(prec) and prec > 1.5:
+        out.append((USABLE, "ORSA's precision is %.1f px" % prec))
+    unc = summary.get("rows_uncertainty_corner_px")
+    if _finite(unc) and unc > 1:
+        out.append((USABLE, "F's predicted rows error reaches %.1f px at the corners" % unc))
+    return out
+
+
+def method_reasons(summary, name, m):
+    """The reasons of one method's result (F's excepted)."""
+    out = []
+    prec = summary.get("precision_px")
+    e = max(0.3, prec if _finite(prec) else 0.3)
+    rms = (m.get("rect_error_px") or {}).get("rms")
+    if _finite(rms):
+        if rms > min(3 * e, 2):
+            out.append((UNUSABLE, "rows error %.2f px on the inliers" % rms))
+        elif rms > 1.5 * e:
+            out.append((USABLE, "rows error %.2f px on the inliers" % rms))
+    orth = [abs(a - 90) for a in m.get("orthogonality_deg", []) if _finite(a)]
+    mid = [abs(a - 1) for a in m.get("midline_length_ratio", []) if _finite(a)]
+    asp = [max(a, 1 / a) for a in m.get("aspect_ratio", []) if _finite(a) and a > 0]
+    o, q, a = max(orth or [0]), max(mid or [0]), max(asp or [1])
+    for level, lim, word in ((UNUSABLE, (20, 1, 3), "strongly distorted"),
+                             (USABLE, (5, 0.15, 1.3), "distorted")):
+        what = [t for t, bad in (("sheared %.1f deg" % o, o > lim[0]),
+                                 ("squashed %.0f%%" % (100 * q), q > lim[1]),
+                                 ("stretched %.2fx" % a, a > lim[2])) if bad]
+        if what:
+            out.append((level, "the images are %s (%s)" % (word, ", ".join(what))))
+            break
+    vf = [v for v in (m.get("valid_fraction") or []) if _finite(v)]
+    if vf and min(vf) < 0.15:
+        out.append((UNUSABLE, "an image covers only %.0f%% of its canvas" % (100 * min(vf))))
+    elif vf and min(vf) < 0.5:
+        out.append((USABLE, "an image covers only %.0f%% of its canvas" % (100 * min(vf))))
+    if name == "quasi_euclidean" and _finite(m.get("focal_px")):
+        wh = summary["image0"]["w"] + summary["image0"]["h"]
+        f = m["focal_px"]
+        if abs(f - wh / 3) < 0.01 * wh / 3 or abs(f - 3 * wh) < 0.01 * 3 * wh:
+            out.append((USABLE, "its focal length %.0f px sits on a bound of its search: "
+                        "the pair is off its model" % f))
+    dp = m.get("disparity") or {}
+    if _finite(dp.get("valid_fraction")) and dp["valid_fraction"] < 0.1:
+        out.append((USABLE, "the dense matcher matches only %.0f%% of the pixels"
+                    % (100 * dp["valid_fraction"])))
+    return out
+
+
+def judge(summary):
+    """Set summary["methods"][n]["verdict"] = {"level", "reasons"} for every
+    result, and summary["recommendation"] = {"method", "reason"}."""
+    fr = f_reasons(summary)
+    best = None
+    for name, m in summary["methods"].items():
+        if m.get("status") != "ok":
+            m["verdict"] = {"level": UNUSABLE, "reasons": ["the method failed"]}
+            continue
+        rs = ([] if name == "calibrated" else fr) + method_reasons(summary, name, m)
+        level = max([GOOD] + [lv for lv, _ in rs], key=_RANK.get)
+        m["verdict"] = {"level": level, "reasons": [r for _, r in rs]}
+        key = (_RANK[level], PREFERENCE.index(name) if name in PREFERENCE else 99)
+        if level != UNUSABLE and (best is None or key < best[0]):
+            best = (key, name)
+    if best:
+        name = best[1]
+        v = summary["methods"][name]["verdict"]
+        summary["recommendation"] = {
+            "method": name,
+            "reason": "%s result%s" % (v["level"], (": " + "; ".join(v["reasons"]))
+                                       if v["reasons"] else ", the first of the preference "
+                                       "order among the good ones")}
+    else:
+        why = [r for _, r in fr if _ == UNUSABLE] or ["every result is unusable or failed"]
+        summary["recommendation"] = {"method": None,
+                                     "reason": "no reliable rectification: " + "; ".join(why)}
+    return summary
