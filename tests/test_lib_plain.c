@@ -36,6 +36,7 @@ int main(void)
     }
     in.m = m;
     in.n = 60;
+    in.lens = NULL;
     in.w0 = in.w1 = 640;
     in.h0 = in.h1 = 480;
     in.report = NULL;

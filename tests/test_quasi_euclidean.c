@@ -66,6 +66,7 @@ int main(void)
         in.w0 = in.w1 = 640;
         in.h0 = in.h1 = 480;
         in.report = rep;
+        in.lens = NULL;
         check(er_rectify_quasi_euclidean(H0, H1, &in, &err) == ER_OK, "solve: %s", err.msg);
         for (i = 0; i < 100; i++) {
             double u0, v0, u1, v1;

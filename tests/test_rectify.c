@@ -191,6 +191,7 @@ int main(void)
         in.w0 = in.w1 = 640;
         in.h0 = in.h1 = 480;
         in.report = NULL;
+        in.lens = NULL;
         /* refused by the default margin (2% of the diagonal) ... */
         check(er_rect_check_epipoles(&in, 0.02, &err) != ER_OK &&
               strstr(err.msg, "too close to image"), "margin: %s", err.msg);
