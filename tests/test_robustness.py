@@ -229,3 +229,24 @@ def test_hostile_images():
     write_png(huge, 2, 2, [0] * 4, declared=(6000, 4000))
     p = run("sift_match", huge, huge, os.path.join(d, "m.txt"))
     assert_error(p, "sift_match", part="use --max-pixels")
+
+
+def test_stdout_write_error_fails_the_run():
+    """The printed figures are an output: a full standard output (/dev/full)
+    fails the run with one line, and no output file is committed."""
+    import subprocess
+    if not os.path.exists("/dev/full"):
+        from testlib import Skip
+        raise Skip("no /dev/full on this system")
+    d = tmpdir()
+    left = os.path.join(DEMO_DATA, "books", "left.png")
+    right = os.path.join(DEMO_DATA, "books", "right.png")
+    m = os.path.join(d, "m.txt")
+    run("sift_match", left, right, m, check=0)
+    F, inl = os.path.join(d, "F.txt"), os.path.join(d, "i.txt")
+    with open("/dev/full", "w") as full:
+        p = subprocess.run([os.path.join(BIN, "orsa_fundamental"), left, right, m, F, inl],
+                           stdout=full, stderr=subprocess.PIPE, text=True)
+    assert p.returncode == 1, p.stderr
+    assert p.stderr.startswith("orsa_fundamental: cannot write the standard output"), p.stderr
+    assert not os.path.exists(F) and not os.path.exists(inl)

@@ -3,7 +3,7 @@
 import math
 import os
 
-from testlib import (DEMO_DATA, assert_error, kv, read_png, run, tmpdir,
+from testlib import (BIN, DEMO_DATA, assert_error, kv, read_png, run, tmpdir,
                      write_matrix, write_png, write_png16)
 
 PROG = "warp_epipolar"
@@ -262,3 +262,21 @@ def test_antialiasing_quality():
         assert samples["levels"] == (2 if "to" in label else 1), (label, samples)
         assert psnr["levels"] >= psnr["supersample"] - 0.1, (label, psnr)
         assert psnr["levels"] > 40 and psnr["none"] < 30, (label, psnr)
+
+
+def test_extreme_shrink_bounded():
+    """H = diag(s, s, 1) with s down to 1e-6: the anti-aliasing blur is
+    capped by the image's size (it took 11 s at 1e-4 and hung at 1e-6): the
+    run ends, its output is valid, well inside a generous limit."""
+    import subprocess
+    d = tmpdir()
+    for s in (1e-4, 1e-6):
+        H = os.path.join(d, "H.txt")
+        with open(H, "w") as f:
+            f.write("%g 0 0\n0 %g 0\n0 0 1\n" % (s, s))
+        out = os.path.join(d, "o.png")
+        p = subprocess.run([os.path.join(BIN, "warp_epipolar"),
+                            os.path.join(DEMO_DATA, "books", "left.png"), H, out],
+                           capture_output=True, text=True, timeout=60)
+        assert p.returncode == 0, p.stderr
+        assert os.path.getsize(out) > 0

@@ -250,7 +250,13 @@ int er_cli_run(const er_cli *cli, int argc, char **argv, er_cli_body body, void 
         for (k = 0; k < no; k++)
             *out[k] = tmp[k];
         code = body(pos, npos, ctx, &err);
-        if (code == ER_OK)
+        /* the figures printed are an output too: a full or closed standard
+         * output fails the run before the files are committed */
+        if (code == ER_OK && (fflush(stdout) != 0 || ferror(stdout))) {
+            code = er_fail(&err, ER_ERR_IO, "cannot write the standard output (%s)",
+                           errno ? strerror(errno) : "write error");
+            er_outputs_abort(&outs);
+        } else if (code == ER_OK)
             code = er_outputs_commit(&outs, &err);
         else {
             er_outputs_explain(&outs, err.msg, sizeof err.msg);

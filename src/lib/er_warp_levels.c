@@ -107,7 +107,13 @@ static er_image *next_level(const er_image *src, double sigma, int step, int nth
                             er_error *err)
 {
     blur_job jobs[ER_WARP_MAX_THREADS];
-    int r = sigma > 0 ? (int)ceil(3 * sigma) : 0, i, t, fail = 0;
+    int r, i, t, fail = 0;
+    /* a blur wider than the image: its mirrored extension is periodic (period
+     * 2n), and a Gaussian of sigma = n already flattens it to within 1%
+     * (ripple exp(-pi^2 / 2)): the work stays bounded by the image's size
+     * whatever the shrink (H = diag(1e-6, 1e-6, 1) asked sigma = 8e5) */
+    sigma = fmin(sigma, (double)(src->w > src->h ? src->w : src->h));
+    r = sigma > 0 ? (int)ceil(3 * sigma) : 0;
     er_image *dst = er_image_new((src->w + step - 1) / step, (src->h + step - 1) / step,
                                  src->c, err);
     float *g = malloc(sizeof *g * (size_t)(2 * r + 1));
