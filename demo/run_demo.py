@@ -31,6 +31,7 @@ IPOL's results page), summary.json and index.html.
 import argparse
 import concurrent.futures
 import json
+import math
 import os
 import shutil
 import sys
@@ -67,6 +68,16 @@ TOP_FILES = ("input_0.png", "input_1.png", "matches.txt", "inliers.txt", "F.txt"
 
 class DemoFailure(Exception):
     """The chain cannot run: the message is for the user."""
+
+
+def crashed(e):
+    """A tool that did not refuse cleanly (status 1, or 2 for a usage error)
+    but was killed by a signal or ended otherwise: a bug, for the editors."""
+    return isinstance(e, epirect.ToolError) and e.returncode not in (1, 2)
+
+
+class DemoCrash(Exception):
+    """An executable crashed: IPOL must report a runtime error (exit 1)."""
 
 
 class Progress:
@@ -301,6 +312,8 @@ def disparity(t, prog, out, d, lens):
                 "matched_size": [int(v) for v in k["matched_size"].split()],
                 "legend": legend, "error": ""}
     except epirect.ToolError as e:
+        if crashed(e):
+            raise
         return {"valid_fraction": None, "error": e.message}
     finally:
         for side in (0, 1):
@@ -329,8 +342,8 @@ def match_and_fit(t, prog, a, out, summary, need_f):
         if est and lam == 0:
             os.remove(f("lens.txt"))  # pinhole: today's files, no lens to pass on
         return k
-    except epirect.ToolError:
-        if need_f:  # the calibrated method alone does not need F
+    except epirect.ToolError as e:
+        if need_f or crashed(e):  # the calibrated method alone does not need F
             raise
         return {}
 
@@ -390,6 +403,17 @@ def messages_of(summary):
     return out
 
 
+def json_safe(v):
+    """The summary as strict JSON: an undefined figure (NaN, infinity) is null."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: json_safe(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [json_safe(x) for x in v]
+    return v
+
+
 def write_text(path, text):
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(text)
@@ -429,7 +453,10 @@ def run(a, out):
                 rectify_one(t, prog, name, a, cameras, out, entry)
         except epirect.ToolError as e:
             entry["error"] = e.message
+            if crashed(e):
+                crashes.append(e)
 
+    crashes = []
     for name in methods:  # the order of the page, whatever finishes first
         summary["methods"][name] = {"status": "failed", "error": ""}
     pixels = max(summary["image%d" % k]["w"] * summary["image%d" % k]["h"] for k in (0, 1))
@@ -439,11 +466,14 @@ def run(a, out):
     verdict.judge(summary)
     messages = messages_of(summary)
     summary["messages"] = messages
-    write_text(f("summary.json"), json.dumps(summary, indent=1, allow_nan=True) + "\n")
+    write_text(f("summary.json"), json.dumps(json_safe(summary), indent=1, allow_nan=False)
+               + "\n")
     write_text(f("algo_info.txt"), algo_info(summary, messages))
     write_text(f("index.html"), page.render(out, summary, LINES))
     print("%-32s %.2f s" % ("total", time.time() - prog.t0))
     print("results: %s" % os.path.abspath(f("index.html")))
+    if crashes:
+        raise DemoCrash(crashes[0].message)
 
 
 def parse_args(argv):
@@ -490,15 +520,19 @@ def main(argv=None):
     try:
         run(a, out)
         return 0
-    except (DemoFailure, epirect.ToolError, OSError, ValueError) as e:
-        if isinstance(e, DemoFailure):
-            msg = str(e)
-        elif isinstance(e, epirect.ToolError):
-            msg = user_sentence(e.message)
-        else:
-            msg = user_sentence(str(e))
-    except Exception as e:  # an unforeseen error: still one sentence for the user
-        msg = "The demo failed unexpectedly (%s: %s)." % (type(e).__name__, e)
+    except DemoCrash as e:  # the page is written; IPOL must still see the crash
+        print("run_demo: an executable crashed: %s" % e, file=sys.stderr)
+        return 1
+    except epirect.ToolError as e:
+        if crashed(e):
+            print("run_demo: an executable crashed: %s" % e.message, file=sys.stderr)
+            return 1
+        msg = user_sentence(e.message)
+    except (DemoFailure, OSError, ValueError) as e:
+        msg = str(e) if isinstance(e, DemoFailure) else user_sentence(str(e))
+    except Exception as e:  # a bug of the demo itself: a runtime error for IPOL too
+        print("run_demo: unexpected error (%s: %s)" % (type(e).__name__, e), file=sys.stderr)
+        return 1
     msg = name_inputs(msg, out, a)
     try:
         write_text(os.path.join(out, "demo_failure.txt"), msg + "\n")

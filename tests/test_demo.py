@@ -33,9 +33,16 @@ def default_run():
     return _cache["out"]
 
 
+def strict_json(path):
+    """JSON as JavaScript's JSON.parse reads it: NaN, Infinity refused."""
+    def refuse(name):
+        raise ValueError("%s: %s is not JSON" % (path, name))
+    return json.loads(open(path).read(), parse_constant=refuse)
+
+
 def test_default_pair_end_to_end():
     out = default_run()
-    s = json.load(open(os.path.join(out, "summary.json")))
+    s = strict_json(os.path.join(out, "summary.json"))
     assert s["image0"] == {"w": 612, "h": 459} and s["image1"] == {"w": 612, "h": 459}
     assert s["matches"] >= 50 and s["inliers"] >= 50
     assert len(s["F"]) == 3 and all(len(r) == 3 for r in s["F"])
@@ -268,7 +275,7 @@ def test_distorted_pair_lens_found():
     out = os.path.join(tmpdir(), "dist")
     p = demo(os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png"), "--out", out)
     assert p.returncode == 0, p.stdout + p.stderr
-    s = json.load(open(os.path.join(out, "summary.json")))
+    s = strict_json(os.path.join(out, "summary.json"))
     assert s["lens"]["lambda"] < -0.05, s["lens"]
     assert os.path.exists(os.path.join(out, "lens.txt"))
     for name in ("hartley", "loop_zhang", "gluckman", "quasi_euclidean"):
@@ -280,3 +287,29 @@ def test_distorted_pair_lens_found():
     sd = json.load(open(os.path.join(default_run(), "summary.json")))
     assert sd["lens"]["lambda"] == 0, sd["lens"]
     assert not os.path.exists(os.path.join(default_run(), "lens.txt"))
+
+
+def test_crash_is_a_runtime_error():
+    """An executable killed by a signal is not a refusal: run_demo --ipol
+    exits 1 (IPOL's runtime error, mailed to the editors) and says which
+    program; a clean refusal stays demo_failure.txt with exit 0."""
+    d = tmpdir()
+    fake = os.path.join(d, "bin")
+    os.makedirs(fake)
+    real = os.path.join(ROOT, "bin")
+    for name in os.listdir(real):
+        os.symlink(os.path.join(real, name), os.path.join(fake, name))
+    os.remove(os.path.join(fake, "rectify_hartley"))
+    with open(os.path.join(fake, "rectify_hartley"), "w") as f:
+        f.write("#!/bin/sh\n[ \"$1\" = --help-options ] && exec %s \"$@\"\nkill -SEGV $$\n"
+                % os.path.join(real, "rectify_hartley"))
+    os.chmod(os.path.join(fake, "rectify_hartley"), 0o755)
+    out = os.path.join(d, "o")
+    p = demo(LEFT, RIGHT, "--out", out, "--ipol", "--bin", fake)
+    assert p.returncode == 1, p.stdout + p.stderr
+    assert "rectify_hartley: killed by SIGSEGV" in p.stderr, p.stderr
+    assert not os.path.exists(os.path.join(out, "demo_failure.txt"))
+    # the others still ran and the page says why Hartley has no result
+    s = json.load(open(os.path.join(out, "summary.json")))
+    assert s["methods"]["loop_zhang"]["status"] == "ok"
+    assert "SIGSEGV" in s["methods"]["hartley"]["error"]

@@ -202,3 +202,18 @@ def test_js_eval():
     assert js_eval("info.a_ok == 1", info, {}) and not js_eval("info.n > 0", info, {})
     assert not js_eval("info.message && info.message.length > 0", info, {})
     assert js_eval("info.message && info.message.length > 0", {"message": "x"}, {})
+
+
+def test_archive_holds_what_the_page_refers_to():
+    """IPOL's archive view shows the archived files only: every file the
+    results page refers to (images and links) is archived, and the camera
+    files are kept as hidden files for Reconstruct."""
+    arch = DDL["archive"]
+    names = set(arch["files"]) | set(arch.get("hidden_files", {}))
+    assert {"input_2.txt", "input_3.txt"} <= set(arch.get("hidden_files", {}))
+    for ins in ([BOOKS[0], BOOKS[1]],):
+        work, code, info, params, err = replay(ins, {"method": "all"})
+        check_success(work, code, info, params, err)
+        page = open(os.path.join(work, "index.html")).read()
+        for f in re.findall(r"(?:src|href)='([^'#][^']*)'", page):
+            assert f in names, "the archived page would miss " + f

@@ -16,6 +16,7 @@ error line when it fails.  Standard library only.
     F = epirect.read_matrix("F.txt")         # list of rows
 """
 import os
+import signal
 import subprocess
 
 from .formats import parse_kv
@@ -83,6 +84,13 @@ class Tools:
                            text=True)
         if p.returncode != 0:
             lines = p.stderr.strip().splitlines()
+            if p.returncode < 0:
+                try:
+                    sig = signal.Signals(-p.returncode).name
+                except ValueError:
+                    sig = "signal %d" % -p.returncode
+                raise ToolError(program, p.returncode, "%s: killed by %s%s" % (
+                    program, sig, (" (" + lines[-1] + ")") if lines else ""))
             raise ToolError(program, p.returncode, lines[0] if lines else
                             "%s failed with status %d" % (program, p.returncode))
         return parse_kv(p.stdout)
