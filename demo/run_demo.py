@@ -476,8 +476,31 @@ def run(a, out):
         raise DemoCrash(crashes[0].message)
 
 
+class ArgumentFailure(Exception):
+    """A bad command line under --ipol: a demo failure, not a usage error."""
+
+
+class Parser(argparse.ArgumentParser):
+    """With --ipol, a bad value (IPOL passes the user's parameters) is a
+    DemoFailure-like refusal: demo_failure.txt and exit 0, nothing else."""
+
+    def __init__(self, ipol, **kw):
+        super().__init__(**kw)
+        self.ipol = ipol
+
+    def error(self, message):
+        if self.ipol:
+            raise ArgumentFailure(message)
+        super().error(message)
+
+
+# The DDL's ranges (ipol_description.json), checked under --ipol
+IPOL_RANGES = {"ratio": (0.5, 0.95), "precision": (0.0, 10.0)}
+
+
 def parse_args(argv):
-    ap = argparse.ArgumentParser(description="Epipolar rectification demo")
+    argv = sys.argv[1:] if argv is None else argv
+    ap = Parser("--ipol" in argv, description="Epipolar rectification demo")
     ap.add_argument("im0")
     ap.add_argument("im1")
     ap.add_argument("--out", required=True)
@@ -503,11 +526,36 @@ def parse_args(argv):
     ap.add_argument("--bin", default=None)
     ap.add_argument("--ipol", action="store_true",
                     help="IPOL's convention: a failure is demo_failure.txt and exit status 0")
-    return ap.parse_args(argv)
+    a = ap.parse_args(argv)
+    if a.ipol:
+        for k, (lo, hi) in IPOL_RANGES.items():
+            v = getattr(a, k)
+            if not (lo <= v <= hi):
+                raise ArgumentFailure("argument --%s: %g is outside [%g, %g]" % (k, v, lo, hi))
+    return a
+
+
+def refuse_arguments(argv, message):
+    """--ipol with a bad parameter: the sentence into demo_failure.txt of the
+    --out folder the run line gives (IPOL's work folder), exit 0."""
+    out = argv[argv.index("--out") + 1] if "--out" in argv[:-1] else "."
+    msg = "A parameter of the demo is not valid (%s)." % message
+    try:
+        if not os.path.isdir(out):
+            out = "."
+        write_text(os.path.join(out, "demo_failure.txt"), msg + "\n")
+    except OSError as e:
+        print("run_demo: %s (%s)" % (msg, e.strerror), file=sys.stderr)
+    print("demo failed: %s" % msg)
+    return 0
 
 
 def main(argv=None):
-    a = parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        a = parse_args(argv)
+    except ArgumentFailure as e:
+        return refuse_arguments(argv, str(e))
     out = a.out
     try:
         os.makedirs(out, exist_ok=True)

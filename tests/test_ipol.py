@@ -217,3 +217,20 @@ def test_archive_holds_what_the_page_refers_to():
         page = open(os.path.join(work, "index.html")).read()
         for f in re.findall(r"(?:src|href)='([^'#][^']*)'", page):
             assert f in names, "the archived page would miss " + f
+
+
+def test_parameters_cannot_split_or_escape():
+    """A parameter holding spaces and options stays one argument (the run
+    line quotes each), and run_demo --ipol refuses a value outside the DDL
+    as a demo failure (exit 0, demo_failure.txt), writing nothing outside the
+    work folder - in both runners."""
+    for docker in (False, True):
+        for over in ({"method": "all --out ../evil_out"}, {"ratio": "0.8 --bin /tmp"},
+                     {"ratio": "0.99"}, {"frame": "valid --ratio 0.5"}):
+            work, code, info, params, err = replay(BOOKS, over, docker=docker)
+            assert code == 0, (over, err)
+            fail = os.path.join(work, "demo_failure.txt")
+            assert os.path.exists(fail), (over, os.listdir(work))
+            assert "not valid" in open(fail).read(), open(fail).read()
+            assert not os.path.exists(os.path.join(os.path.dirname(work), "evil_out"))
+            assert not os.path.exists(os.path.join(work, "index.html")), over
