@@ -2,7 +2,7 @@
 """rectify_metrics, compose_pair, fit_fundamental: results and bad input."""
 import os
 
-from testlib import (DEMO_DATA, assert_error, kv, read_matrix, read_png, run,
+from testlib import (committed_pair_matches, DEMO_DATA, assert_error, kv, read_matrix, read_png, run,
                      shared, tmpdir, write_matrix)
 
 LEFT = os.path.join(DEMO_DATA, "books", "left.png")
@@ -88,8 +88,8 @@ def test_compose_pair_matches():
 
 
 def test_fit_fundamental():
-    inl = shared("ipol-orsa", "carcassonne_inliers.txt")
     d = tmpdir()
+    _, _, inl = committed_pair_matches(d)
     F = os.path.join(d, "F.txt")
     a = float(kv(run("fit_fundamental", inl, F, check=0).stdout)["rms_error_px"])
     b = float(kv(run("fit_fundamental", "--no-normalization", inl, F, check=0).stdout)

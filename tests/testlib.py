@@ -22,8 +22,18 @@ class Skip(Exception):
     """Raised by a test that cannot run here (e.g. ../shared/data absent)."""
 
 
+# The data of ../shared/data that its README lets the repository carry
+# (books, chess-raw: OpenCV's sample data, licence beside them): tests read
+# them from tests/data, so that a public clone runs those tests too
+COMMITTED = os.path.join(ROOT, "tests", "data")
+
+
 def shared(*parts):
-    """Path of a file of ../shared/data; skip the test when it is absent."""
+    """Path of a file of ../shared/data (or of its committed copy under
+    tests/data); skip the test when it is absent."""
+    c = os.path.join(COMMITTED, *parts)
+    if parts and parts[0] in ("books", "chess-raw") and os.path.exists(c):
+        return c
     p = os.path.join(SHARED, *parts)
     if not os.path.exists(p):
         raise Skip("needs %s (../shared/data is absent)" % p)
@@ -167,3 +177,16 @@ def write_matrix(path, M):
     with open(path, "w") as f:
         for r in M:
             f.write(" ".join("%.17g" % v for v in r) + "\n")
+
+
+def committed_pair_matches(d):
+    """A real pair a public clone carries (tests/data/chess-raw 06, 640x480),
+    as PNGs in d, with its SIFT matches and ORSA's inliers: (ims, m, inliers)."""
+    ims = []
+    for side in ("left", "right"):
+        ims.append(os.path.join(d, "%s06.png" % side))
+        run("to_png", shared("chess-raw", "%s06.jpg" % side), ims[-1], check=0)
+    m, F, inl = (os.path.join(d, n) for n in ("cm.txt", "cF.txt", "ci.txt"))
+    run("sift_match", ims[0], ims[1], m, check=0)
+    run("orsa_fundamental", ims[0], ims[1], m, F, inl, check=0)
+    return ims, m, inl
