@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
-/* fuzz_text - the text readers (matrices 3x3 and 3x4, matches) on any bytes:
- * finite values or one error. */
+/* fuzz_text - the text readers (matrices 3x3 and 3x4, matches, lens files)
+ * on any bytes: finite values or one error; a lens read undistorts and
+ * distorts a point without a crash. */
 #include "fuzz_common.h"
 
 #include <math.h>
@@ -22,6 +23,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         for (i = 0; i < 12; i++)
             if (!isfinite(M[i]))
                 abort();
+    {
+        er_lens L[2];
+        if (er_lens_read(L, p, &err) == ER_OK) {
+            double u, v, x, y;
+            for (i = 0; i < 2; i++) {
+                er_lens_undistort(&u, &v, &L[i], 10.5, 20.25);
+                (void)er_lens_distort(&x, &y, &L[i], u, v);
+                if (L[i].kind == ER_LENS_DIVISION && !(L[i].r0 > 0))
+                    abort();
+            }
+        }
+    }
     if (er_matches_read(&m, &lines, &n, p, &err) == ER_OK) {
         for (i = 0; i < n; i++)
             if (!isfinite(m[i].x0) || !isfinite(m[i].y1) || lines[i] < 1)
