@@ -48,7 +48,7 @@ LIBS_A   = $(B)/libercli.a $(B)/liberio.a $(B)/liber.a
 
 # Executables, and the glue each one links besides the three libraries.
 C_PROGS  = fit_fundamental warp_epipolar compose_pair rectify_hartley rectify_loop_zhang \
-           rectify_gluckman rectify_metrics rectify_polar
+           rectify_gluckman rectify_metrics rectify_polar rectify_points
 GLUE_PROGS = sift_match to_png orsa_fundamental rectify_quasi_euclidean disparity \
              rectify_calibrated
 PROGS    = $(C_PROGS) $(GLUE_PROGS)

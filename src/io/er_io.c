@@ -183,12 +183,14 @@ static const char *number_problem(int r)
                                                    : "not a number";
 }
 
-int er_matches_read(er_match **m, int **lines, int *n, const char *path,
-                    er_error *err)
+/* Rows of k numbers (the format named 'what' in the messages) into a new
+ * array of n k doubles, with the line number of each row. */
+static int read_rows(double **rows, int **lines, int *n, int k, const char *what,
+                     const char *path, er_error *err)
 {
     size_t len;
     char *buf = er_read_file(path, &len, err), *line, *rest = buf;
-    er_match *out = NULL;
+    double *out = NULL;
     int *lno = NULL;
     int cap = 0, cnt = 0, ln = 0;
     if (!buf)
@@ -197,17 +199,17 @@ int er_matches_read(er_match **m, int **lines, int *n, const char *path,
         double v[4];
         int r;
         strip_comment(line);
-        r = parse_numbers(v, 4, line);
+        r = parse_numbers(v, k, line);
         if (r == 0)
             continue;
-        if (r != 4) {
-            er_fail(err, ER_ERR, "%s:%d: expected 4 numbers \"x0 y0 x1 y1\" (%s)",
-                    path, ln, r < 0 ? number_problem(r) : "too few numbers");
+        if (r != k) {
+            er_fail(err, ER_ERR, "%s:%d: expected %d numbers \"%s\" (%s)", path, ln, k, what,
+                    r < 0 ? number_problem(r) : "too few numbers");
             goto fail;
         }
         if (cnt == cap) {
             int ncap = cap ? 2 * cap : 256;
-            er_match *nm = realloc(out, (size_t)ncap * sizeof *nm);
+            double *nm = realloc(out, (size_t)ncap * k * sizeof *nm);
             int *nl = realloc(lno, (size_t)ncap * sizeof *nl);
             if (nm)
                 out = nm;
@@ -219,15 +221,12 @@ int er_matches_read(er_match **m, int **lines, int *n, const char *path,
             }
             cap = ncap;
         }
-        out[cnt].x0 = v[0];
-        out[cnt].y0 = v[1];
-        out[cnt].x1 = v[2];
-        out[cnt].y1 = v[3];
+        memcpy(out + (size_t)cnt * k, v, (size_t)k * sizeof *v);
         lno[cnt] = ln;
         cnt++;
     }
     free(buf);
-    *m = out;
+    *rows = out;
     *n = cnt;
     if (lines)
         *lines = lno;
@@ -239,6 +238,55 @@ fail:
     free(out);
     free(lno);
     return err ? err->code : ER_ERR;
+}
+
+int er_matches_read(er_match **m, int **lines, int *n, const char *path,
+                    er_error *err)
+{
+    double *rows = NULL;
+    int r = read_rows(&rows, lines, n, 4, "x0 y0 x1 y1", path, err), i;
+    *m = NULL;
+    if (r != ER_OK)
+        return r;
+    /* an er_match is its 4 doubles: copied field by field, no layout assumed */
+    *m = malloc((size_t)(*n ? *n : 1) * sizeof **m);
+    if (!*m) {
+        free(rows);
+        if (lines) {
+            free(*lines);
+            *lines = NULL;
+        }
+        return er_fail(err, ER_ERR_ALLOC, "out of memory reading %s", path);
+    }
+    for (i = 0; i < *n; i++) {
+        (*m)[i].x0 = rows[4 * i];
+        (*m)[i].y0 = rows[4 * i + 1];
+        (*m)[i].x1 = rows[4 * i + 2];
+        (*m)[i].y1 = rows[4 * i + 3];
+    }
+    free(rows);
+    return ER_OK;
+}
+
+int er_points_read(double **xy, int **lines, int *n, const char *path, er_error *err)
+{
+    return read_rows(xy, lines, n, 2, "x y", path, err);
+}
+
+int er_points_write(const char *path, const double *xy, int n, er_error *err)
+{
+    er_atomic a;
+    FILE *f;
+    int i;
+    for (i = 0; i < 2 * n; i++)
+        if (!isfinite(xy[i]))
+            return er_fail(err, ER_ERR, "%s: refusing to write a non-finite point", path);
+    f = er_atomic_open(&a, path, err);
+    if (!f)
+        return ER_ERR_IO;
+    for (i = 0; i < n; i++)
+        fprintf(f, "%.17g %.17g\n", xy[2 * i], xy[2 * i + 1]);
+    return er_atomic_commit(&a, err);
 }
 
 int er_matches_write(const char *path, const er_match *m, int n, er_error *err)

@@ -59,6 +59,13 @@ int er_matrix_write(const char *path, const double *M, int rows, int cols,
 /* Read a whole file into a new NUL-terminated string (caller frees). */
 char *er_read_file(const char *path, size_t *len, er_error *err);
 
+/* Points, one per line "x y" (the format of matches, two numbers): a new
+ * array of 2 n doubles (free()), the line of each in *lines (may be NULL).
+ * er_points_write writes them back with the precision of a double (a
+ * non-finite one refused). */
+int er_points_read(double **xy, int **lines, int *n, const char *path, er_error *err);
+int er_points_write(const char *path, const double *xy, int n, er_error *err);
+
 /* The lenses of images 0 and 1 (L[2]) in the file format of er_lens.h. */
 int er_lens_write(const char *path, const er_lens *L, er_error *err);
 int er_lens_read(er_lens *L, const char *path, er_error *err);

@@ -35,34 +35,38 @@ typedef struct {
     double U[9], V[9], s;
 } orep;
 
+/* The representation moved by p: U R(a), V R(b), s + ds (p NULL: o). */
+static void rep_moved(orep *m, const orep *o, const double *p)
+{
+    double Ra[9], Rb[9];
+    if (!p) {
+        *m = *o;
+        return;
+    }
+    rotation(Ra, p);
+    rotation(Rb, p + 3);
+    er_mat3_mul(m->U, o->U, Ra);
+    er_mat3_mul(m->V, o->V, Rb);
+    m->s = o->s + p[6];
+}
+
 /* F of the representation moved by the parameters p (NULL: not moved). */
 static void rep_F(double *F, const orep *o, const double *p)
 {
-    double Ra[9], Rb[9], U[9], V[9], S[9] = {0}, Vt[9];
-    static const double zero[NP] = {0};
-    if (!p)
-        p = zero;
-    rotation(Ra, p);
-    rotation(Rb, p + 3);
-    er_mat3_mul(U, o->U, Ra);
-    er_mat3_mul(V, o->V, Rb);
+    orep m;
+    double S[9] = {0}, Vt[9];
+    rep_moved(&m, o, p);
     S[0] = 1;
-    S[4] = o->s + p[6];
-    er_mat3_transpose(Vt, V);
-    er_mat3_mul3(F, U, S, Vt);
+    S[4] = m.s;
+    er_mat3_transpose(Vt, m.V);
+    er_mat3_mul3(F, m.U, S, Vt);
 }
 
-/* Move the representation by p (U R(a), V R(b), s + ds). */
 static void rep_move(orep *o, const double *p)
 {
-    double Ra[9], Rb[9], U[9], V[9];
-    rotation(Ra, p);
-    rotation(Rb, p + 3);
-    er_mat3_mul(U, o->U, Ra);
-    er_mat3_mul(V, o->V, Rb);
-    memcpy(o->U, U, sizeof U);
-    memcpy(o->V, V, sizeof V);
-    o->s += p[6];
+    orep m;
+    rep_moved(&m, o, p);
+    *o = m;
 }
 
 static int rep_init(orep *o, const double *F)
