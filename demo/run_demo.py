@@ -122,23 +122,74 @@ def name_inputs(message, out, a):
     return message
 
 
+# The demo's record of what it wrote into --out: an earlier run's files are
+# removed only when this manifest lists them (JSON list of relative paths)
+MANIFEST = ".run_demo_manifest.json"
+
+
+def demo_names():
+    """Every file the demo may write into --out, relative."""
+    return list(TOP_FILES) + [os.path.join(m, f) for m in ALL_METHODS for f in METHOD_FILES]
+
+
+def own_path(out, rel):
+    """out/rel when nothing on the way is a symbolic link (a link to another
+    folder must not lead the demo outside --out), else None."""
+    p = out
+    for part in rel.split(os.sep):
+        p = os.path.join(p, part)
+        if os.path.islink(p):
+            return None
+    return p
+
+
 def clean_previous_run(out, keep):
-    """Remove the files an earlier run of the demo wrote into out (by name,
-    regular files only; never one of the paths in keep, the run's inputs), so
-    that no stale result is ever shown."""
-    names = list(TOP_FILES) + [os.path.join(m, f) for m in ALL_METHODS for f in METHOD_FILES]
+    """Prepare --out: remove the files an earlier run of the demo wrote there
+    - those its manifest lists, regular files reached without a symbolic
+    link, never one of the paths in keep (this run's inputs) - so that no
+    stale result is shown.  A folder without a manifest holds no earlier run
+    of the demo: a file there that the demo would write (the user's own
+    index.html, say) is refused, not replaced.  Raises DemoFailure."""
     keep = [os.path.abspath(k) for k in keep if k and os.path.exists(k)]
-    for n in names:
-        p = os.path.join(out, n)
-        if not os.path.isfile(p) or os.path.islink(p):
+    mpath = os.path.join(out, MANIFEST)
+    listed = []
+    if os.path.isfile(mpath) and not os.path.islink(mpath):
+        try:
+            with open(mpath, encoding="utf-8") as fh:
+                listed = [n for n in json.load(fh) if isinstance(n, str) and n in demo_names()]
+        except (OSError, ValueError):
+            listed = []
+    elif os.path.lexists(mpath):
+        raise DemoFailure("The output folder %s holds a %s that is not the demo's." % (out,
+                                                                                      MANIFEST))
+    for n in demo_names():
+        p = own_path(out, n)
+        if p is None:  # writing there would follow a link out of --out
+            raise DemoFailure("The output folder %s has a symbolic link where the demo writes "
+                              "(%s)." % (out, n))
+        if not os.path.lexists(p):
             continue
-        if any(os.path.samefile(p, k) for k in keep):
-            continue
-        os.remove(p)
+        if any(os.path.exists(p) and os.path.samefile(p, k) for k in keep):
+            continue  # an input given in place (IPOL's input_k.png)
+        if n in listed and os.path.isfile(p) and not os.path.islink(p):
+            os.remove(p)
+        else:
+            raise DemoFailure("The output folder %s already holds %s, which the demo did not "
+                              "write: give an empty or new folder." % (out, n))
     for m in ALL_METHODS:
         d = os.path.join(out, m)
-        if os.path.isdir(d) and not os.listdir(d):
+        if os.path.isdir(d) and not os.path.islink(d) and not os.listdir(d):
             os.rmdir(d)
+
+
+def write_manifest(out, since):
+    """The demo's files in out written by this run (modified since 'since')."""
+    names = []
+    for n in demo_names():
+        p = own_path(out, n)
+        if p and os.path.isfile(p) and not os.path.islink(p) and os.path.getmtime(p) >= since:
+            names.append(n)
+    write_text(os.path.join(out, MANIFEST), json.dumps(names) + "\n")
 
 
 def camera_files(a):
@@ -415,7 +466,10 @@ def json_safe(v):
 
 
 def write_text(path, text):
-    with open(path, "w", encoding="utf-8") as fh:
+    """text into path, never through a symbolic link (O_NOFOLLOW)."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | getattr(os, "O_NOFOLLOW", 0),
+                 0o666)
+    with os.fdopen(fd, "w", encoding="utf-8") as fh:
         fh.write(text)
 
 
@@ -557,6 +611,7 @@ def main(argv=None):
     except ArgumentFailure as e:
         return refuse_arguments(argv, str(e))
     out = a.out
+    since = time.time() - 1  # the manifest's clock (file times may be coarse)
     try:
         os.makedirs(out, exist_ok=True)
         clean_previous_run(out, [a.im0, a.im1] + list(a.cameras or []) +
@@ -565,6 +620,20 @@ def main(argv=None):
         print("run_demo: cannot use the output folder %r: %s" % (out, e.strerror),
               file=sys.stderr)
         return 0 if a.ipol else 1
+    except DemoFailure as e:  # nothing of the user's is touched: said, not written
+        print("run_demo: %s" % e, file=sys.stderr)
+        return 0 if a.ipol else 1
+    try:
+        return run_and_record(a, out, since)
+    finally:
+        try:
+            write_manifest(out, since)
+        except OSError:
+            pass
+
+
+def run_and_record(a, out, since):
+    """The run proper (main's second half): the exit status."""
     try:
         run(a, out)
         return 0

@@ -313,3 +313,47 @@ def test_crash_is_a_runtime_error():
     s = json.load(open(os.path.join(out, "summary.json")))
     assert s["methods"]["loop_zhang"]["status"] == "ok"
     assert "SIGSEGV" in s["methods"]["hartley"]["error"]
+
+
+def test_output_folder_owned():
+    """The demo removes only what its manifest says it wrote, and never
+    writes or removes through a symbolic link (issue: it deleted the user's
+    index.html, and v/H0.txt through a linked method folder)."""
+    d = tmpdir()
+    u = os.path.join(d, "u")
+    os.makedirs(u)
+    with open(os.path.join(u, "index.html"), "w") as f:
+        f.write("mine\n")
+    p = demo("/nonexistent.png", RIGHT, "--out", u)
+    assert p.returncode == 1 and "did not write" in p.stderr, p.stderr
+    assert open(os.path.join(u, "index.html")).read() == "mine\n"
+    # a linked method folder: refused, the target untouched
+    s, v = os.path.join(d, "s"), os.path.join(d, "v")
+    os.makedirs(s)
+    os.makedirs(v)
+    with open(os.path.join(v, "H0.txt"), "w") as f:
+        f.write("theirs\n")
+    os.symlink(v, os.path.join(s, "hartley"))
+    p = demo(LEFT, RIGHT, "--out", s)
+    assert p.returncode == 1 and "symbolic link" in p.stderr, p.stderr
+    assert open(os.path.join(v, "H0.txt")).read() == "theirs\n"
+    # a link named index.html: not written through
+    t = os.path.join(d, "t")
+    os.makedirs(t)
+    target = os.path.join(d, "target.html")
+    with open(target, "w") as f:
+        f.write("keep\n")
+    os.symlink(target, os.path.join(t, "index.html"))
+    p = demo(LEFT, RIGHT, "--out", t)
+    assert p.returncode == 1, p.stdout
+    assert open(target).read() == "keep\n"
+    # a run writes its manifest; the next run removes only what it lists
+    w = os.path.join(d, "w")
+    assert demo(LEFT, RIGHT, "--out", w, "--method", "hartley").returncode == 0
+    listed = json.load(open(os.path.join(w, ".run_demo_manifest.json")))
+    assert "index.html" in listed and os.path.join("hartley", "H0.txt") in listed
+    with open(os.path.join(w, "notes.txt"), "w") as f:
+        f.write("mine\n")
+    assert demo(LEFT, RIGHT, "--out", w, "--method", "gluckman").returncode == 0
+    assert not os.path.exists(os.path.join(w, "hartley", "H0.txt"))
+    assert open(os.path.join(w, "notes.txt")).read() == "mine\n"
