@@ -114,3 +114,36 @@ def test_warp_through_the_lens_direction():
                 sw += val
         assert sw > 0, (cx, cy)
         assert math.hypot(sx / sw - u, sy / sw - v) < 0.3, ((cx, cy), (u, v), (sx / sw, sy / sw))
+
+
+def test_lens_in_opencv_terms():
+    """The estimated division lens printed as OpenCV coefficients: through
+    OpenCV's model (rectify_points with an 'opencv' lens line, our C model
+    of cv2's) the same undistortion as the division lens, within the
+    printed conversion error (measured 0.017 px on cones; cv2.undistortPoints
+    with those coefficients agrees to 0.005 px)."""
+    pdir = shared("gt-distorted", "cones_distorted")
+    d = tmpdir()
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    im0, im1 = os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png")
+    run("sift_match", im0, im1, f("m.txt"), check=0)
+    k = kv(run("orsa_fundamental", "--distortion", "auto", "--lens", f("L.txt"), im0, im1,
+               f("m.txt"), f("F.txt"), f("i.txt"), check=0).stdout)
+    cv = k["lens_opencv0"].split()
+    err = float(k["lens_opencv0_error_px"])
+    assert err < 0.1, k
+    with open(f("C.txt"), "w") as fh:
+        for _ in range(2):
+            fh.write("opencv %s %s %s %s 5 %s %s %s %s %s\n" % tuple(cv))
+    with open(f("I.txt"), "w") as fh:
+        fh.write("1 0 0\n0 1 0\n0 0 1\n")
+    with open(f("p.txt"), "w") as fh:
+        for x in range(0, 450, 37):
+            for y in range(0, 375, 31):
+                fh.write("%d %d\n" % (x, y))
+    for lens, out in ((f("L.txt"), f("a.txt")), (f("C.txt"), f("b.txt"))):
+        run("rectify_points", "--lens", lens, f("I.txt"), f("p.txt"), out, check=0)
+    a = [tuple(map(float, l.split())) for l in open(f("a.txt"))]
+    b = [tuple(map(float, l.split())) for l in open(f("b.txt"))]
+    worst = max(math.hypot(p[0] - q[0], p[1] - q[1]) for p, q in zip(a, b))
+    assert worst <= 3 * err + 0.01, (worst, err)

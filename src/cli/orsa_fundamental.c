@@ -124,6 +124,18 @@ static int run(char **pos, const er_fund_params *p, const char *lens, const char
                er_lens_max_displacement(&res.lens[0], w0, h0),
                er_lens_max_displacement(&res.lens[1], w1, h1), res.lens_log10_nfa[0],
                res.lens_log10_nfa[1], res.lens_tests);
+    if (p->distortion != ER_DISTORTION_NONE && res.lens[0].lambda != 0) {
+        int k;
+        for (k = 0; k < 2; k++) { /* the same lens in OpenCV's terms */
+            er_lens cv;
+            double e;
+            if (er_lens_to_opencv(&cv, &e, &res.lens[k], k ? w1 : w0, k ? h1 : h0, NULL) ==
+                ER_OK)
+                printf("lens_opencv%d=%.9g %.9g %.9g %.9g %.9g %.9g 0 0 %.9g\n"
+                       "lens_opencv%d_error_px=%.3g\n", k, cv.fx, cv.fy, cv.ocx, cv.ocy,
+                       cv.k[0], cv.k[1], cv.k[4], k, e);
+        }
+    }
     print_epipole("epipole0", res.e0);
     print_epipole("epipole1", res.e1);
     r = ER_OK;
@@ -215,7 +227,9 @@ int main(int argc, char **argv)
         "  rows_uncertainty_px= (predicted rows error over a 5x5 grid of im0, RMS, px),\n"
         "  rows_uncertainty_corner_px= (its largest at im0's corners); with --distortion\n"
         "  shared|auto: lens_lambda=, lens_displacement_px= (largest in each image),\n"
-        "  lens_log10_nfa= (pinhole, best lambda), lens_tests=\n",
+        "  lens_log10_nfa= (pinhole, best lambda), lens_tests=; with a lens found,\n"
+        "  lens_opencv0=, lens_opencv1= (fx fy cx cy k1 k2 p1 p2 k3: the lens in OpenCV's\n"
+        "  terms, for cv2.undistort) and lens_opencv0_error_px=, lens_opencv1_error_px=\n",
         opts, (int)(sizeof opts / sizeof *opts), 5, 5, "iiioo"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

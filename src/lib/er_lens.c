@@ -5,6 +5,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "er_linalg.h"
+
 void er_lens_init(er_lens *L, int w, int h, double lambda)
 {
     memset(L, 0, sizeof *L);
@@ -131,4 +133,48 @@ void er_lens_undistort_matches(er_match *m, int n, const er_lens *L)
         er_lens_undistort(&m[i].x0, &m[i].y0, &L[0], m[i].x0, m[i].y0);
         er_lens_undistort(&m[i].x1, &m[i].y1, &L[1], m[i].x1, m[i].y1);
     }
+}
+
+int er_lens_to_opencv(er_lens *out, double *err_px, const er_lens *D, int w, int h,
+                      er_error *err)
+{
+    double N[9] = {0}, b[3] = {0}, K[9] = {0}, c[5] = {0}, rmax, worst = 0;
+    int i, j, k;
+    const int n = 256;
+    if (D->kind != ER_LENS_DIVISION)
+        return er_fail(err, ER_ERR, "er_lens_to_opencv: a division lens is needed");
+    /* the farthest recorded radius: a corner of the image, in units of r0 */
+    rmax = 0;
+    for (k = 0; k < 4; k++) {
+        double x = k & 1 ? w - 0.5 : -0.5, y = k & 2 ? h - 0.5 : -0.5;
+        rmax = fmax(rmax, hypot(x - D->cx, y - D->cy) / D->r0);
+    }
+    for (i = 1; i <= n; i++) {
+        double r = rmax * i / n, s = r / (1 + D->lambda * r * r), g[3], t;
+        g[0] = s * s * s;
+        g[1] = g[0] * s * s;
+        g[2] = g[1] * s * s;
+        t = r - s; /* = s (k1 s^2 + k2 s^4 + k3 s^6) */
+        for (j = 0; j < 3; j++) {
+            b[j] += g[j] * t;
+            for (k = 0; k < 3; k++)
+                N[3 * j + k] += g[j] * g[k];
+        }
+    }
+    if (!er_solve(N, b, 3))
+        return er_fail(err, ER_ERR, "er_lens_to_opencv: the fit is singular");
+    c[0] = b[0];
+    c[1] = b[1];
+    c[4] = b[2];
+    for (i = 1; i <= n; i++) {
+        double r = rmax * i / n, s = r / (1 + D->lambda * r * r), s2 = s * s;
+        double rf = s * (1 + c[0] * s2 + c[1] * s2 * s2 + c[4] * s2 * s2 * s2);
+        worst = fmax(worst, fabs(rf - r) * D->r0);
+    }
+    K[0] = K[4] = D->r0;
+    K[2] = D->cx;
+    K[5] = D->cy;
+    K[8] = 1;
+    *err_px = worst;
+    return er_lens_opencv(out, K, c, 5, err);
 }

@@ -75,6 +75,16 @@ int er_lens_distort(double *x, double *y, const er_lens *L, double u, double v);
 /* Both points of n matches undistorted in place, by L[0] and L[1]. */
 void er_lens_undistort_matches(er_match *m, int n, const er_lens *L);
 
+/* The division lens D of a w x h image in OpenCV's terms (for
+ * cv2.undistort): K with fx = fy = r0 and the centre of D, and the radial
+ * k1 k2 k3 (p1 = p2 = 0) fitted by least squares to D over the image's
+ * radii (the recorded radius r of the undistorted radius s = r / (1 +
+ * lambda r^2) is s (1 + k1 s^2 + k2 s^4 + k3 s^6), 256 radii up to the
+ * corners); *err the largest distance between the two models' recorded
+ * points over those radii, pixels.  ER_ERR for another kind of lens. */
+int er_lens_to_opencv(er_lens *out, double *err_px, const er_lens *D, int w, int h,
+                      er_error *err);
+
 /* The largest |undistort(x) - x| over the w x h image (at its corners, the
  * farthest points from the centre), pixels. */
 double er_lens_max_displacement(const er_lens *L, int w, int h);
