@@ -59,7 +59,8 @@ METHOD_FILES = ("H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "re
                 "plain_0.png", "plain_1.png", "disparity.png", "disparity_preview.png", "lens.txt")
 # The disparity (OpenCV's semi-global matcher) runs on copies of the rectified
 # pair reduced to this many pixels: its memory grows with pixels x
-# disparities, and a preview needs no more (disparity --max-pixels)
+# disparities, and a preview needs no more (disparity --max-pixels); the
+# warp writes those copies directly (warp_epipolar --plain-max-pixels)
 DISPARITY_MAX_PIXELS = 1000000
 TOP_FILES = ("input_0.png", "input_1.png", "matches.txt", "inliers.txt", "F.txt", "lens.txt",
              "inputs_matches.png", "algo_info.txt", "summary.json", "index.html",
@@ -305,9 +306,10 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
                   (i0, i1)[side], f("H%d.txt" % side), f("rectified_%d.png" % side),
                   size=size, lines=LINES, inliers=inl if have_inl else None,
                   side=side, original=f("original_%d.png" % side),
-                  plain=f("plain_%d.png" % side) if have_inl else None, lens=lens)
+                  plain=f("plain_%d.png" % side) if have_inl else None, lens=lens,
+                  plain_max_pixels=DISPARITY_MAX_PIXELS if have_inl else None)
     if have_inl:
-        entry["disparity"] = disparity(t, prog, out, d, lens)
+        entry["disparity"] = disparity(t, prog, out, d, lens, size)
     if lens:
         entry["lens"] = True
     prog.step("  compose_pair", t.compose_pair, f("rectified_0.png"), f("rectified_1.png"),
@@ -346,7 +348,7 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
         entry["focals_px"] = epirect.floats(k["focals_px"])
 
 
-def disparity(t, prog, out, d, lens):
+def disparity(t, prog, out, d, lens, size):
     """The semi-global matcher on the rectified pair (without overlays, then
     removed): its preview and figures, or the reason it could not run."""
     f = lambda n: os.path.join(d, n)  # noqa: E731
@@ -356,7 +358,7 @@ def disparity(t, prog, out, d, lens):
                       f("H0.txt"), f("H1.txt"), os.path.join(out, "inliers.txt"),
                       f("disparity.png"), preview=f("disparity_preview.png"),
                       size0=list(sizes[0]), size1=list(sizes[1]),
-                      max_pixels=DISPARITY_MAX_PIXELS, lens=lens)
+                      max_pixels=DISPARITY_MAX_PIXELS, lens=lens, rectified_size=list(size))
         legend = epirect.floats(k["legend"])
         return {"valid_fraction": float(k["valid_fraction"]),
                 "search_range": [int(v) for v in k["search_range"].split()],

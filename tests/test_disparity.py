@@ -180,3 +180,48 @@ def test_bad_inputs():
     p = run("disparity", "--flow", f("fl.png"), r0, r1, f("H.txt"), f("H.txt"), f("inl.txt"), out)
     assert p.returncode != 0 and "--size0" in p.stderr, p.stderr
     assert not os.path.exists(out) and not os.path.exists(f("fl.png"))
+
+
+def test_reduced_matching():
+    """--max-pixels below the pair's size: both images reduced (the same
+    size), the disparity at the reduced size and still in rectified pixels
+    (the plane within 0.5 px at the median)."""
+    d = tmpdir()
+    r0, r1 = make_pair(d)
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    I3 = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    write_matrix(f("H.txt"), I3)
+    write_inliers(f("inl.txt"), I3, I3)
+    k = kv(run("disparity", "--max-pixels", 20000, r0, r1, f("H.txt"), f("H.txt"), f("inl.txt"),
+               f("disp.png"), check=0).stdout)
+    w, h, disp = decode_disp(f("disp.png"))
+    assert (w, h) == tuple(map(int, k["matched_size"].split())) and w < W, k
+    sc = float(k["scale"])
+    err = sorted(abs(disp[y * w + x] - plane((x + 0.5) * sc - 0.5, (y + 0.5) * sc - 0.5))
+                 for y in range(h) for x in range(w) if disp[y * w + x] is not None)
+    assert len(err) > 0.5 * w * h and err[len(err) // 2] < 0.5, (len(err), err[len(err) // 2])
+
+
+def test_reduced_copies_of_the_rectified_pair():
+    """warp_epipolar --plain-max-pixels writes a grey reduced copy, and
+    disparity --rectified-size reads it as such: the plane in rectified
+    pixels, as from the full-size pair."""
+    d = tmpdir()
+    r0, r1 = make_pair(d)
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    I3 = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    write_matrix(f("H.txt"), I3)
+    write_inliers(f("inl.txt"), I3, I3)
+    for k, r in enumerate((r0, r1)):
+        run("warp_epipolar", "--plain", f("p%d.png" % k), "--plain-max-pixels", 15000, r,
+            f("H.txt"), f("w%d.png" % k), check=0)
+    pw, ph, pc, _ = read_png(f("p0.png"))
+    assert pw * ph <= 15000 and pc == 1, (pw, ph, pc)
+    k = kv(run("disparity", "--rectified-size", W, H, f("p0.png"), f("p1.png"), f("H.txt"),
+               f("H.txt"), f("inl.txt"), f("disp.png"), check=0).stdout)
+    w, h, disp = decode_disp(f("disp.png"))
+    sc = float(k["scale"])
+    assert abs(sc - W / float(pw)) < 1e-3, k
+    err = sorted(abs(disp[y * w + x] - plane((x + 0.5) * sc - 0.5, (y + 0.5) * sc - 0.5))
+                 for y in range(h) for x in range(w) if disp[y * w + x] is not None)
+    assert len(err) > 0.5 * w * h and err[len(err) // 2] < 0.5, (len(err), err[len(err) // 2])

@@ -27,7 +27,7 @@
 
 typedef struct {
     const char *preview, *flow, *lens;
-    int size0[2], size1[2], block, level;
+    int size0[2], size1[2], rect_size[2], block, level;
     double max_pixels;
 } opts_t;
 
@@ -106,8 +106,10 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     }
     /* the matcher's memory grows with pixels x disparities: reduced copies */
     er_reduce_size(g[0]->w, g[0]->h, o->max_pixels, &w, &h);
-    s = (double)w / g[0]->w; /* matched width / rectified width */
-    for (k = 0; k < 2 && (w != g[0]->w || h != g[0]->h); k++) {
+    /* matched width / rectified width (the files may be reduced copies of
+     * the rectified images: --rectified-size) */
+    s = (double)w / (o->rect_size[0] > 0 ? o->rect_size[0] : g[0]->w);
+    for (k = 0; k < 2 && (w != g[1]->w || h != g[1]->h); k++) { /* both, or neither */
         if (!(red = er_reduce(g[k], w, h, err)))
             goto done;
         er_image_delete(g[k]);
@@ -196,6 +198,9 @@ int main(int argc, char **argv)
         {"size1", ER_OPT_INT2, o.size1, "0 0", 0, 1e9, NULL, "W H",
          "the size of original image 1: with --size0, disparities whose pixel or match lies "
          "outside the original images (the black borders) are invalid", 0},
+        {"rectified-size", ER_OPT_INT2, o.rect_size, "0 0", 0, 1e9, NULL, "W H",
+         "the size of the rectified images when rect0.png, rect1.png are reduced copies of "
+         "them (warp_epipolar --plain-max-pixels; 0 0: their own size)", 0},
         {"block", ER_OPT_INT, &o.block, "5", 1, 31, NULL, "B",
          "the matcher's block size, odd (OpenCV's blockSize)", 0},
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "2000000", 1e4, 1e9, NULL, "P",

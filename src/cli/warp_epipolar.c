@@ -19,13 +19,14 @@
 #include "er_io.h"
 #include "er_linalg.h"
 #include "er_png.h"
+#include "er_reduce.h"
 #include "er_warp.h"
 
 #define PROG "warp_epipolar"
 
 typedef struct {
     int size[2], lines, side, noaa, supersample, level, threads, timing;
-    double fill;
+    double fill, plain_max_pixels;
     const char *interp, *mask, *matches, *inliers, *original, *plain, *lens;
 } opts_t;
 
@@ -142,10 +143,29 @@ static int stage_warp(warp_run *r, er_error *err)
 static int stage_plain(warp_run *r, er_error *err)
 {
     const opts_t *o = r->o;
+    int w, h, rc;
+    er_image *g, *red;
+    long i, n = (long)r->W * r->Hh;
     if (!o->plain)
         return ER_OK;
-    return r->cv ? er_png_write8(o->plain, r->cv->rgb, r->W, r->Hh, 3, o->level, err)
-                 : er_png_write8(o->plain, r->grey, r->W, r->Hh, 1, o->level, err);
+    er_reduce_size(r->W, r->Hh, o->plain_max_pixels > 0 ? o->plain_max_pixels : 1e18, &w, &h);
+    if (w == r->W && h == r->Hh)
+        return r->cv ? er_png_write8(o->plain, r->cv->rgb, r->W, r->Hh, 3, o->level, err)
+                     : er_png_write8(o->plain, r->grey, r->W, r->Hh, 1, o->level, err);
+    /* a matcher's copy: grey, reduced (er_reduce.h: Gaussian prefilter) */
+    if (!(g = er_image_new(r->W, r->Hh, 1, err)))
+        return ER_ERR;
+    for (i = 0; i < n; i++) {
+        const unsigned char *p = r->cv ? r->cv->rgb + 3 * i : r->grey + i;
+        g->data[i] = r->cv ? 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2] : p[0];
+    }
+    red = er_reduce(g, w, h, err);
+    er_image_delete(g);
+    if (!red)
+        return ER_ERR;
+    rc = er_png_write(o->plain, red, o->level, err);
+    er_image_delete(red);
+    return rc;
 }
 
 /* The row yk of the output on the original image recorded through the
@@ -283,6 +303,9 @@ int main(int argc, char **argv)
          "interpolation: bilinear, Keys bicubic (a=-0.5), quintic B-spline", 0},
         {"fill", ER_OPT_DOUBLE, &o.fill, "0", 0, 255, NULL, "V",
          "value of the pixels that map outside the input", 0},
+        {"plain-max-pixels", ER_OPT_DOUBLE, &o.plain_max_pixels, "0", 0, 1e9, NULL, "P",
+         "--plain at most P pixels: a larger output is written grey and reduced (Gaussian "
+         "prefilter), a matcher's copy (0 = the output itself)", 0},
         {"lens", ER_OPT_STRING, &o.lens, NULL, 0, 0, NULL, "FILE",
          "the image was recorded through the lens of --side in FILE (orsa_fundamental "
          "--lens): H maps its undistorted pixels, the output samples distort(H^-1 q) (no "
