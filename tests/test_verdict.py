@@ -123,3 +123,32 @@ def test_demo_recommends():
         assert "message=Recommended: " in info
         html = open(os.path.join(out, "index.html")).read()
         assert html.index("id='recommendation'") < html.index("<h2>"), "not first on the page"
+
+
+def test_verdicts_on_real_pairs():
+    """Pairs the rule was not tuned on: the corridor (forward motion: every
+    homography refused, polar good and recommended), the cones of gt-warped
+    (projective methods good, Loop-Zhang recommended), the ramparts (a
+    planar wall: no F, said plainly)."""
+    import subprocess
+    from testlib import shared
+    cases = [((shared("polarect", "corridor0.jpg"), shared("polarect", "corridor1.jpg")),
+              "polar"),
+             ((shared("gt-warped", "cones_dev", "im0.png"),
+               shared("gt-warped", "cones_dev", "im1.png")), "loop_zhang"),
+             ((shared("ipol-orsa", "ramparts1.jpg"), shared("ipol-orsa", "ramparts2.jpg")), None)]
+    for ins, want in cases:
+        out = os.path.join(tmpdir(), "demo")
+        p = subprocess.run([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), *ins,
+                            "--out", out], capture_output=True, text=True)
+        if want is None:
+            assert p.returncode == 1
+            assert "planar scene" in open(os.path.join(out, "demo_failure.txt")).read()
+            continue
+        assert p.returncode == 0, p.stderr
+        s = json.load(open(os.path.join(out, "summary.json")))
+        assert s["recommendation"]["method"] == want, s["recommendation"]
+        assert s["methods"][want]["verdict"]["level"] == "good", s["methods"][want]["verdict"]
+        if want == "polar":
+            for n in ("hartley", "loop_zhang", "gluckman", "quasi_euclidean"):
+                assert s["methods"][n]["verdict"]["level"] == "unusable", n

@@ -10,7 +10,8 @@ test below gives a reason and a level; the verdict is the worst level.
     inliers < 15, or ORSA precision > 3 px                    -> unusable
     inliers < 40, inlier fraction < 0.3, precision > 1.5 px,
     or predicted rows error at the corners > 1 px             -> usable
-  rows error on the inliers (RMS, rectified pixels), e = max(0.3, precision):
+  rows error on the inliers (RMS, rectified pixels; polar: in image 0's
+  pixels, its rows being angles), e = max(0.3, precision):
     > min(3 e, 2 px)                                          -> unusable
     > 1.5 e                                                   -> usable
   distortion of either image (rectify_metrics):
@@ -68,6 +69,10 @@ def method_reasons(summary, name, m):
     prec = summary.get("precision_px")
     e = max(0.3, prec if _finite(prec) else 0.3)
     rms = (m.get("rect_error_px") or {}).get("rms")
+    if name == "polar" and _finite(m.get("rect_error_input_rms_px")):
+        # polar rows are angles: near the epipole a row is less than a pixel
+        # of the original, far from it more - its error in image 0's pixels
+        rms = m["rect_error_input_rms_px"]
     if _finite(rms):
         if rms > min(3 * e, 2):
             out.append((UNUSABLE, "rows error %.2f px on the inliers" % rms))
