@@ -88,13 +88,26 @@ class Progress:
         self.t0 = time.time()
 
     def step(self, name, fn, *args, **kw):
+        return self._step(name, "FAILED", fn, *args, **kw)
+
+    def optional(self, name, fn, *args, **kw):
+        """A step whose refusal is a result (a figure that does not apply)."""
+        return self._step(name, "not applicable", fn, *args, **kw)
+
+    @staticmethod
+    def _line(text):
+        sys.stdout.write(text + "\n")  # one write: the chains run in threads
+        sys.stdout.flush()
+
+    def _step(self, name, failed, fn, *args, **kw):
         t = time.time()
         try:
             r = fn(*args, **kw)
         except epirect.ToolError as e:
-            print("%-32s FAILED (%.2f s): %s" % (name, time.time() - t, e.message), flush=True)
+            self._line("%-32s %s (%.2f s): %s" % (name, "FAILED" if crashed(e) else failed,
+                                                 time.time() - t, e.message))
             raise
-        print("%-32s ok (%.2f s)" % (name, time.time() - t), flush=True)
+        self._line("%-32s ok (%.2f s)" % (name, time.time() - t))
         return r
 
 
@@ -299,10 +312,10 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
     size = [int(v) for v in k["output_size"].split()]
     km = {}
     if have_inl:
-        km = prog.step("  rectify_metrics", t.rectify_metrics, i0, i1, f("H0.txt"),
+        km = prog.step("  %s: rectify_metrics" % name, t.rectify_metrics, i0, i1, f("H0.txt"),
                        f("H1.txt"), inl, lens=lens)
     for side in (0, 1):
-        prog.step("  warp_epipolar %d" % side, t.warp_epipolar,
+        prog.step("  %s: warp_epipolar %d" % (name, side), t.warp_epipolar,
                   (i0, i1)[side], f("H%d.txt" % side), f("rectified_%d.png" % side),
                   size=size, lines=LINES, inliers=inl if have_inl else None,
                   side=side, original=f("original_%d.png" % side),
@@ -312,7 +325,8 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
         entry["disparity"] = disparity(t, prog, out, d, lens, size)
     if lens:
         entry["lens"] = True
-    prog.step("  compose_pair", t.compose_pair, f("rectified_0.png"), f("rectified_1.png"),
+    prog.step("  %s: compose_pair" % name, t.compose_pair, f("rectified_0.png"),
+              f("rectified_1.png"),
               f("composite.png"), lines=LINES, max_pixels=COMPOSITE_MAX_PIXELS)
     entry.update({
         "status": "ok", "error": "",
@@ -354,7 +368,8 @@ def disparity(t, prog, out, d, lens, size):
     f = lambda n: os.path.join(d, n)  # noqa: E731
     sizes = [epirect.png_size(os.path.join(out, "input_%d.png" % k)) for k in (0, 1)]
     try:
-        k = prog.step("  disparity", t.disparity, f("plain_0.png"), f("plain_1.png"),
+        k = prog.optional("  %s: disparity" % os.path.basename(d), t.disparity, f("plain_0.png"),
+                      f("plain_1.png"),
                       f("H0.txt"), f("H1.txt"), os.path.join(out, "inliers.txt"),
                       f("disparity.png"), preview=f("disparity_preview.png"),
                       size0=list(sizes[0]), size1=list(sizes[1]),
