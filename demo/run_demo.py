@@ -115,11 +115,13 @@ def user_sentence(message):
     """The failure of the chain, in words a user understands."""
     m = message.split(": ", 1)[-1]
     if "matches" in m and ("at least" in m or "distinct" in m):
-        return ("Too few matches were found between the two images (%s). The images may "
-                "show different scenes, or differ too much in viewpoint or lighting." % m)
+        return ("Too few matches for a fundamental matrix (%s): the views may differ too "
+                "much in scale, angle or lighting, or may not overlap." % m)
     if "no meaningful" in m:
-        return ("No fundamental matrix explains the matches better than chance (%s): the "
-                "two images probably do not show the same scene." % m)
+        return ("No epipolar geometry explains the matches better than chance (%s): the "
+                "images may not show the same scene, or too few of the matches are right "
+                "(a strong rotation, zoom or change of viewpoint); a lower SIFT ratio keeps "
+                "fewer but surer matches." % m)
     if "degenerate" in m:
         return ("The matches do not determine the epipolar geometry (%s). Use a pair "
                 "taken from two different positions of a scene that is not flat." % m)
@@ -131,8 +133,13 @@ def name_inputs(message, out, a):
     by the user's files."""
     for k, src in enumerate((a.im0, a.im1)):
         copy = os.path.join(out, "input_%d.png" % k)
+        side = ("left", "right")[k]
         if os.path.abspath(src) != os.path.abspath(copy):
-            message = message.replace(copy, "image %d (%s)" % (k, src))
+            message = message.replace(copy, "the %s image (%s)" % (side, src))
+        else:
+            message = message.replace(copy, "the %s image" % side)
+    for k, cam in enumerate(camera_files(a) or []):
+        message = message.replace(cam, "camera file %s (%s)" % (("P0", "P1")[k], cam))
     return message
 
 
@@ -534,6 +541,8 @@ def run(a, out):
     workers = CHAINS_IN_PARALLEL if pixels <= PARALLEL_MAX_PIXELS else 1
     with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
         list(pool.map(one, methods))
+    for m in summary["methods"].values():  # the inputs as the user knows them
+        m["error"] = name_inputs(m.get("error", ""), out, a)
     verdict.judge(summary)
     messages = messages_of(summary)
     summary["messages"] = messages

@@ -195,7 +195,7 @@ def test_truncated_input_named():
     p = demo(bad, RIGHT, "--out", out)
     assert p.returncode != 0
     msg = open(os.path.join(out, "demo_failure.txt")).read()
-    assert "image 0 (%s)" % bad in msg and "truncated" in msg, msg
+    assert "the left image (%s)" % bad in msg and "truncated" in msg, msg
     assert "input_0.png" not in msg, msg
 
 

@@ -234,3 +234,17 @@ def test_parameters_cannot_split_or_escape():
             assert "not valid" in open(fail).read(), open(fail).read()
             assert not os.path.exists(os.path.join(os.path.dirname(work), "evil_out"))
             assert not os.path.exists(os.path.join(work, "index.html")), over
+
+
+def test_messages_name_the_inputs_as_the_user_knows_them():
+    """IPOL names the uploads input_k: a bad camera file is said to be the
+    camera file P0 / P1, an image the left / right image."""
+    d = tmpdir()
+    bad = os.path.join(d, "P0.txt")
+    with open(bad, "w") as f:
+        f.write("1 2 3\n")
+    work, code, info, params, err = replay(BOOKS + [bad, os.path.join(CHESS, "P2.txt")],
+                                           {"method": "calibrated"})
+    assert code == 0, err
+    msg = info["message"]
+    assert "camera file P0 (input_2.txt)" in msg, msg
