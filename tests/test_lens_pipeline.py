@@ -120,15 +120,16 @@ def test_lens_in_opencv_terms():
     """The estimated division lens printed as OpenCV coefficients: through
     OpenCV's model (rectify_points with an 'opencv' lens line, our C model
     of cv2's) the same undistortion as the division lens, within the
-    printed conversion error (measured 0.017 px on cones; cv2.undistortPoints
-    with those coefficients agrees to 0.005 px)."""
-    pdir = shared("gt-distorted", "cones_distorted")
+    printed conversion error (measured 0.017 px on gt-distorted cones, where
+    cv2.undistortPoints with those coefficients agrees to 0.005 px).  On the
+    committed raw rig, its lens forced (--distortion shared)."""
+    from testlib import committed_pair_matches
     d = tmpdir()
     f = lambda n: os.path.join(d, n)  # noqa: E731
-    im0, im1 = os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png")
-    run("sift_match", im0, im1, f("m.txt"), check=0)
-    k = kv(run("orsa_fundamental", "--distortion", "auto", "--lens", f("L.txt"), im0, im1,
-               f("m.txt"), f("F.txt"), f("i.txt"), check=0).stdout)
+    (im0, im1), m, _ = committed_pair_matches(d)
+    k = kv(run("orsa_fundamental", "--distortion", "shared", "--lens", f("L.txt"), im0, im1,
+               m, f("F.txt"), f("i.txt"), check=0).stdout)
+    assert float(k["lens_lambda"]) != 0, k
     cv = k["lens_opencv0"].split()
     err = float(k["lens_opencv0_error_px"])
     assert err < 0.1, k
@@ -138,8 +139,8 @@ def test_lens_in_opencv_terms():
     with open(f("I.txt"), "w") as fh:
         fh.write("1 0 0\n0 1 0\n0 0 1\n")
     with open(f("p.txt"), "w") as fh:
-        for x in range(0, 450, 37):
-            for y in range(0, 375, 31):
+        for x in range(0, 640, 37):
+            for y in range(0, 480, 31):
                 fh.write("%d %d\n" % (x, y))
     for lens, out in ((f("L.txt"), f("a.txt")), (f("C.txt"), f("b.txt"))):
         run("rectify_points", "--lens", lens, f("I.txt"), f("p.txt"), out, check=0)
