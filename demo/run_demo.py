@@ -265,7 +265,8 @@ def rectify_polar(t, prog, out, entry):
     k = prog.step("rectify_polar", t.rectify_polar, i0, i1, os.path.join(out, "F.txt"),
                   os.path.join(out, "inliers.txt"), f("rectified_0.png"), f("rectified_1.png"),
                   f("map0.txt"), f("map1.txt"), lines=LINES, composite=f("composite.png"),
-                  composite_max_pixels=COMPOSITE_MAX_PIXELS)
+                  composite_max_pixels=COMPOSITE_MAX_PIXELS, disparity=f("disparity.png"),
+                  disparity_preview=f("disparity_preview.png"))
     seconds = time.time() - t0  # the composite included: made from the images in memory
     nan = float("nan")
     entry.update({
@@ -284,6 +285,12 @@ def rectify_polar(t, prog, out, entry):
         "inliers_outside": len(epirect.read_matches(os.path.join(out, "inliers.txt"))) -
         int(k.get("inliers_located", "0")),
         "seconds": round(seconds, 4), "warnings": [],
+        "disparity": {"valid_fraction": float(k["disparity_valid_fraction"]),
+                      "search_range": [int(v) for v in k["disparity_search_range"].split()],
+                      "matched_size": [int(v) for v in k["disparity_size"].split()],
+                      "legend": epirect.floats(k["disparity_legend"]), "error": ""}
+        if "disparity_valid_fraction" in k else
+        {"valid_fraction": None, "error": "disparity: " + k.get("disparity_error", "")},
     })
 
 

@@ -309,3 +309,35 @@ def test_refusals():
             os.path.join(d, "o1.png"))
     assert_error(p, "rectify_polar", part="at infinity")
     assert not os.path.exists(os.path.join(d, "o0.png"))
+
+
+def test_polar_disparity_and_flow():
+    """The matcher along the polar rows of the corridor (forward motion, no
+    homography can rectify it): a disparity over the rows, its range from the
+    inliers' columns, and the flow back to the originals that sends the
+    inliers to their matches (median 0.68 px measured, 86% within 2 px)."""
+    import math
+    from testlib import kv, read_png
+    c0, c1 = shared("polarect", "corridor0.jpg"), shared("polarect", "corridor1.jpg")
+    d = tmpdir()
+    ims, m, F, inl = fit_pair(d, c0, c1)
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    k = kv(run("rectify_polar", "--disparity", f("d.png"), "--disparity-preview", f("dp.png"),
+               "--disparity-flow", f("fl.png"), ims[0], ims[1], F, inl, f("o0.png"),
+               f("o1.png"), check=0).stdout)
+    lo, hi = map(int, k["disparity_search_range"].split())
+    assert lo <= float(k["disparity_raw_min"]) + 1 and hi >= float(k["disparity_min"]), k
+    assert float(k["disparity_valid_fraction"]) > 0.1, k
+    w, h, c, fl = read_png(f("fl.png"))
+    errs = []
+    for line in open(inl):
+        x0, y0, x1, y1 = map(float, line.split())
+        i = 3 * (int(round(y0)) * w + int(round(x0)))
+        if fl[i + 2] != 1:
+            continue
+        u, v = (fl[i] - 32768) / 64.0, (fl[i + 1] - 32768) / 64.0
+        errs.append(math.hypot(x0 + u - x1, y0 + v - y1))
+    errs.sort()
+    n = len(open(inl).read().splitlines())
+    assert len(errs) >= 0.6 * n, (len(errs), n)
+    assert errs[len(errs) // 2] < 1.5 and sum(e < 2 for e in errs) >= 0.7 * len(errs), errs

@@ -161,6 +161,7 @@ def render(out, summary, lines):
                         _num(m.get("rect_error_input_rms_px"), "%.3f"),
                         _num(m["rect_error_px"]["rms"], "%.3f"), n, n))
             b.append("<img src='%s/composite.png' alt='%s composite'>" % (n, n))
+            b.append(_disparity(n, m))
             continue
         vf = m.get("valid_fraction") or [float("nan")] * 2
         b.append("<p>Rectified pair (%dx%d each, framing '%s': %.0f%% and %.0f%% of the "

@@ -13,11 +13,13 @@
 #include "er_constants.h"
 #include "er_cli.h"
 #include "er_compose.h"
+#include "er_disparity.h"
 #include "er_draw.h"
 #include "er_linalg.h"
 #include "er_parallel.h"
 #include "er_io.h"
 #include "er_png.h"
+#include "er_sgbm.h"
 #include "er_polar.h"
 #include "er_rect_cli.h"
 #include "er_rectify.h"
@@ -28,7 +30,7 @@
 typedef struct {
     int lines, level, max_rows;
     double composite_max;
-    const char *interp, *composite;
+    const char *interp, *composite, *disparity, *disparity_preview, *disparity_flow;
 } opts_t;
 
 /* Rows t, t + nt, ... of output image k (one thread's share). */
@@ -64,7 +66,7 @@ static void *resample_rows(void *arg)
 
 /* The resampled image k, with its overlays, into *out (the caller deletes
  * it). */
-static int resample(er_canvas **out, er_image *in, const er_polar *p, int k,
+static int resample(er_canvas **out, er_image **plain, er_image *in, const er_polar *p, int k,
                     const er_match *m, int n, const opts_t *o, er_interp interp, double *valid,
                     er_error *err)
 {
@@ -90,6 +92,17 @@ static int resample(er_canvas **out, er_image *in, const er_polar *p, int k,
     if (jobs[0].fail || jobs[1].fail) {
         er_canvas_delete(cv);
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    }
+    if (plain) { /* the matcher's grey copy, before the overlays */
+        long q;
+        if (!(*plain = er_image_new(W, H, 1, err))) {
+            er_canvas_delete(cv);
+            return ER_ERR;
+        }
+        for (q = 0; q < (long)W * H; q++) {
+            const unsigned char *c = cv->rgb + 3 * q;
+            (*plain)->data[q] = 0.299f * c[0] + 0.587f * c[1] + 0.114f * c[2];
+        }
     }
     for (i = 0; i < o->lines; i++) {
         double y = (i + 0.5) * H / o->lines;
@@ -206,13 +219,150 @@ static void figures(const er_polar *p, const er_match *m, int n)
     free(cols);
 }
 
+/* The semi-global matcher along the polar rows (glue/er_sgbm.h): the two
+ * outputs padded to one width, the range from the inliers' columns (col1 -
+ * col0, er_disparity_of_values), the pixels whose point or match lies
+ * outside its image invalid; d = col1 - col0 (pixels along the radius).
+ * Written as disparity's files (lib/er_disparity.h); with
+ * --disparity-flow, the flow of original image 0's pixels. */
+#define POLAR_DISPARITY_MAX_PIXELS 8000000L
+static int polar_disparity(const er_polar *p, er_image *const *plain, const er_match *m,
+                           int n, const int *sizes, const opts_t *o, er_error *err)
+{
+    const int Wc = p->width[0] > p->width[1] ? p->width[0] : p->width[1], H = p->rows;
+    er_image *g[2] = {NULL, NULL};
+    er_disparity range;
+    er_sgbm_params sp;
+    double *v = malloc((size_t)(n ? n : 1) * sizeof *v);
+    float *d = NULL, *uv = NULL;
+    uint16_t *code = NULL;
+    unsigned char *rgb = NULL;
+    int i, j, k, nv = 0, dmin, dmax, r = ER_ERR;
+    long q, valid = 0;
+    if (!v)
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    for (i = 0; i < n; i++) {
+        double r0, c0, r1, c1;
+        if (er_polar_locate(p, 0, m[i].x0, m[i].y0, &r0, &c0) &&
+            er_polar_locate(p, 1, m[i].x1, m[i].y1, &r1, &c1) && fabs(r0 - r1) < 2)
+            v[nv++] = c1 - c0;
+    }
+    er_disparity_of_values(&range, v, nv);
+    free(v);
+    if (nv == 0) {
+        er_fail(err, ER_ERR, "no inlier lies on the polar rows: no disparity range");
+        goto done;
+    }
+    if ((double)Wc * H > POLAR_DISPARITY_MAX_PIXELS) {
+        er_fail(err, ER_ERR, "the polar outputs are %dx%d: too large for the matcher (at most "
+                "%.0f Mpx)", Wc, H, POLAR_DISPARITY_MAX_PIXELS / 1e6);
+        goto done;
+    }
+    if (er_disparity_search(&dmin, &dmax, range.min, range.max, 1, Wc, err) != ER_OK)
+        goto done;
+    for (k = 0; k < 2; k++) {
+        if (!(g[k] = er_image_new(Wc, H, 1, err)))
+            goto done;
+        for (i = 0; i < H; i++)
+            memcpy(g[k]->data + (size_t)i * Wc, plain[k]->data + (size_t)i * plain[k]->w,
+                   (size_t)plain[k]->w * sizeof(float));
+    }
+    d = malloc((size_t)Wc * H * sizeof *d);
+    code = malloc((size_t)Wc * H * sizeof *code);
+    if (!d || !code) {
+        er_fail(err, ER_ERR_ALLOC, "out of memory");
+        goto done;
+    }
+    er_sgbm_params_default(&sp);
+    if (er_sgbm(d, g[0], g[1], dmin, dmax, &sp, err) != ER_OK)
+        goto done;
+    for (i = 0; i < H; i++)
+        for (j = 0; j < Wc; j++) {
+            float *dd = &d[(size_t)i * Wc + j];
+            double x, y;
+            int in = isfinite(*dd);
+            if (in) {
+                er_polar_point(p, 0, i, j, &x, &y);
+                in = x >= -0.5 && y >= -0.5 && x <= sizes[0] - 0.5 && y <= sizes[1] - 0.5;
+            }
+            if (in) {
+                er_polar_point(p, 1, i, j + *dd, &x, &y);
+                in = x >= -0.5 && y >= -0.5 && x <= sizes[2] - 0.5 && y <= sizes[3] - 0.5;
+            }
+            if (!in)
+                *dd = NAN;
+            valid += in;
+        }
+    for (q = 0; q < (long)Wc * H; q++)
+        code[q] = er_disparity_code(d[q]);
+    if (er_png_write16(o->disparity, code, Wc, H, 1, o->level, err) != ER_OK)
+        goto done;
+    if (o->disparity_preview) {
+        const int bar = er_disparity_legend_height(Wc);
+        if (!(rgb = malloc((size_t)Wc * (H + bar) * 3))) {
+            er_fail(err, ER_ERR_ALLOC, "out of memory");
+            goto done;
+        }
+        er_disparity_colour(rgb, d, Wc, H, dmin, dmax);
+        if (er_png_write8(o->disparity_preview, rgb, Wc, H + bar, 3, o->level, err) != ER_OK)
+            goto done;
+    }
+    if (o->disparity_flow) {
+        long nf = 0;
+        uint16_t *px;
+        if (!(uv = malloc((size_t)sizes[0] * sizes[1] * 3 * sizeof(uint16_t)))) {
+            er_fail(err, ER_ERR_ALLOC, "out of memory");
+            goto done;
+        }
+        px = (uint16_t *)uv;
+        for (i = 0; i < sizes[1]; i++)
+            for (j = 0; j < sizes[0]; j++) {
+                uint16_t *o3 = px + 3 * ((size_t)i * sizes[0] + j);
+                double row, col, dv, x1, y1, fu, fv;
+                o3[0] = o3[1] = o3[2] = 0;
+                if (!er_polar_locate(p, 0, j, i, &row, &col))
+                    continue;
+                dv = er_disparity_sample(d, Wc, H, col, row);
+                if (!isfinite(dv) || row < 0 || row > H - 1)
+                    continue;
+                er_polar_point(p, 1, (int)floor(row + 0.5), col + dv, &x1, &y1);
+                fu = x1 - j;
+                fv = y1 - i;
+                if (!(fabs(fu) < 511 && fabs(fv) < 511))
+                    continue;
+                o3[0] = (uint16_t)floor(64.0 * fu + 32768.5);
+                o3[1] = (uint16_t)floor(64.0 * fv + 32768.5);
+                o3[2] = 1;
+                nf++;
+            }
+        if (er_png_write16(o->disparity_flow, px, sizes[0], sizes[1], 3, o->level, err) !=
+            ER_OK)
+            goto done;
+        printf("disparity_flow_fraction=%.4f\n", (double)nf / ((double)sizes[0] * sizes[1]));
+    }
+    printf("disparity_search_range=%d %d\ndisparity_valid_fraction=%.4f\n", dmin, dmax,
+           (double)valid / ((double)Wc * H));
+    printf("disparity_legend=%d %d %.6g\ndisparity_size=%d %d\n", dmin, dmax,
+           er_disparity_legend_step(dmin, dmax), Wc, H);
+    r = ER_OK;
+done:
+    er_image_delete(g[0]);
+    er_image_delete(g[1]);
+    free(d);
+    free(code);
+    free(rgb);
+    free(uv);
+    return r;
+}
+
 static int run(char **pos, int npos, void *ctx, er_error *err)
 {
     const opts_t *o = ctx;
-    er_image *im[2] = {NULL, NULL};
+    er_image *im[2] = {NULL, NULL}, *plain[2] = {NULL, NULL};
     er_match *m = NULL;
     er_canvas *cv[2] = {NULL, NULL};
     er_polar p;
+    int sizes[4];
     double F[9], valid[2];
     int n = 0, k, r = ER_ERR;
     er_interp interp = er_interp_named(o->interp);
@@ -233,9 +383,14 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     if (er_polar_build(&p, F, m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h, o->max_rows,
                        err) != ER_OK)
         goto done;
+    sizes[0] = im[0]->w;
+    sizes[1] = im[0]->h;
+    sizes[2] = im[1]->w;
+    sizes[3] = im[1]->h;
     for (k = 0; k < 2; k++) {
         if (er_warp_prepare(im[k], interp, 2, err) != ER_OK ||
-            resample(&cv[k], im[k], &p, k, m, n, o, interp, &valid[k], err) != ER_OK ||
+            resample(&cv[k], o->disparity ? &plain[k] : NULL, im[k], &p, k, m, n, o, interp,
+                     &valid[k], err) != ER_OK ||
             er_png_write8(pos[4 + k], cv[k]->rgb, cv[k]->w, cv[k]->h, 3, o->level, err) !=
                 ER_OK)
             goto done;
@@ -248,6 +403,11 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     }
     if (o->composite && write_composite(o->composite, cv, o, err) != ER_OK)
         goto done;
+    if (o->disparity && polar_disparity(&p, plain, m, n, sizes, o, err) != ER_OK) {
+        /* the rectification stands without it: said, its files not written */
+        printf("disparity_error=%s\n", err->msg);
+        er_error_clear(err);
+    }
     if (npos == 8 && (write_map(pos[6], &p, 0, err) != ER_OK ||
                       write_map(pos[7], &p, 1, err) != ER_OK))
         goto done;
@@ -264,6 +424,8 @@ done:
     er_polar_free(&p);
     er_image_delete(im[0]);
     er_image_delete(im[1]);
+    er_image_delete(plain[0]);
+    er_image_delete(plain[1]);
     er_canvas_delete(cv[0]);
     er_canvas_delete(cv[1]);
     free(m);
@@ -284,6 +446,17 @@ int main(int argc, char **argv)
         {"composite", ER_OPT_STRING, &o.composite, NULL, 0, 0, NULL, "FILE",
          "also write the side-by-side composite of the outputs (compose_pair's, from the "
          "images in memory)", 'o'},
+        {"disparity", ER_OPT_STRING, &o.disparity, NULL, 0, 0, NULL, "FILE",
+         "also the dense disparity along the rows (OpenCV's semi-global matcher, left-right "
+         "checked; d = column of image 1 - column of image 0, range from the inliers), as "
+         "disparity's 16-bit PNG: d = (v - 32768) / 16, 0 invalid; printed: "
+         "disparity_search_range=, disparity_valid_fraction=, disparity_legend=, "
+         "disparity_size=, or disparity_error= (the rectification still written)", 'o'},
+        {"disparity-preview", ER_OPT_STRING, &o.disparity_preview, NULL, 0, 0, NULL, "FILE",
+         "with --disparity: its colour preview with a legend (as disparity's)", 'o'},
+        {"disparity-flow", ER_OPT_STRING, &o.disparity_flow, NULL, 0, 0, NULL, "FILE",
+         "with --disparity: each pixel of original image 0 to its match in image 1, KITTI's "
+         "flow PNG", 'o'},
         {"composite-max-pixels", ER_OPT_DOUBLE, &o.composite_max, "0", 0, 1e9, NULL, "P",
          "reduce the composite's two images by one factor to at most P pixels (0 = full "
          "size)", 0},

@@ -111,9 +111,7 @@ void er_disparity_colour(unsigned char *rgb, const float *disp, int W, int H, do
     }
 }
 
-/* The disparity at (u, v) of a W x H map: bilinear among the valid ones of
- * the 4 neighbours (NAN when none is). */
-static double sample(const float *d, int W, int H, double u, double v)
+double er_disparity_sample(const float *d, int W, int H, double u, double v)
 {
     int x = (int)floor(u), y = (int)floor(v), i, j;
     double fx = u - x, fy = v - y, s = 0, sw = 0;
@@ -152,7 +150,7 @@ long er_disparity_flow(float *uv, int w0, int h0, const float *disp, int W, int 
                 er_lens_undistort(&xu, &yu, &lens[0], x, y);
             if (!er_homog_apply(&u0, &v0, H0, xu, yu))
                 continue;
-            d = sample(disp, W, H, (u0 + 0.5) / s - 0.5, (v0 + 0.5) / s - 0.5);
+            d = er_disparity_sample(disp, W, H, (u0 + 0.5) / s - 0.5, (v0 + 0.5) / s - 0.5);
             if (!isfinite(d) || !er_homog_apply(&u1, &v1, H1i, u0 + d, v0))
                 continue;
             if (lens && !er_lens_distort(&u1, &v1, &lens[1], u1, v1))

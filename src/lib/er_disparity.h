@@ -56,6 +56,10 @@ double er_disparity_legend_step(double dmin, double dmax);
 void er_disparity_colour(unsigned char *rgb, const float *disp, int W, int H, double dmin,
                          double dmax);
 
+/* The disparity at (u, v) of a W x H map: bilinear among the valid ones of
+ * its 4 neighbours, when they hold at least half the weight; NAN otherwise. */
+double er_disparity_sample(const float *d, int W, int H, double u, double v);
+
 /* Invalidate (NAN) the disparities of a W x H map (computed on a copy
  * reduced by s, in rectified pixels, as above) whose pixel of rectified
  * image 0 or whose match in rectified image 1 falls outside its original

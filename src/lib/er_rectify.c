@@ -183,11 +183,43 @@ static double quantile(const double *v, int n, double q)
     return v[i] + (r - i) * (v[i + 1] - v[i]);
 }
 
+void er_disparity_of_values(er_disparity *d, double *v, int k)
+{
+    double lo, hi, margin;
+    int i, inside = 0;
+    memset(d, 0, sizeof *d);
+    if (k <= 0)
+        return;
+    qsort(v, (size_t)k, sizeof *v, cmp_double);
+    d->raw_min = v[0];
+    d->raw_max = v[k - 1];
+    {
+        /* Tukey's far-out fences first: a few false inliers far along
+         * their epipolar lines must not stretch the percentiles */
+        double q1 = quantile(v, k, 0.25), q3 = quantile(v, k, 0.75);
+        double f0 = q1 - ER_DISPARITY_FENCE * (q3 - q1), f1 = q3 + ER_DISPARITY_FENCE * (q3 - q1);
+        int a = 0, b = k;
+        while (a < b && v[a] < f0)
+            a++;
+        while (b > a && v[b - 1] > f1)
+            b--;
+        lo = quantile(v + a, b - a, ER_DISPARITY_QUANTILE);
+        hi = quantile(v + a, b - a, 1 - ER_DISPARITY_QUANTILE);
+    }
+    margin = ER_DISPARITY_MARGIN * (hi - lo) + ER_DISPARITY_MARGIN_PX;
+    d->min = lo - margin;
+    d->max = hi + margin;
+    for (i = 0; i < k; i++)
+        inside += v[i] >= d->min && v[i] <= d->max;
+    d->inside_fraction = (double)inside / k;
+    d->centre = 0.5 * (lo + hi);
+}
+
 int er_disparity_range(er_disparity *d, const double *H0, const double *H1,
                        const er_match *m, int n)
 {
     double *v;
-    int i, k = 0, inside = 0;
+    int i, k = 0;
     memset(d, 0, sizeof *d);
     if (n <= 0)
         return ER_OK;
@@ -200,32 +232,7 @@ int er_disparity_range(er_disparity *d, const double *H0, const double *H1,
             er_homog_apply(&u1, &v1, H1, m[i].x1, m[i].y1))
             v[k++] = u1 - u0;
     }
-    if (k > 0) {
-        double lo, hi, margin;
-        qsort(v, (size_t)k, sizeof *v, cmp_double);
-        d->raw_min = v[0];
-        d->raw_max = v[k - 1];
-        {
-            /* Tukey's far-out fences first: a few false inliers far along
-             * their epipolar lines must not stretch the percentiles */
-            double q1 = quantile(v, k, 0.25), q3 = quantile(v, k, 0.75);
-            double f0 = q1 - ER_DISPARITY_FENCE * (q3 - q1), f1 = q3 + ER_DISPARITY_FENCE * (q3 - q1);
-            int a = 0, b = k;
-            while (a < b && v[a] < f0)
-                a++;
-            while (b > a && v[b - 1] > f1)
-                b--;
-            lo = quantile(v + a, b - a, ER_DISPARITY_QUANTILE);
-            hi = quantile(v + a, b - a, 1 - ER_DISPARITY_QUANTILE);
-        }
-        margin = ER_DISPARITY_MARGIN * (hi - lo) + ER_DISPARITY_MARGIN_PX;
-        d->min = lo - margin;
-        d->max = hi + margin;
-        for (i = 0; i < k; i++)
-            inside += v[i] >= d->min && v[i] <= d->max;
-        d->inside_fraction = (double)inside / k;
-        d->centre = 0.5 * (lo + hi);
-    }
+    er_disparity_of_values(d, v, k);
     free(v);
     return ER_OK;
 }

@@ -95,6 +95,10 @@ typedef struct {
     double raw_min, raw_max, min, max, inside_fraction, centre;
 } er_disparity;
 
+/* The same robust range of any k disparities v (sorted in place): the
+ * polar rectification's, whose disparities are not a homography's. */
+void er_disparity_of_values(er_disparity *d, double *v, int k);
+
 int er_disparity_range(er_disparity *d, const double *H0, const double *H1,
                        const er_match *m, int n);
 
