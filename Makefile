@@ -198,7 +198,8 @@ sanitize: | test-deps
 # readers and the option parser, each for FUZZ_SECONDS from its seed corpus.
 FUZZ_SECONDS ?= 20
 FUZZ_CC ?= clang-14
-FUZZ_LIB_SRC = src/lib/er_error.c src/lib/er_image.c src/lib/er_match.c src/lib/er_lens.c src/io/er_io.c \
+FUZZ_LIB_SRC = src/lib/er_error.c src/lib/er_image.c src/lib/er_match.c src/lib/er_lens.c \
+               src/lib/er_linalg.c src/io/er_io.c \
                src/io/er_png.c src/io/er_outputs.c src/cli/er_cli.c
 FUZZERS = fuzz_png fuzz_text fuzz_cli
 HAVE_FUZZ_DEPS := $(shell test -f /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a && command -v $(FUZZ_CC) >/dev/null && echo yes)
