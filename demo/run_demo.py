@@ -417,8 +417,9 @@ def match_and_fit(t, prog, a, out, summary, need_f):
                       f("input_1.png"), f("matches.txt"), f("F.txt"), f("inliers.txt"),
                       precision=a.precision, distortion="auto" if est else None,
                       lens=f("lens.txt") if est else None)
-        lam = float(k.get("lens_lambda", "0"))
-        summary["lens"] = {"lambda": lam, "displacement_px": epirect.floats(
+        lams = epirect.floats(k.get("lens_lambda", "0 0"))
+        lam = lams[0] if lams[0] != 0 else lams[-1]
+        summary["lens"] = {"lambda": lam, "lambdas": lams, "displacement_px": epirect.floats(
             k.get("lens_displacement_px", "0 0")), "log10_nfa": epirect.floats(
             k.get("lens_log10_nfa", "nan nan"))} if est else None
         if est and lam == 0:

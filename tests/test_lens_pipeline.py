@@ -57,7 +57,7 @@ def dense_rows_rms(pdir, d, method, lens):
 def test_pinhole_pairs_keep_no_lens():
     pdir = shared("gt-warped", "cones_dev")
     rms, k, L = dense_rows_rms(pdir, tmpdir(), "loop_zhang", True)
-    assert float(k["lens_lambda"]) == 0 and L[0][0] == 0 and L[1][0] == 0, k
+    assert k["lens_lambda"] == "0 0" and L[0][0] == 0 and L[1][0] == 0, k
     a, b = map(float, k["lens_log10_nfa"].split())
     assert a - b < 20, k          # the model test's margin (ER_LENS_MIN_GAIN)
     assert rms < 0.09, rms
@@ -68,7 +68,8 @@ def test_distorted_pairs_rectified_through_the_lens():
         pdir = shared("gt-distorted", name)
         for method in ("loop_zhang", "quasi_euclidean"):
             rms, k, L = dense_rows_rms(pdir, tmpdir(), method, True)
-            lam = float(k["lens_lambda"])
+            lam = float(k["lens_lambda"].split()[0])
+            assert float(k["lens_lambda"].split()[1]) == lam, k  # auto kept one lens
             # the truth (OpenCV's k1 = -0.2, k2 = 0.05 at focal 371): barrel
             assert -0.25 < lam < -0.05, (name, k)
             assert float(k["lens_displacement_px"].split()[0]) > 20, k
@@ -129,7 +130,7 @@ def test_lens_in_opencv_terms():
     (im0, im1), m, _ = committed_pair_matches(d)
     k = kv(run("orsa_fundamental", "--distortion", "shared", "--lens", f("L.txt"), im0, im1,
                m, f("F.txt"), f("i.txt"), check=0).stdout)
-    assert float(k["lens_lambda"]) != 0, k
+    assert float(k["lens_lambda"].split()[0]) != 0, k
     cv = k["lens_opencv0"].split()
     err = float(k["lens_opencv0_error_px"])
     assert err < 0.1, k
@@ -148,3 +149,24 @@ def test_lens_in_opencv_terms():
     b = [tuple(map(float, l.split())) for l in open(f("b.txt"))]
     worst = max(math.hypot(p[0] - q[0], p[1] - q[1]) for p, q in zip(a, b))
     assert worst <= 3 * err + 0.01, (worst, err)
+
+
+def test_one_lens_per_image():
+    """--distortion each: one lambda per image (coordinate descent from the
+    shared one); on a pair recorded through one lens (gt-distorted cones)
+    both near each other, and auto keeps the simpler shared model."""
+    pdir = shared("gt-distorted", "cones_distorted")
+    d = tmpdir()
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    im0, im1 = os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png")
+    run("sift_match", im0, im1, f("m.txt"), check=0)
+    out = {}
+    for mode in ("each", "auto"):
+        k = kv(run("orsa_fundamental", "--distortion", mode, "--lens", f("L.txt"), im0, im1,
+                   f("m.txt"), f("F.txt"), f("i.txt"), check=0).stdout)
+        out[mode] = [float(v) for v in k["lens_lambda"].split()]
+        L = read_lens(f("L.txt"))
+        assert abs(L[0][0] - out[mode][0]) < 1e-5 and abs(L[1][0] - out[mode][1]) < 1e-5, (L, k)
+    a, b = out["each"]
+    assert -0.25 < a < -0.05 and -0.25 < b < -0.05 and abs(a - b) < 0.03, out
+    assert out["auto"][0] == out["auto"][1], out

@@ -88,10 +88,13 @@ def render(out, summary, lines):
                     s["matches"], s["inliers"], _e(str(s["epipole0"])), _e(str(s["epipole1"]))))
     lens = s.get("lens")
     if lens and lens["lambda"] != 0:
-        overview += (" Lens distortion found and removed: division model, lambda %.4f (the "
-                     "same for both images), largest displacement %.1f px in image 0, %.1f px "
-                     "in image 1 (log10 NFA %.1f with it, %.1f without)." % (
-                         lens["lambda"], lens["displacement_px"][0], lens["displacement_px"][1],
+        lams = lens.get("lambdas") or [lens["lambda"]] * 2
+        overview += (" Lens distortion found and removed: division model, lambda %s, "
+                     "largest displacement %.1f px in image 0, %.1f px in image 1 (log10 NFA "
+                     "%.1f with it, %.1f without)." % (
+                         "%.4f (the same for both images)" % lams[0] if lams[0] == lams[1]
+                         else "%.4f and %.4f (one per image)" % tuple(lams),
+                         lens["displacement_px"][0], lens["displacement_px"][1],
                          lens["log10_nfa"][1], lens["log10_nfa"][0]))
     elif lens:
         overview += " No lens distortion found (pinhole model kept by the NFA test)."

@@ -119,12 +119,14 @@ static int run(char **pos, const er_fund_params *p, const char *lens, const char
     printf("sigma_px=%.6g\nrows_uncertainty_px=%.6g\nrows_uncertainty_corner_px=%.6g\n",
                res.sigma, res.rows_std_rms, res.rows_std_corner);
     if (p->distortion != ER_DISTORTION_NONE)
-        printf("lens_lambda=%.6g\nlens_displacement_px=%.4g %.4g\nlens_log10_nfa=%.4g %.4g\n"
-               "lens_tests=%d\n", res.lens[0].lambda,
+        printf("lens_lambda=%.6g %.6g\nlens_displacement_px=%.4g %.4g\n"
+               "lens_log10_nfa=%.4g %.4g\nlens_tests=%d\n", res.lens[0].lambda,
+               res.lens[1].lambda,
                er_lens_max_displacement(&res.lens[0], w0, h0),
                er_lens_max_displacement(&res.lens[1], w1, h1), res.lens_log10_nfa[0],
                res.lens_log10_nfa[1], res.lens_tests);
-    if (p->distortion != ER_DISTORTION_NONE && res.lens[0].lambda != 0) {
+    if (p->distortion != ER_DISTORTION_NONE && (res.lens[0].lambda != 0 ||
+                                                res.lens[1].lambda != 0)) {
         int k;
         for (k = 0; k < 2; k++) { /* the same lens in OpenCV's terms */
             er_lens cv;
@@ -168,6 +170,7 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     p.robust = o->robust;
     p.distortion = strcmp(o->distortion, "auto") == 0     ? ER_DISTORTION_AUTO
                    : strcmp(o->distortion, "shared") == 0 ? ER_DISTORTION_SHARED
+                   : strcmp(o->distortion, "each") == 0   ? ER_DISTORTION_EACH
                                                           : ER_DISTORTION_NONE;
     if (p.distortion != ER_DISTORTION_NONE && !o->lens)
         return er_fail(err, ER_ERR_USAGE, "--distortion %s needs --lens FILE (F relates the "
@@ -198,10 +201,11 @@ int main(int argc, char **argv)
          "the final F is the robust fit over every distinct match (Cauchy loss on the "
          "Sampson residual, Levenberg-Marquardt on a rank-2 F) instead of the 8-point refit "
          "of ORSA's inliers", 0},
-        {"distortion", ER_OPT_CHOICE, &o.distortion, "none", 0, 0, "none|shared|auto", NULL,
-         "radial lens distortion estimated with F (division model, one lambda for both "
-         "images, centre at the image centre): none; shared (always); auto (kept when its NFA, "
-         "its search's tests counted, beats the pinhole's by 20 orders).  With a lens, F "
+        {"distortion", ER_OPT_CHOICE, &o.distortion, "none", 0, 0, "none|shared|each|auto",
+         NULL, "radial lens distortion estimated with F (division model, centre at the image "
+         "centre): none; shared (one lambda for both images); each (one per image); auto (the "
+         "simplest model whose NFA, its search's tests counted, beats the simpler one's by 20 "
+         "orders).  With a lens, F "
          "relates the undistorted points: rectifiers, metrics and warp take --lens", 0},
         {"lens", ER_OPT_STRING, &o.lens, NULL, 0, 0, NULL, "FILE",
          "write the lenses (two lines 'division lambda cx cy r0', lambda 0: pinhole)", 'o'},
@@ -226,7 +230,8 @@ int main(int argc, char **argv)
         "  sigma_px= (noise of the inliers' Sampson residual, MAD),\n"
         "  rows_uncertainty_px= (predicted rows error over a 5x5 grid of im0, RMS, px),\n"
         "  rows_uncertainty_corner_px= (its largest at im0's corners); with --distortion\n"
-        "  shared|auto: lens_lambda=, lens_displacement_px= (largest in each image),\n"
+        "  shared|each|auto: lens_lambda= (of each image), lens_displacement_px= (largest\n"
+        "  in each image),\n"
         "  lens_log10_nfa= (pinhole, best lambda), lens_tests=; with a lens found,\n"
         "  lens_opencv0=, lens_opencv1= (fx fy cx cy k1 k2 p1 p2 k3: the lens in OpenCV's\n"
         "  terms, for cv2.undistort) and lens_opencv0_error_px=, lens_opencv1_error_px=\n",

@@ -482,6 +482,8 @@ typedef struct {
     const unsigned char *inl; /* the pinhole inliers */
     er_match *u, *ui;       /* scratch: n undistorted, and their inliers */
     int w0, h0, w1, h1, evaluations;
+    double fixed[2];        /* the per-image search: the other image's lambda */
+    int which;              /* -1: one lambda for both; 0, 1: this image's */
 } lens_search;
 
 /* log10 NFA of the shared lambda: from the loose pinhole set (the matches
@@ -500,8 +502,8 @@ static double lens_nfa(double lambda, void *ctx)
     fprob fp;
     double F[9], nfa, thr, best = HUGE_VAL;
     int i, k = 0, kin, round;
-    er_lens_init(&L0, ls->w0, ls->h0, lambda);
-    er_lens_init(&L1, ls->w1, ls->h1, lambda);
+    er_lens_init(&L0, ls->w0, ls->h0, ls->which == 1 ? ls->fixed[0] : lambda);
+    er_lens_init(&L1, ls->w1, ls->h1, ls->which == 0 ? ls->fixed[1] : lambda);
     undistort_all(ls->u, ls->m, ls->n, &L0, &L1);
     for (i = 0; i < ls->n; i++)
         if (ls->inl[i])
@@ -542,7 +544,8 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
 {
     lens_search ls;
     unsigned char *loose;
-    double lambda, nfa0, nfa1;
+    double lambda, nfa0, nfa1, nfa_each, lam[2];
+    int tests_shared;
     er_lens L0, L1;
     er_match *u;
     int r, bad = er_matches_check(m, n, w0, h0, w1, h1);
@@ -586,34 +589,70 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
         free(loose);
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
     }
+    ls.which = -1;
     nfa0 = lens_nfa(0, &ls);
     lambda = er_minimize_1d(lens_nfa, &ls, 0, -ER_LENS_LAMBDA_MAX, ER_LENS_LAMBDA_MAX,
                             ER_LENS_GRID, 0, 30, &nfa1);
+    lam[0] = lam[1] = lambda;
+    tests_shared = ls.evaluations;
+    nfa_each = nfa1;
+    if (p->distortion == ER_DISTORTION_EACH ||
+        (p->distortion == ER_DISTORTION_AUTO &&
+         nfa1 + log10((double)tests_shared) + ER_LENS_MIN_GAIN < nfa0)) {
+        /* one lambda per image (two cameras): coordinate descent from the
+         * shared one, ER_LENS_SWEEPS sweeps of a 1-D search per image over
+         * +-ER_LENS_EACH_SPAN around it */
+        int sweep, k;
+        double v = nfa1;
+        for (sweep = 0; sweep < ER_LENS_SWEEPS; sweep++)
+            for (k = 0; k < 2; k++) {
+                double vk;
+                ls.which = k;
+                ls.fixed[0] = lam[0];
+                ls.fixed[1] = lam[1];
+                lam[k] = er_minimize_1d(lens_nfa, &ls, lam[k], lam[k] - ER_LENS_EACH_SPAN,
+                                        lam[k] + ER_LENS_EACH_SPAN, 12, 0, 20, &vk);
+                if (vk < v)
+                    v = vk;
+            }
+        nfa_each = v;
+    }
     free(ls.ui);
     free(loose);
     u = ls.u;
     res->lens_tests = ls.evaluations;
     res->lens_log10_nfa[0] = nfa0;
     res->lens_log10_nfa[1] = nfa1;
-    /* a contrario model choice: lambda is kept when its NFA, multiplied by
-     * the number of lambdas tried (the tests of the search), still beats the
-     * pinhole's by ER_LENS_MIN_GAIN orders */
-    if (p->distortion == ER_DISTORTION_AUTO &&
-        !(nfa1 + log10((double)ls.evaluations) + ER_LENS_MIN_GAIN < nfa0)) {
-        free(u);
-        return ER_OK;
+    /* a contrario model choice: each model's NFA multiplied by the number of
+     * models its search tried; a lens is kept when it beats the pinhole's by
+     * ER_LENS_MIN_GAIN orders, two lenses when they beat the shared one by
+     * as much again */
+    {
+        const double sh = nfa1 + log10((double)tests_shared) + ER_LENS_MIN_GAIN;
+        const double ea = nfa_each + log10((double)ls.evaluations) + ER_LENS_MIN_GAIN;
+        if (p->distortion == ER_DISTORTION_AUTO) {
+            if (!(sh < nfa0)) {
+                free(u);
+                return ER_OK;
+            }
+            if (!(ea < nfa1))
+                lam[0] = lam[1] = lambda;
+        } else if (p->distortion == ER_DISTORTION_SHARED) {
+            lam[0] = lam[1] = lambda;
+        }
+        res->lens_log10_nfa[1] = lam[0] == lam[1] ? nfa1 : nfa_each;
     }
     {
         er_fund_result r2;
         unsigned char *in2 = malloc((size_t)n);
-        double nfa_pin = nfa0, nfa_sh = nfa1;
+        double nfa_pin = nfa0, nfa_sh = res->lens_log10_nfa[1];
         int tests = ls.evaluations;
         if (!in2) {
             free(u);
             return er_fail(err, ER_ERR_ALLOC, "out of memory");
         }
-        er_lens_init(&L0, w0, h0, lambda);
-        er_lens_init(&L1, w1, h1, lambda);
+        er_lens_init(&L0, w0, h0, lam[0]);
+        er_lens_init(&L1, w1, h1, lam[1]);
         undistort_all(u, m, n, &L0, &L1);
         r = estimate(&r2, in2, u, n, w0, h0, w1, h1, p, err);
         if (r == ER_OK) {

@@ -23,13 +23,21 @@ typedef int (*er_fund_refiner)(double *F, const er_match *m, int n, er_error *er
  * lambda shared by both images, centre at the image centre):
  *   ER_DISTORTION_NONE    pinhole cameras (the published pipeline);
  *   ER_DISTORTION_SHARED  lambda always estimated;
- *   ER_DISTORTION_AUTO    (suggested) estimated, kept when the data call for
- *                         it: see ER_LENS_MIN_GAIN. */
+ *   ER_DISTORTION_EACH    one lambda per image (two cameras) always;
+ *   ER_DISTORTION_AUTO    (suggested) none, shared or each, the simplest model
+ *                         the data call for: see ER_LENS_MIN_GAIN. */
 typedef enum {
     ER_DISTORTION_NONE,
     ER_DISTORTION_SHARED,
-    ER_DISTORTION_AUTO
+    ER_DISTORTION_EACH,     /* one lambda per image (two cameras) */
+    ER_DISTORTION_AUTO      /* none, shared or each, by the NFA test */
 } er_distortion;
+
+/* The per-image search: from the shared lambda, ER_LENS_SWEEPS sweeps of a
+ * 1-D search of each image's lambda over +-ER_LENS_EACH_SPAN (13 values,
+ * then golden section). */
+#define ER_LENS_SWEEPS 2
+#define ER_LENS_EACH_SPAN 0.15
 
 /* The search of lambda: a grid of ER_LENS_GRID + 1 values over [-MAX, MAX]
  * (lambda = -0.6 scales the corners' radius by 1 / (1 - 0.6) = 2.5, +0.6 by
