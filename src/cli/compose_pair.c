@@ -84,6 +84,6 @@ int main(int argc, char **argv)
         "Side-by-side composite of a pair, with horizontal lines across both.",
         "  left.png, right.png  the pair (rows aligned at the top)\n"
         "  out.png              output RGB composite\n",
-        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio"};
+        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio", "output_size"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

@@ -223,6 +223,6 @@ int main(int argc, char **argv)
         "stdout: search_range= (matched pixels), matched_size=, scale= (rectified / matched),\n"
         "  valid_fraction=, legend= (min max step, rectified pixels); with --flow also\n"
         "  flow_fraction= (the original pixels given a match)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 6, 6, "iiiiio"};
+        opts, (int)(sizeof opts / sizeof *opts), 6, 6, "iiiiio", "search_range matched_size scale valid_fraction legend flow_fraction"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

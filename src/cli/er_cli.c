@@ -146,6 +146,31 @@ int er_cli_parse(const er_cli *cli, int argc, char **argv, char **pos, int *npos
     return ER_OK;
 }
 
+/* "stdout keys:" and the declared keys, wrapped at 80 columns. */
+static void print_keys(FILE *f, const char *keys)
+{
+    const char *p = keys;
+    int col = 14;
+    fprintf(f, "stdout keys:");
+    while (*p) {
+        int n = 0;
+        while (*p == ' ')
+            p++;
+        while (p[n] && p[n] != ' ')
+            n++;
+        if (!n)
+            break;
+        if (col + n + 2 > 80) {
+            fprintf(f, "\n ");
+            col = 1;
+        }
+        fprintf(f, " %.*s=", n, p);
+        col += n + 2;
+        p += n;
+    }
+    fprintf(f, "\n");
+}
+
 void er_cli_usage(const er_cli *cli, FILE *f)
 {
     int k;
@@ -153,6 +178,8 @@ void er_cli_usage(const er_cli *cli, FILE *f)
             cli->purpose);
     if (cli->files)
         fprintf(f, "files:\n%s", cli->files);
+    if (cli->keys)
+        print_keys(f, cli->keys);
     fprintf(f, "options:\n");
     for (k = 0; k < cli->nopts; k++) {
         const er_opt *o = &cli->opts[k];
@@ -281,6 +308,8 @@ void er_cli_options(const er_cli *cli, FILE *f)
     fprintf(f, "# %s: name type values default file (tab-separated; '-' none)\n", cli->prog);
     fprintf(f, "positional\t%s\t%d\t%d\t%s\n", cli->synopsis, cli->npos_min, cli->npos_max,
             cli->roles ? cli->roles : "-");
+    if (cli->keys)
+        fprintf(f, "# keys: %s\n", cli->keys);
     for (k = 0; k < cli->nopts; k++) {
         const er_opt *o = &cli->opts[k];
         fprintf(f, "%s\t%s\t%s\t%s\t%c\n", o->name, types[o->type],

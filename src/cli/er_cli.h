@@ -59,7 +59,20 @@ typedef struct {
      * outputs against the inputs and each other and writes them all together
      * or not at all (er_outputs.h); the body sees temporary names. */
     const char *roles;
+    /* The keys of the key=value lines the program prints on stdout, blank-
+     * separated (some only with an option): declared with the options, so
+     * that --help lists them ("stdout keys:") and --help-options too
+     * ("# keys: ..."), and a test checks every printed key against them. */
+    const char *keys;
 } er_cli;
+
+/* Key sets printed by shared code (er_rect_cli_print and its parts). */
+#define ER_KEYS_DISPARITY                                                                \
+    "disparity_min disparity_max disparity_raw_min disparity_raw_max "                  \
+    "disparity_inside_fraction "
+#define ER_KEYS_RECT_ERRORS "rect_error_mean_px rect_error_rms_px rect_error_max_px "
+#define ER_KEYS_FRAME                                                                    \
+    "output_size frame_shift_px frame_scale inliers_outside valid_fraction "
 
 /* Parse argv.  Positional arguments are moved to the front of pos (size
  * argc), their number in *npos.  Returns ER_OK, 1 when --help was given, or

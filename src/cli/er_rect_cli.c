@@ -132,7 +132,7 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
 }
 
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
-                     er_rectifier method, int exact)
+                     er_rectifier method, int exact, const char *keys)
 {
     opts_t o;
     const er_opt opts[] = {
@@ -162,6 +162,7 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
     cli.opts = opts;
     cli.nopts = (int)(sizeof opts / sizeof *opts);
     cli.npos_min = cli.npos_max = 6;
+    cli.keys = keys;
     return er_cli_run(&cli, argc, argv, body, &o);
 }
 

@@ -6,6 +6,7 @@
 #ifndef ER_RECT_CLI_H
 #define ER_RECT_CLI_H
 
+#include "er_cli.h"
 #include "er_rectify.h"
 
 /* Parse, read, rectify (check epipoles, method, orientation, framing), write
@@ -14,7 +15,13 @@
  * the inliers (quasi-Euclidean), whose condition residual is only printed.
  * Returns the exit status. */
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
-                     er_rectifier method, int exact);
+                     er_rectifier method, int exact, const char *keys);
+
+/* The keys every rectifier prints (er_rect_cli_main), for its declaration;
+ * a method adds its own (the quasi-Euclidean model's). */
+#define ER_KEYS_RECTIFIER                                                                \
+    ER_KEYS_FRAME ER_KEYS_RECT_ERRORS ER_KEYS_DISPARITY                                   \
+    "condition_residual epipole0 epipole1 warning "
 
 /* The frame mode named by --frame (full | valid | input). */
 er_frame er_rect_cli_frame(const char *name);

@@ -49,6 +49,6 @@ int main(int argc, char **argv)
         "  matches.txt  at least 8 matches, x0 y0 x1 y1\n"
         "  F.txt        output, rank 2, unit Frobenius norm\n"
         "stdout: matches=, rms_error_px= (larger of the two epipolar distances)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 2, 2, "io"};
+        opts, (int)(sizeof opts / sizeof *opts), 2, 2, "io", "matches rms_error_px"};
     return er_cli_run(&cli, argc, argv, run, &nonorm);
 }

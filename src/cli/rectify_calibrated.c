@@ -231,6 +231,6 @@ int main(int argc, char **argv)
         "stdout: output_size=W H, with --matches rect_error_{mean,rms,max}_px=,\n"
         "  disparity_min=, disparity_max=; condition_residual= (against the F of\n"
         "  the cameras), epipole0=, epipole1=\n",
-        opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo"};
+        opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo", ER_KEYS_FRAME ER_KEYS_RECT_ERRORS ER_KEYS_DISPARITY "camera_F condition_residual epipole0 epipole1"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

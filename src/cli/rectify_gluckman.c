@@ -9,5 +9,5 @@ int main(int argc, char **argv)
 {
     return er_rect_cli_main(argc, argv, "rectify_gluckman",
                             "Gluckman-Nayar (2001): least change of local area (seed 000 7.2).",
-                            er_rectify_gluckman, 1);
+                            er_rectify_gluckman, 1, ER_KEYS_RECTIFIER);
 }

@@ -9,5 +9,5 @@ int main(int argc, char **argv)
 {
     return er_rect_cli_main(argc, argv, "rectify_hartley",
                             "Hartley (1999): H1 sends e1 to infinity, H0 matched by least squares (seed 000 7.1).",
-                            er_rectify_hartley, 1);
+                            er_rectify_hartley, 1, ER_KEYS_RECTIFIER);
 }

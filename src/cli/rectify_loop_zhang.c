@@ -9,5 +9,5 @@ int main(int argc, char **argv)
 {
     return er_rect_cli_main(argc, argv, "rectify_loop_zhang",
                             "Loop-Zhang (1999): projective, similarity and shear parts of least distortion (seed 000 7.3).",
-                            er_rectify_loop_zhang, 1);
+                            er_rectify_loop_zhang, 1, ER_KEYS_RECTIFIER);
 }

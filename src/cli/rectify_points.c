@@ -84,6 +84,6 @@ int main(int argc, char **argv)
         "  points.txt  input points, one per line: x y\n"
         "  out.txt     output points, same order: x y\n"
         "stdout: points=\n",
-        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio"};
+        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio", "points"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

@@ -478,6 +478,6 @@ int main(int argc, char **argv)
         "  (the inliers' row difference, output rows), rect_error_input_rms_px= (the same in\n"
         "  pixels of image 0), disparity_min=, disparity_max= (column of image 1 minus image 0),\n"
         "  composite_size= (with --composite)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo"};
+        opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo", "output_size0 output_size1 rows min_local_scale valid_fraction epipole0 epipole1 orientation orientation_votes inliers_located orientation_conflicts rect_error_rms_px rect_error_max_px rect_error_input_rms_px " ER_KEYS_DISPARITY "composite_size disparity_search_range disparity_valid_fraction disparity_legend disparity_size disparity_flow_fraction disparity_error"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

@@ -31,6 +31,6 @@ int main(int argc, char **argv)
         "  in.img   any image OpenCV's imgcodecs decodes\n"
         "  out.png  output, 8-bit grey or RGB\n"
         "stdout: width=, height=, channels=\n",
-        NULL, 0, 2, 2, "io"};
+        NULL, 0, 2, 2, "io", "width height channels"};
     return er_cli_run(&cli, argc, argv, run, NULL);
 }
