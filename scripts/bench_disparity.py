@@ -19,27 +19,17 @@ stereoRectifyUncalibrated, the input's size), run in this script.
 """
 import json
 import os
-import resource
-import subprocess
 import sys
 import tempfile
 
 import numpy as np
 
+from benchlib import timed as run
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-warped")
 METHODS = ["hartley", "loop_zhang", "gluckman", "quasi_euclidean"]
-
-
-def run(*args):
-    t0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    p = subprocess.run([str(a) for a in args], capture_output=True, text=True)
-    t1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if p.returncode != 0:
-        raise RuntimeError(p.stderr.strip())
-    k = dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l)
-    return k, (t1.ru_utime - t0.ru_utime) + (t1.ru_stime - t0.ru_stime)
 
 
 def flow_errors(path, g):

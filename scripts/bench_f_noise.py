@@ -15,14 +15,12 @@ the 8-point refit of the inliers or the robust fit (orsa_fundamental --robust).
 """
 import argparse
 import os
-import resource
-import subprocess
 import sys
 import tempfile
 
 import numpy as np
 
-from benchlib import apply_h
+from benchlib import apply_h, timed
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
@@ -31,17 +29,6 @@ VARIANTS = [("keypoints, 8-point", ["--subpixel", "none"], []),
             ("keypoints, robust", ["--subpixel", "none"], ["--robust"]),
             ("sub-pixel, 8-point (default)", ["--subpixel", "affine"], []),
             ("sub-pixel, robust", ["--subpixel", "affine"], ["--robust"])]
-
-
-def timed(*args):
-    """Run; its key=value output and the CPU seconds of the child."""
-    t0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    p = subprocess.run([str(a) for a in args], capture_output=True, text=True)
-    t1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if p.returncode != 0:
-        raise RuntimeError(p.stderr.strip())
-    cpu = (t1.ru_utime - t0.ru_utime) + (t1.ru_stime - t0.ru_stime)
-    return dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l), cpu
 
 
 def rows_errors(H0, H1, g):

@@ -43,6 +43,19 @@ def run(*args):
     return dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l)
 
 
+def timed(*args):
+    """Run a command: its key=value output as a dict and the CPU seconds of
+    the child (user + system); RuntimeError with its stderr on failure."""
+    import resource
+    t0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    p = subprocess.run([str(a) for a in args], capture_output=True, text=True)
+    t1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode != 0:
+        raise RuntimeError(p.stderr.strip())
+    cpu = (t1.ru_utime - t0.ru_utime) + (t1.ru_stime - t0.ru_stime)
+    return dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l), cpu
+
+
 def apply_h(H, p):
     """Points p (n x 2) through the homography H."""
     q = np.c_[p, np.ones(len(p))] @ H.T

@@ -151,13 +151,20 @@ def test_range_follows_the_inliers():
     assert b1 == math.ceil(float(km["disparity_max"])) + 1, (ranges, km)
 
 
-def test_bad_inputs():
+def identity_pair():
+    """The plane pair already rectified: H = I in H.txt, inliers in inl.txt;
+    (folder, r0, r1, path maker)."""
     d = tmpdir()
     r0, r1 = make_pair(d)
     f = lambda n: os.path.join(d, n)  # noqa: E731
     I3 = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
     write_matrix(f("H.txt"), I3)
     write_inliers(f("inl.txt"), I3, I3)
+    return d, r0, r1, f
+
+
+def test_bad_inputs():
+    d, r0, r1, f = identity_pair()
     small = f("small.png")
     write_png(small, 100, 80, [128] * 8000)
     with open(f("wide.txt"), "w") as fh:   # disparities from 0 to 200 px
@@ -186,12 +193,7 @@ def test_reduced_matching():
     """--max-pixels below the pair's size: both images reduced (the same
     size), the disparity at the reduced size and still in rectified pixels
     (the plane within 0.5 px at the median)."""
-    d = tmpdir()
-    r0, r1 = make_pair(d)
-    f = lambda n: os.path.join(d, n)  # noqa: E731
-    I3 = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
-    write_matrix(f("H.txt"), I3)
-    write_inliers(f("inl.txt"), I3, I3)
+    d, r0, r1, f = identity_pair()
     k = kv(run("disparity", "--max-pixels", 20000, r0, r1, f("H.txt"), f("H.txt"), f("inl.txt"),
                f("disp.png"), check=0).stdout)
     w, h, disp = decode_disp(f("disp.png"))
@@ -206,12 +208,7 @@ def test_reduced_copies_of_the_rectified_pair():
     """warp_epipolar --plain-max-pixels writes a grey reduced copy, and
     disparity --rectified-size reads it as such: the plane in rectified
     pixels, as from the full-size pair."""
-    d = tmpdir()
-    r0, r1 = make_pair(d)
-    f = lambda n: os.path.join(d, n)  # noqa: E731
-    I3 = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
-    write_matrix(f("H.txt"), I3)
-    write_inliers(f("inl.txt"), I3, I3)
+    d, r0, r1, f = identity_pair()
     for k, r in enumerate((r0, r1)):
         run("warp_epipolar", "--plain", f("p%d.png" % k), "--plain-max-pixels", 15000, r,
             f("H.txt"), f("w%d.png" % k), check=0)
