@@ -229,3 +229,31 @@ def test_flann_agrees_with_exhaustive():
     # auto: exhaustive below 5000 keypoints
     k = kv(run("sift_match", LEFT, RIGHT, os.path.join(d, "a.txt"), check=0).stdout)
     assert k["matcher"] == "exact"
+
+
+def test_guided_matching_along_epipolar_lines():
+    """--guided F.txt: every match lies within --band of its epipolar line
+    (x1^T F x0 = 0), on reduced copies too (F carried to their pixels); a
+    bad F file is one clear line."""
+    from testlib import read_matrix
+    d = tmpdir()
+    m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "i.txt"))
+    run("sift_match", LEFT, RIGHT, m, check=0)
+    run("orsa_fundamental", LEFT, RIGHT, m, F, inl, check=0)
+    Fm = read_matrix(F)
+    for extra in ([], ["--max-pixels", 150000]):
+        g = os.path.join(d, "g.txt")
+        k = kv(run("sift_match", "--guided", F, "--band", 2, "--subpixel", "none", *extra, LEFT,
+                   RIGHT, g, check=0).stdout)
+        assert k["matcher"] == "guided", k
+        got = read_matches(g)
+        assert len(got) >= 50, k
+        for x0, y0, x1, y1 in got:
+            l = [Fm[r][0] * x0 + Fm[r][1] * y0 + Fm[r][2] for r in range(3)]
+            dist = abs(l[0] * x1 + l[1] * y1 + l[2]) / math.hypot(l[0], l[1])
+            assert dist <= 2 * (2.1 if extra else 1.001), (extra, dist)
+    bad = os.path.join(d, "bad.txt")
+    with open(bad, "w") as f:
+        f.write("1 2\n")
+    assert_error(run("sift_match", "--guided", bad, LEFT, RIGHT, os.path.join(d, "x.txt")),
+                 "sift_match", 1, "bad.txt")

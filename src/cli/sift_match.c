@@ -13,6 +13,7 @@
 #include "er_cli.h"
 #include "er_image.h"
 #include "er_io.h"
+#include "er_linalg.h"
 #include "er_nn.h"
 #include "er_flann.h"
 #include "er_png.h"
@@ -108,7 +109,7 @@ done:
 
 static int run(const char *in0, const char *in1, const char *out, double ratio,
                int mutual, int max_features, double max_pixels, const char *matcher,
-               int checks, int subpixel, er_error *err)
+               int checks, int subpixel, const char *guided, double band, er_error *err)
 {
     double sx[2] = {1, 1}, sy[2] = {1, 1};
     const char *in[2] = {in0, in1};
@@ -131,7 +132,30 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
             goto done;
     if (er_sift_detect_pair(&f[0], &f[1], g[0], g[1], max_features, err) != ER_OK)
         goto done;
-    {
+    if (guided) { /* along the epipolar lines of F, in the matched images' pixels */
+        double F[9], S0[9] = {0}, S1[9] = {0}, S1t[9], Fr[9];
+        er_nn_guided_params gp;
+        if (er_matrix_read(F, 3, 3, guided, err) != ER_OK)
+            goto done;
+        /* x_full = s (x + 1/2) - 1/2 (er_reduce_to_full): S_k, then Fr = S1^T F S0 */
+        S0[0] = sx[0];
+        S0[2] = 0.5 * sx[0] - 0.5;
+        S0[4] = sy[0];
+        S0[5] = 0.5 * sy[0] - 0.5;
+        S0[8] = 1;
+        S1[0] = sx[1];
+        S1[2] = 0.5 * sx[1] - 0.5;
+        S1[4] = sy[1];
+        S1[5] = 0.5 * sy[1] - 0.5;
+        S1[8] = 1;
+        er_mat3_transpose(S1t, S1);
+        er_mat3_mul3(Fr, S1t, F, S0);
+        gp.band = band / (0.5 * (sx[1] + sy[1]));
+        gp.ratio = ratio;
+        if (er_nn_match_guided(&m, &n, f[0], f[1], Fr, &gp, err) != ER_OK)
+            goto done;
+        printf("matcher=guided\n");
+    } else {
         int flann = strcmp(matcher, "flann") == 0 ||
                     (strcmp(matcher, "auto") == 0 && f[0]->n > AUTO_EXACT_MAX &&
                      f[1]->n > AUTO_EXACT_MAX);
@@ -169,7 +193,8 @@ typedef struct {
     double ratio;
     int mutual, max_features, checks;
     double max_pixels;
-    const char *matcher, *subpixel;
+    const char *matcher, *subpixel, *guided;
+    double band;
 } opts_t;
 
 static int body(char **pos, int npos, void *ctx, er_error *err)
@@ -177,7 +202,7 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     const opts_t *o = ctx;
     (void)npos;
     return run(pos[0], pos[1], pos[2], o->ratio, o->mutual, o->max_features, o->max_pixels,
-               o->matcher, o->checks, strcmp(o->subpixel, "affine") == 0, err);
+               o->matcher, o->checks, strcmp(o->subpixel, "affine") == 0, o->guided, o->band, err);
 }
 
 int main(int argc, char **argv)
@@ -199,6 +224,12 @@ int main(int argc, char **argv)
          "x1 refined by affine patch alignment (Lucas-Kanade from the keypoints' scales and "
          "orientations; the matches that do not converge removed), or left at SIFT's keypoint",
          0},
+        {"guided", ER_OPT_STRING, &o.guided, NULL, 0, 0, NULL, "F.txt",
+         "guided matching: each keypoint of image 0 matched among the keypoints of image 1 "
+         "near its epipolar line of F (x1^T F x0 = 0, e.g. orsa_fundamental's), by the ratio "
+         "test among them (--ratio)", 'i'},
+        {"band", ER_OPT_DOUBLE, &o.band, "3", 0.01, 1000, NULL, "T",
+         "with --guided: the band around the epipolar line, pixels", 0},
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
          "match on copies reduced to at most P pixels (Gaussian prefilter), the match "
          "coordinates taken back to the full images (0 = full size)", 0},

@@ -3,6 +3,7 @@
 #include "er_nn.h"
 
 #include <limits.h>
+#include <math.h>
 #include <stdlib.h>
 
 /* Squared L2 distance of two descriptors, in integers (exact; the loop is
@@ -101,4 +102,54 @@ int er_nn_select(er_match **out, int *n, const er_features *f0, const er_feature
     *out = m;
     *n = cnt;
     return ER_OK;
+}
+
+int er_nn_match_guided(er_match **out, int *n, const er_features *f0, const er_features *f1,
+                       const double *F, const er_nn_guided_params *p, er_error *err)
+{
+    int i, j, *best1 = NULL, r;
+    double *rat = NULL;
+    *out = NULL;
+    *n = 0;
+    if (!(p->ratio > 0.0 && p->ratio <= 1.0) || !(p->band > 0))
+        return er_fail(err, ER_ERR, "er_nn_match_guided: 'ratio' must be in (0, 1] and "
+                       "'band' positive");
+    if (f0->n == 0 || f1->n < 1)
+        return ER_OK;
+    best1 = malloc((size_t)f0->n * sizeof *best1);
+    rat = malloc((size_t)f0->n * sizeof *rat);
+    if (!best1 || !rat) {
+        free(best1);
+        free(rat);
+        return er_fail(err, ER_ERR_ALLOC, "out of memory matching descriptors");
+    }
+    for (i = 0; i < f0->n; i++) {
+        const unsigned char *a = f0->desc + (size_t)i * ER_SIFT_DIM;
+        const double x = f0->kp[i].x, y = f0->kp[i].y;
+        /* l1 = F x0, the epipolar line of the keypoint in image 1 */
+        const double l0 = F[0] * x + F[1] * y + F[2], l1 = F[3] * x + F[4] * y + F[5],
+                     l2 = F[6] * x + F[7] * y + F[8], nl = sqrt(l0 * l0 + l1 * l1);
+        int d1 = INT_MAX, d2 = INT_MAX, arg = -1;
+        for (j = 0; nl > 0 && j < f1->n; j++) {
+            int d;
+            if (fabs(l0 * f1->kp[j].x + l1 * f1->kp[j].y + l2) > p->band * nl)
+                continue;
+            d = dist2(a, f1->desc + (size_t)j * ER_SIFT_DIM);
+            if (d < d1) {
+                d2 = d1;
+                d1 = d;
+                arg = j;
+            } else if (d < d2) {
+                d2 = d;
+            }
+        }
+        best1[i] = arg;
+        /* the ratio among the candidates of the band (a lone candidate has
+         * nothing to be compared with: refused) */
+        rat[i] = arg < 0 || d2 == INT_MAX ? 1.0 : d2 > 0 ? (double)d1 / d2 : 1.0;
+    }
+    r = er_nn_select(out, n, f0, f1, best1, rat, NULL, p->ratio, err);
+    free(best1);
+    free(rat);
+    return r;
 }

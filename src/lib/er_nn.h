@@ -34,6 +34,21 @@ int er_nn_select(er_match **out, int *n, const er_features *f0, const er_feature
                  const int *best1, const double *rat2, const int *back, double ratio,
                  er_error *err);
 
+/* Guided matching (Hartley-Zisserman, "Multiple view geometry", 11.6):
+ * with a fundamental matrix F (x1^T F x0 = 0, in the keypoints'
+ * coordinates), keypoint i of image 0 is matched among the keypoints of
+ * image 1 within 'band' pixels of its epipolar line F x0 only, by the
+ * ratio test among those candidates ('ratio', relaxed: the band already
+ * removes most wrong candidates); a lone candidate in the band is refused
+ * (no second one to compare it with). */
+typedef struct {
+    double band;   /* pixels (3: a few times ORSA's precision) */
+    double ratio;  /* (0.9) */
+} er_nn_guided_params;
+
+int er_nn_match_guided(er_match **out, int *n, const er_features *f0, const er_features *f1,
+                       const double *F, const er_nn_guided_params *p, er_error *err);
+
 #ifdef __cplusplus
 }
 #endif
