@@ -55,12 +55,25 @@ def dense_rows_rms(pdir, d, method, lens):
 
 
 def test_pinhole_pairs_keep_no_lens():
-    pdir = shared("gt-warped", "cones_dev")
-    rms, k, L = dense_rows_rms(pdir, tmpdir(), "loop_zhang", True)
-    assert k["lens_lambda"] == "0 0" and L[0][0] == 0 and L[1][0] == 0, k
-    a, b = map(float, k["lens_log10_nfa"].split())
-    assert a - b < 20, k          # the model test's margin (ER_LENS_MIN_GAIN)
-    assert rms < 0.09, rms
+    """Pinhole pairs (the committed books pair and the undistorted
+    chessboard): auto keeps no lens - their gain, 1-3 orders, is far below
+    the model test's margin - and the files are those of the pinhole run."""
+    from testlib import DEMO_DATA
+    for a, b in (("books/left.png", "books/right.png"),
+                 ("chessboard/left01.png", "chessboard/right01.png")):
+        d = tmpdir()
+        f = lambda n: os.path.join(d, n)  # noqa: E731
+        im0, im1 = os.path.join(DEMO_DATA, a), os.path.join(DEMO_DATA, b)
+        run("sift_match", im0, im1, f("m.txt"), check=0)
+        k = kv(run("orsa_fundamental", "--distortion", "auto", "--lens", f("L.txt"), im0, im1,
+                   f("m.txt"), f("F.txt"), f("i.txt"), check=0).stdout)
+        L = read_lens(f("L.txt"))
+        assert k["lens_lambda"] == "0 0" and L[0][0] == 0 and L[1][0] == 0, k
+        lo, hi = map(float, k["lens_log10_nfa"].split())
+        assert lo - hi < 20, k          # the model test's margin (ER_LENS_MIN_GAIN)
+        k0 = kv(run("orsa_fundamental", im0, im1, f("m.txt"), f("F0.txt"), f("i0.txt"),
+                    check=0).stdout)
+        assert open(f("F.txt")).read() == open(f("F0.txt")).read(), (k, k0)
 
 
 def test_distorted_pairs_rectified_through_the_lens():
@@ -153,20 +166,20 @@ def test_lens_in_opencv_terms():
 
 def test_one_lens_per_image():
     """--distortion each: one lambda per image (coordinate descent from the
-    shared one); on a pair recorded through one lens (gt-distorted cones)
-    both near each other, and auto keeps the simpler shared model."""
-    pdir = shared("gt-distorted", "cones_distorted")
+    shared one), written to the lens file; on one camera's pair (the
+    committed raw rig) both near each other, and auto keeps a simpler model
+    (here none: the rig determines lambda poorly, README.txt)."""
+    from testlib import committed_pair_matches
     d = tmpdir()
     f = lambda n: os.path.join(d, n)  # noqa: E731
-    im0, im1 = os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png")
-    run("sift_match", im0, im1, f("m.txt"), check=0)
+    (im0, im1), m, _ = committed_pair_matches(d)
     out = {}
     for mode in ("each", "auto"):
         k = kv(run("orsa_fundamental", "--distortion", mode, "--lens", f("L.txt"), im0, im1,
-                   f("m.txt"), f("F.txt"), f("i.txt"), check=0).stdout)
+                   m, f("F.txt"), f("i.txt"), check=0).stdout)
         out[mode] = [float(v) for v in k["lens_lambda"].split()]
         L = read_lens(f("L.txt"))
         assert abs(L[0][0] - out[mode][0]) < 1e-5 and abs(L[1][0] - out[mode][1]) < 1e-5, (L, k)
     a, b = out["each"]
-    assert -0.25 < a < -0.05 and -0.25 < b < -0.05 and abs(a - b) < 0.03, out
+    assert a != 0 and b != 0 and abs(a - b) < 0.05, out
     assert out["auto"][0] == out["auto"][1], out
