@@ -24,7 +24,7 @@ import tempfile
 
 import numpy as np
 
-from benchlib import timed as run
+from benchlib import gt_pairs, timed as run
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
@@ -95,11 +95,8 @@ def main():
         return 1
     with tempfile.TemporaryDirectory() as d:
         f = lambda n: os.path.join(d, n)  # noqa: E731
-        for name in sorted(os.listdir(SHARED)):
-            pdir = os.path.join(SHARED, name)
-            im0, im1 = os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png")
-            g = np.loadtxt(os.path.join(pdir, "gt_matches.txt"))
-            truth = json.load(open(os.path.join(pdir, "truth.json")))
+        for name, im0, im1, g in gt_pairs(SHARED):
+            truth = json.load(open(os.path.join(SHARED, name, "truth.json")))
             w, h = truth["w"], truth["h"]
             sizes = [(w, h), (w, h)]
             print("== %s (%d true matches)" % (name, len(g)))

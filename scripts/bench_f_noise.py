@@ -20,7 +20,7 @@ import tempfile
 
 import numpy as np
 
-from benchlib import apply_h, timed
+from benchlib import apply_h, gt_pairs, timed
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
@@ -48,10 +48,7 @@ def main():
     seeds = [int(s) for s in a.seeds.split(",")]
     with tempfile.TemporaryDirectory() as d:
         f = lambda n: os.path.join(d, n)  # noqa: E731
-        for name in sorted(os.listdir(SHARED)):
-            pdir = os.path.join(SHARED, name)
-            im0, im1 = os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png")
-            g = np.loadtxt(os.path.join(pdir, "gt_matches.txt"))
+        for name, im0, im1, g in gt_pairs(SHARED):
             print("== %s (%d dense true matches), rectifier %s" % (name, len(g), a.method))
             for label, sopt, fopt in VARIANTS:
                 ks, tsift = timed(os.path.join(BIN, "sift_match"), *sopt, im0, im1, f("m.txt"))

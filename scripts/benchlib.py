@@ -153,3 +153,12 @@ def synthetic_matches(rng, n, sigma, outliers=0):
                     rng.uniform(0, 639, outliers), rng.uniform(0, 479, outliers)]
         noisy = np.r_[noisy, out]
     return clean, noisy, F_of(P0, P1)
+
+
+def gt_pairs(shared_dir):
+    """The ground-truth pairs of a folder of ../shared/data (gt-warped,
+    gt-distorted): (name, im0, im1, dense true matches n x 4), by name."""
+    for name in sorted(os.listdir(shared_dir)):
+        pdir = os.path.join(shared_dir, name)
+        yield (name, os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png"),
+               np.loadtxt(os.path.join(pdir, "gt_matches.txt")))

@@ -18,6 +18,18 @@ static int dist2(const unsigned char *a, const unsigned char *b)
     return s;
 }
 
+/* The two smallest distances so far (d1 <= d2) and the index of the first. */
+static void keep_two(int *d1, int *d2, int *arg, int d, int j)
+{
+    if (d < *d1) {
+        *d2 = *d1;
+        *d1 = d;
+        *arg = j;
+    } else if (d < *d2) {
+        *d2 = d;
+    }
+}
+
 int er_nn_match(er_match **out, int *n, const er_features *f0,
                 const er_features *f1, double ratio, int mutual, er_error *err)
 {
@@ -48,13 +60,7 @@ int er_nn_match(er_match **out, int *n, const er_features *f0,
         int d1 = INT_MAX, d2 = INT_MAX, arg = -1;
         for (j = 0; j < f1->n; j++) {
             int d = dist2(a, f1->desc + (size_t)j * ER_SIFT_DIM);
-            if (d < d1) {
-                d2 = d1;
-                d1 = d;
-                arg = j;
-            } else if (d < d2) {
-                d2 = d;
-            }
+            keep_two(&d1, &d2, &arg, d, j);
             if (d < col_best[j]) {
                 col_best[j] = d;
                 col_arg[j] = i;
@@ -135,13 +141,7 @@ int er_nn_match_guided(er_match **out, int *n, const er_features *f0, const er_f
             if (fabs(l0 * f1->kp[j].x + l1 * f1->kp[j].y + l2) > p->band * nl)
                 continue;
             d = dist2(a, f1->desc + (size_t)j * ER_SIFT_DIM);
-            if (d < d1) {
-                d2 = d1;
-                d1 = d;
-                arg = j;
-            } else if (d < d2) {
-                d2 = d;
-            }
+            keep_two(&d1, &d2, &arg, d, j);
         }
         best1[i] = arg;
         /* the ratio among the candidates of the band (a lone candidate has
