@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Each rectification measured by the dense matcher that follows it, on the
-ground-truth pairs of ../shared/data/gt-warped.
+ground-truth pairs of ../shared/data/gt-warped and gt-distorted.
 
     /tmp/cvenv/bin/python scripts/bench_disparity.py   (a Python with numpy and cv2)
 
@@ -29,6 +29,7 @@ from benchlib import gt_pairs, timed as run
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-warped")
+DISTORTED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-distorted")
 METHODS = ["hartley", "loop_zhang", "gluckman", "quasi_euclidean"]
 
 
@@ -68,12 +69,14 @@ def opencv_rectification(im0, im1, d):
     return H0, H1, path, (a.shape[1], a.shape[0])
 
 
-def evaluate(label, im0, im1, H0p, H1p, inl, size, sizes, g, d):
+def evaluate(label, im0, im1, H0p, H1p, inl, size, sizes, g, d, lens=None):
     f = lambda n: os.path.join(d, n)  # noqa: E731
+    lo = ["--lens", lens] if lens else []
     for side, (im, H) in enumerate(((im0, H0p), (im1, H1p))):
-        run(os.path.join(BIN, "warp_epipolar"), "--size", *size, im, H, f("r%d.png" % side))
+        run(os.path.join(BIN, "warp_epipolar"), "--size", *size, *lo, "--side", side, im, H,
+            f("r%d.png" % side))
     try:
-        k, cpu = run(os.path.join(BIN, "disparity"), "--flow", f("flow.png"),
+        k, cpu = run(os.path.join(BIN, "disparity"), "--flow", f("flow.png"), *lo,
                      "--size0", *sizes[0], "--size1", *sizes[1], "--max-pixels", 1e8,
                      f("r0.png"), f("r1.png"), H0p, H1p, inl, f("disp.png"))
     except RuntimeError as e:
@@ -95,29 +98,50 @@ def main():
         return 1
     with tempfile.TemporaryDirectory() as d:
         f = lambda n: os.path.join(d, n)  # noqa: E731
-        for name, im0, im1, g in gt_pairs(SHARED):
-            truth = json.load(open(os.path.join(SHARED, name, "truth.json")))
-            w, h = truth["w"], truth["h"]
-            sizes = [(w, h), (w, h)]
-            print("== %s (%d true matches)" % (name, len(g)))
-            run(os.path.join(BIN, "sift_match"), im0, im1, f("m.txt"))
-            run(os.path.join(BIN, "orsa_fundamental"), im0, im1, f("m.txt"), f("F.txt"),
-                f("i.txt"))
-            for meth in METHODS:
-                k, _ = run(os.path.join(BIN, "rectify_" + meth), im0, im1, f("F.txt"),
-                           f("i.txt"), f("H0.txt"), f("H1.txt"))
-                evaluate(meth, im0, im1, f("H0.txt"), f("H1.txt"), f("i.txt"),
-                         k["output_size"].split(), sizes, g, d)
-            for k_, G in ((0, truth["G0"]), (1, truth["G1"])):
-                np.savetxt(f("T%d.txt" % k_), np.linalg.inv(np.array(G)))
-            evaluate("true rectification", im0, im1, f("T0.txt"), f("T1.txt"), f("i.txt"),
-                     (w, h), sizes, g, d)
-            H0, H1, cvi, size = opencv_rectification(im0, im1, d)
-            np.savetxt(f("C0.txt"), H0)
-            np.savetxt(f("C1.txt"), H1)
-            evaluate("OpenCV uncalibrated", im0, im1, f("C0.txt"), f("C1.txt"), cvi, size,
-                     sizes, g, d)
+        for folder in (SHARED, DISTORTED):
+            if not os.path.isdir(folder):
+                continue
+            for name, im0, im1, g in gt_pairs(folder):
+                one_pair(folder, name, im0, im1, g, d, f)
     return 0
+
+
+def one_pair(folder, name, im0, im1, g, d, f):
+    """Every method, the true rectification and OpenCV's on one pair (a
+    distorted pair: our pipeline with its lens estimate, the truth through
+    the true lens; OpenCV's uncalibrated one as a user runs it, no lens)."""
+    truth = json.load(open(os.path.join(folder, name, "truth.json")))
+    w, h = truth["w"], truth["h"]
+    sizes = [(w, h), (w, h)]
+    distorted = "dist0" in truth
+    print("== %s (%d true matches)%s" % (name, len(g), ", lens estimated" if distorted else ""))
+    run(os.path.join(BIN, "sift_match"), im0, im1, f("m.txt"))
+    lens = f("L.txt") if distorted else None
+    run(os.path.join(BIN, "orsa_fundamental"), *(["--distortion", "auto", "--lens", lens]
+                                                 if lens else []),
+        im0, im1, f("m.txt"), f("F.txt"), f("i.txt"))
+    for meth in METHODS:
+        k, _ = run(os.path.join(BIN, "rectify_" + meth), *(["--lens", lens] if lens else []),
+                   im0, im1, f("F.txt"), f("i.txt"), f("H0.txt"), f("H1.txt"))
+        evaluate(meth, im0, im1, f("H0.txt"), f("H1.txt"), f("i.txt"),
+                 k["output_size"].split(), sizes, g, d, lens)
+    for k_, G in ((0, truth["G0"]), (1, truth["G1"])):
+        np.savetxt(f("T%d.txt" % k_), np.linalg.inv(np.array(G)))
+    true_lens = None
+    if distorted:  # OpenCV's model with the truth's K and coefficients
+        true_lens = f("TL.txt")
+        with open(true_lens, "w") as fh:
+            for k_ in (0, 1):
+                K, dist = truth["K%d" % k_], truth["dist%d" % k_]
+                fh.write("opencv %r %r %r %r %d %s\n" % (K[0][0], K[1][1], K[0][2], K[1][2],
+                                                         len(dist), " ".join(map(repr, dist))))
+    evaluate("true rectification", im0, im1, f("T0.txt"), f("T1.txt"), f("i.txt"),
+             (w, h), sizes, g, d, true_lens)
+    H0, H1, cvi, size = opencv_rectification(im0, im1, d)
+    np.savetxt(f("C0.txt"), H0)
+    np.savetxt(f("C1.txt"), H1)
+    evaluate("OpenCV uncalibrated", im0, im1, f("C0.txt"), f("C1.txt"), cvi, size,
+             sizes, g, d)
 
 
 if __name__ == "__main__":

@@ -111,12 +111,28 @@ def test_warp_through_the_lens_direction():
             f.write("division %r %r %r %r\n" % (lam, (w - 1) / 2, (h - 1) / 2, r0))
     with open(os.path.join(d, "I.txt"), "w") as f:
         f.write("1 0 0\n0 1 0\n0 0 1\n")
+    # and OpenCV's model (a calibration's lens): the expected points by
+    # rectify_points through the same file
+    with open(os.path.join(d, "C.txt"), "w") as f:
+        for _ in range(2):
+            f.write("opencv 180 180 99.5 74.5 5 -0.25 0.05 0.001 -0.002 0\n")
+    with open(os.path.join(d, "dots.txt"), "w") as f:
+        f.writelines("%d %d\n" % p for p in dots)
+    run("rectify_points", "--lens", os.path.join(d, "C.txt"), os.path.join(d, "I.txt"),
+        os.path.join(d, "dots.txt"), os.path.join(d, "cv.txt"), check=0)
+    cvu = [tuple(map(float, l.split())) for l in open(os.path.join(d, "cv.txt"))]
+    for lens, expect in (("L.txt", [undistort([lam, (w - 1) / 2, (h - 1) / 2, r0], *p)
+                                    for p in dots]), ("C.txt", cvu)):
+        check_dots(d, im, lens, dots, expect)
+
+
+def check_dots(d, im, lens, dots, expect):
+    """The dots of im land at expect in warp_epipolar --lens's output."""
     out = os.path.join(d, "out.png")
-    run("warp_epipolar", "--lens", os.path.join(d, "L.txt"), "--side", 0, im,
+    run("warp_epipolar", "--lens", os.path.join(d, lens), "--side", 0, im,
         os.path.join(d, "I.txt"), out, check=0)
     W, H, c, o = read_png(out)
-    for (cx, cy) in dots:
-        u, v = undistort([lam, (w - 1) / 2, (h - 1) / 2, r0], cx, cy)
+    for (cx, cy), (u, v) in zip(dots, expect):
         if not (8 <= u < W - 8 and 8 <= v < H - 8):
             continue
         sx = sy = sw = 0.0
@@ -127,7 +143,8 @@ def test_warp_through_the_lens_direction():
                 sy += val * y
                 sw += val
         assert sw > 0, (cx, cy)
-        assert math.hypot(sx / sw - u, sy / sw - v) < 0.3, ((cx, cy), (u, v), (sx / sw, sy / sw))
+        assert math.hypot(sx / sw - u, sy / sw - v) < 0.3, (lens, (cx, cy), (u, v),
+                                                            (sx / sw, sy / sw))
 
 
 def test_lens_in_opencv_terms():

@@ -71,7 +71,7 @@ static int stage_read(warp_run *r, er_error *err)
         if (er_lens_read(L, o->lens, err) != ER_OK)
             return ER_ERR;
         r->L = L[o->side];
-        r->have_lens = L[o->side].lambda != 0;
+        r->have_lens = !er_lens_is_pinhole(&L[o->side]);
     }
     r->W = o->size[0] > 0 ? o->size[0] : r->in->w;
     r->Hh = o->size[1] > 0 ? r->o->size[1] : r->in->h;

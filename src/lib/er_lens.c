@@ -178,3 +178,8 @@ int er_lens_to_opencv(er_lens *out, double *err_px, const er_lens *D, int w, int
     *err_px = worst;
     return er_lens_opencv(out, K, c, 5, err);
 }
+
+int er_lens_is_pinhole(const er_lens *L)
+{
+    return L->kind == ER_LENS_DIVISION && L->lambda == 0;
+}

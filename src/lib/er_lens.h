@@ -72,6 +72,10 @@ void er_lens_undistort(double *u, double *v, const er_lens *L, double x, double 
  * (1 - 4 lambda s^2 < 0, for lambda > 0: no recorded pixel maps there). */
 int er_lens_distort(double *x, double *y, const er_lens *L, double u, double v);
 
+/* 1 for a pinhole lens (a division lens of lambda 0): every function above
+ * is then the identity. */
+int er_lens_is_pinhole(const er_lens *L);
+
 /* Both points of n matches undistorted in place, by L[0] and L[1]. */
 void er_lens_undistort_matches(er_match *m, int n, const er_lens *L);
 
