@@ -46,17 +46,10 @@ static int write_flow(const char *path, const float *uv, int w, int h, int level
                       er_error *err)
 {
     uint16_t *px = malloc((size_t)w * h * 3 * sizeof *px);
-    long i;
     int r;
     if (!px)
         return er_fail(err, ER_ERR_ALLOC, "out of memory writing the flow");
-    for (i = 0; i < (long)w * h; i++) {
-        int ok = isfinite(uv[2 * i]) && isfinite(uv[2 * i + 1]) && fabs(uv[2 * i]) < 511 &&
-                 fabs(uv[2 * i + 1]) < 511;
-        px[3 * i] = ok ? (uint16_t)floor(64.0 * uv[2 * i] + 32768.5) : 0;
-        px[3 * i + 1] = ok ? (uint16_t)floor(64.0 * uv[2 * i + 1] + 32768.5) : 0;
-        px[3 * i + 2] = (uint16_t)ok;
-    }
+    er_disparity_flow_code(px, uv, (long)w * h);
     r = er_png_write16(path, px, w, h, 3, level, err);
     free(px);
     return r;
@@ -223,6 +216,7 @@ int main(int argc, char **argv)
         "stdout: search_range= (matched pixels), matched_size=, scale= (rectified / matched),\n"
         "  valid_fraction=, legend= (min max step, rectified pixels); with --flow also\n"
         "  flow_fraction= (the original pixels given a match)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 6, 6, "iiiiio", "search_range matched_size scale valid_fraction legend flow_fraction"};
+        opts, (int)(sizeof opts / sizeof *opts), 6, 6, "iiiiio",
+        "search_range matched_size scale valid_fraction legend flow_fraction"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

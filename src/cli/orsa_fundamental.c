@@ -235,6 +235,13 @@ int main(int argc, char **argv)
         "  lens_log10_nfa= (pinhole, best lambda), lens_tests=; with a lens found,\n"
         "  lens_opencv0=, lens_opencv1= (fx fy cx cy k1 k2 p1 p2 k3: the lens in OpenCV's\n"
         "  terms, for cv2.undistort) and lens_opencv0_error_px=, lens_opencv1_error_px=\n",
-        opts, (int)(sizeof opts / sizeof *opts), 5, 5, "iiioo", "matches distinct_matches ambiguous_matches inliers log10_nfa precision_px rms_error_px max_error_px sampled_log10_nfa final_log10_nfa final_inliers final_precision_px iterations homography_fraction sigma_px rows_uncertainty_px rows_uncertainty_corner_px lens_lambda lens_displacement_px lens_log10_nfa lens_tests lens_opencv0 lens_opencv0_error_px lens_opencv1 lens_opencv1_error_px epipole0 epipole1"};
+        opts, (int)(sizeof opts / sizeof *opts), 5, 5, "iiioo",
+        "matches distinct_matches ambiguous_matches inliers log10_nfa "
+        "precision_px rms_error_px max_error_px sampled_log10_nfa "
+        "final_log10_nfa final_inliers final_precision_px iterations "
+        "homography_fraction sigma_px rows_uncertainty_px "
+        "rows_uncertainty_corner_px lens_lambda lens_displacement_px "
+        "lens_log10_nfa lens_tests lens_opencv0 lens_opencv0_error_px "
+        "lens_opencv1 lens_opencv1_error_px epipole0 epipole1"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

@@ -31,7 +31,8 @@ static void mul34(double *Pn, const double *H, const double *P)
 }
 
 /* The pair's calibration in OpenCV's files (names ending .yml, .yaml, .xml,
- * possibly .gz, or a text beginning "%YAML" or "<?xml"): the camera matrices Po_0 = M1 [I | 0], Po_1 = M2 [R | T] of
+ * possibly .gz, or a text beginning "%YAML" or "<?xml"): the camera
+ * matrices Po_0 = M1 [I | 0], Po_1 = M2 [R | T] of
  * the undistorted images, and their lenses. */
 static int is_opencv_file(const char *path)
 {
@@ -231,6 +232,10 @@ int main(int argc, char **argv)
         "stdout: output_size=W H, with --matches rect_error_{mean,rms,max}_px=,\n"
         "  disparity_min=, disparity_max=; condition_residual= (against the F of\n"
         "  the cameras), epipole0=, epipole1=\n",
-        opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo", ER_KEYS_FRAME ER_KEYS_RECT_ERRORS ER_KEYS_DISPARITY "camera_F condition_residual epipole0 epipole1"};
+        opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo",
+        ER_KEYS_FRAME
+        ER_KEYS_RECT_ERRORS
+        ER_KEYS_DISPARITY
+        "camera_F condition_residual epipole0 epipole1"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

@@ -93,6 +93,11 @@ int main(int argc, char **argv)
         "stdout: rect_error_{mean,rms,max}_px=, disparity_min=, disparity_max=, and\n"
         "  for image 0 then image 1: orthogonality_deg=, aspect_ratio=, area_ratio=,\n"
         "  projective_distortion=, area_term=\n",
-        opts, 1, 5, 5, "iiiii", "inliers " ER_KEYS_RECT_ERRORS ER_KEYS_DISPARITY "orthogonality_deg aspect_ratio area_ratio projective_distortion area_term midline_length_ratio"};
+        opts, 1, 5, 5, "iiiii",
+        "inliers  "
+        ER_KEYS_RECT_ERRORS
+        ER_KEYS_DISPARITY
+        "orthogonality_deg aspect_ratio area_ratio projective_distortion "
+        "area_term midline_length_ratio"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

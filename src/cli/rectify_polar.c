@@ -308,36 +308,37 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
             goto done;
     }
     if (o->disparity_flow) {
-        long nf = 0;
+        const long np = (long)sizes[0] * sizes[1];
+        long nf;
         uint16_t *px;
-        if (!(uv = malloc((size_t)sizes[0] * sizes[1] * 3 * sizeof(uint16_t)))) {
+        uv = malloc((size_t)np * 2 * sizeof *uv);
+        px = malloc((size_t)np * 3 * sizeof *px);
+        if (!uv || !px) {
+            free(px);
             er_fail(err, ER_ERR_ALLOC, "out of memory");
             goto done;
         }
-        px = (uint16_t *)uv;
         for (i = 0; i < sizes[1]; i++)
             for (j = 0; j < sizes[0]; j++) {
-                uint16_t *o3 = px + 3 * ((size_t)i * sizes[0] + j);
-                double row, col, dv, x1, y1, fu, fv;
-                o3[0] = o3[1] = o3[2] = 0;
-                if (!er_polar_locate(p, 0, j, i, &row, &col))
-                    continue;
-                dv = er_disparity_sample(d, Wc, H, col, row);
-                if (!isfinite(dv) || row < 0 || row > H - 1)
+                float *f = uv + 2 * ((size_t)i * sizes[0] + j);
+                double row, col, dv = NAN, x1, y1;
+                f[0] = f[1] = NAN;
+                if (er_polar_locate(p, 0, j, i, &row, &col) && row >= 0 && row <= H - 1)
+                    dv = er_disparity_sample(d, Wc, H, col, row);
+                if (!isfinite(dv))
                     continue;
                 er_polar_point(p, 1, (int)floor(row + 0.5), col + dv, &x1, &y1);
-                fu = x1 - j;
-                fv = y1 - i;
-                if (!(fabs(fu) < 511 && fabs(fv) < 511))
-                    continue;
-                o3[0] = (uint16_t)floor(64.0 * fu + 32768.5);
-                o3[1] = (uint16_t)floor(64.0 * fv + 32768.5);
-                o3[2] = 1;
-                nf++;
+                f[0] = (float)(x1 - j);
+                f[1] = (float)(y1 - i);
             }
-        if (er_png_write16(o->disparity_flow, px, sizes[0], sizes[1], 3, o->level, err) !=
-            ER_OK)
+        nf = er_disparity_flow_code(px, uv, np);
+        r = er_png_write16(o->disparity_flow, px, sizes[0], sizes[1], 3, o->level, err);
+        free(px);
+        if (r != ER_OK) {
+            r = ER_ERR;
             goto done;
+        }
+        r = ER_ERR;
         printf("disparity_flow_fraction=%.4f\n", (double)nf / ((double)sizes[0] * sizes[1]));
     }
     printf("disparity_search_range=%d %d\ndisparity_valid_fraction=%.4f\n", dmin, dmax,
@@ -478,6 +479,14 @@ int main(int argc, char **argv)
         "  (the inliers' row difference, output rows), rect_error_input_rms_px= (the same in\n"
         "  pixels of image 0), disparity_min=, disparity_max= (column of image 1 minus image 0),\n"
         "  composite_size= (with --composite)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo", "output_size0 output_size1 rows min_local_scale valid_fraction epipole0 epipole1 orientation orientation_votes inliers_located orientation_conflicts rect_error_rms_px rect_error_max_px rect_error_input_rms_px " ER_KEYS_DISPARITY "composite_size disparity_search_range disparity_valid_fraction disparity_legend disparity_size disparity_flow_fraction disparity_error"};
+        opts, (int)(sizeof opts / sizeof *opts), 6, 8, "iiiioooo",
+        "output_size0 output_size1 rows min_local_scale valid_fraction "
+        "epipole0 epipole1 orientation orientation_votes inliers_located "
+        "orientation_conflicts rect_error_rms_px rect_error_max_px "
+        "rect_error_input_rms_px  "
+        ER_KEYS_DISPARITY
+        "composite_size disparity_search_range disparity_valid_fraction "
+        "disparity_legend disparity_size disparity_flow_fraction "
+        "disparity_error"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

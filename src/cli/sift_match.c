@@ -243,6 +243,8 @@ int main(int argc, char **argv)
         "  with --subpixel affine also refined=, rejected= (matches removed) and\n"
         "  refined_median_move_px= (median move of x1, matched images' pixels)\n"
         "(matched_size: the size SIFT ran at, the image's own unless --max-pixels)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio", "matcher keypoints0 keypoints1 matches matched_size0 matched_size1 refined rejected refined_median_move_px"};
+        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio",
+        "matcher keypoints0 keypoints1 matches matched_size0 matched_size1 "
+        "refined rejected refined_median_move_px"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

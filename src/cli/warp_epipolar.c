@@ -344,6 +344,7 @@ int main(int argc, char **argv)
         "stdout: output_size=W H, valid_fraction=, antialias_samples= (largest n of\n"
         "  the n x n anti-aliasing samples; 1: the image is nowhere shrunk);\n"
         "  with --timing, resample_seconds=\n",
-        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio", "output_size valid_fraction antialias_samples resample_seconds"};
+        opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio",
+        "output_size valid_fraction antialias_samples resample_seconds"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

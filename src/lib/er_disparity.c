@@ -193,3 +193,17 @@ long er_disparity_mask(float *disp, int W, int H, double s, const double *H0,
         }
     return n;
 }
+
+long er_disparity_flow_code(uint16_t *px, const float *uv, long n)
+{
+    long i, k = 0;
+    for (i = 0; i < n; i++) {
+        int ok = isfinite(uv[2 * i]) && isfinite(uv[2 * i + 1]) && fabs(uv[2 * i]) < 511 &&
+                 fabs(uv[2 * i + 1]) < 511;
+        px[3 * i] = ok ? (uint16_t)floor(64.0 * uv[2 * i] + 32768.5) : 0;
+        px[3 * i + 1] = ok ? (uint16_t)floor(64.0 * uv[2 * i + 1] + 32768.5) : 0;
+        px[3 * i + 2] = (uint16_t)ok;
+        k += ok;
+    }
+    return k;
+}

@@ -60,6 +60,11 @@ void er_disparity_colour(unsigned char *rgb, const float *disp, int W, int H, do
  * its 4 neighbours, when they hold at least half the weight; NAN otherwise. */
 double er_disparity_sample(const float *d, int W, int H, double u, double v);
 
+/* KITTI's flow code of n flows uv (2 floats each, NAN: none) into px (3 n
+ * samples: R = 64 u + 32768, G = 64 v + 32768, B = 1 valid; a flow beyond
+ * 511 px, which the code cannot hold, is invalid); returns the valid count. */
+long er_disparity_flow_code(uint16_t *px, const float *uv, long n);
+
 /* Invalidate (NAN) the disparities of a W x H map (computed on a copy
  * reduced by s, in rectified pixels, as above) whose pixel of rectified
  * image 0 or whose match in rectified image 1 falls outside its original

@@ -81,7 +81,8 @@ int er_rect_check_inliers(const double *F, const er_match *m, int n, er_error *e
 /* The disparity d = x1' - x0' of the inliers after rectification:
  * raw min and max, and a robust range [min, max]: the 0.5th to 99.5th
  * percentiles of those inside Tukey's far-out fences (Q1 - 3 IQR, Q3 + 3
- * IQR: Tukey, "Exploratory data analysis", 1977, 2.5) widened on each side by ER_DISPARITY_MARGIN times their width
+ * IQR: Tukey, "Exploratory data analysis", 1977, 2.5) widened on each
+ * side by ER_DISPARITY_MARGIN times their width
  * plus ER_DISPARITY_MARGIN_PX pixels (false inliers lying on their epipolar
  * lines inflate the raw range), with the fraction of the inliers inside it
  * and the centre of the percentiles.  On the gt-warped pairs it holds >= 99.1%
