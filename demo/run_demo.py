@@ -22,11 +22,14 @@ exit status is then 1, or 0 with --ipol (IPOL's convention: a non-zero
 status is a "runtime error" of the demo itself).
 
 Writes into DIR a fresh set of files (those of an earlier run into DIR are
-replaced or removed; no other file is touched): input_0.png, input_1.png,
-matches.txt, inliers.txt, F.txt, inputs_matches.png, one folder per method
-(H0.txt, H1.txt, rectified_0.png, rectified_1.png, original_0.png,
-original_1.png, composite.png), algo_info.txt (key=value lines, read by
-IPOL's results page), summary.json and index.html.
+replaced or removed; no other file is touched): input_0.png, input_1.png
+and their display copies input_k_preview.png, matches.txt, inliers.txt,
+F.txt, inputs_matches.png, one folder per method (H0.txt, H1.txt;
+preview_0.png, preview_1.png, original_0.png, original_1.png and
+composite.png at display size; rectified_0.png, rectified_1.png at full
+size - every method's when the inputs are at most 4 Mpx, else the
+recommended one's), algo_info.txt (key=value lines, read by IPOL's results
+page), summary.json and index.html.
 """
 import argparse
 import concurrent.futures
@@ -52,17 +55,30 @@ MATCH_MAX_PIXELS = 3000000
 # above, one at a time (each warp already uses both cores, and memory).
 CHAINS_IN_PARALLEL = 2
 PARALLEL_MAX_PIXELS = 4000000
-# The composites are for the page: reduced to this many pixels at most.
-COMPOSITE_MAX_PIXELS = 16000000
+# What the page shows is made at display size (ipol_description.json's
+# galleries, index.html): each rectified preview and original at most
+# PREVIEW_MAX_PIXELS, each composite at most COMPOSITE_MAX_PIXELS, resampled
+# once at that size (warp_epipolar --max-pixels) from display copies of the
+# inputs of at most SOURCE_MAX_PIXELS (to_png --max-pixels), not decoded
+# again from the full-size files.
+PREVIEW_MAX_PIXELS = 1000000
+COMPOSITE_MAX_PIXELS = 2000000
+SOURCE_MAX_PIXELS = 2000000
+# The full-size rectified pair (rectified_0.png, rectified_1.png: the
+# product a user downloads) is written for every method when both inputs are
+# at most this size; above, for the recommended method alone (12 Mpx: 20 MB
+# per pair and 3 CPU s; README.txt, LARGE IMAGES): --full-size all for all.
+FULL_SIZE_ALL_MAX_PIXELS = 4000000
 METHOD_FILES = ("H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "rectified_1.png",
+                "preview_0.png", "preview_1.png",
                 "original_0.png", "original_1.png", "composite.png", "map0.txt", "map1.txt",
                 "plain_0.png", "plain_1.png", "disparity.png", "disparity_preview.png", "lens.txt")
-# The disparity (OpenCV's semi-global matcher) runs on copies of the rectified
-# pair reduced to this many pixels: its memory grows with pixels x
-# disparities, and a preview needs no more (disparity --max-pixels); the
-# warp writes those copies directly (warp_epipolar --plain-max-pixels)
-DISPARITY_MAX_PIXELS = 1000000
-TOP_FILES = ("input_0.png", "input_1.png", "matches.txt", "inliers.txt", "F.txt", "lens.txt",
+# The disparity (OpenCV's semi-global matcher) runs on the previews without
+# their overlays (warp_epipolar --plain): its memory grows with pixels x
+# disparities, and a preview needs no more (disparity --max-pixels)
+DISPARITY_MAX_PIXELS = PREVIEW_MAX_PIXELS
+TOP_FILES = ("input_0.png", "input_1.png", "input_0_preview.png", "input_1_preview.png",
+             "matches.txt", "inliers.txt", "F.txt", "lens.txt",
              "inputs_matches.png", "algo_info.txt", "summary.json", "index.html",
              "demo_failure.txt")
 
@@ -328,20 +344,28 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
     if have_inl:
         km = prog.step("  %s: rectify_metrics" % name, t.rectify_metrics, i0, i1, f("H0.txt"),
                        f("H1.txt"), inl, lens=lens)
+    # the page's images at display size; the full-size pair comes later
+    # (write_full_size), for the methods that need it
+    full_input = lens is not None  # the lens model is the full image's
+    srcs = [((i0, i1)[k], None) if full_input else display_source(out, k) for k in (0, 1)]
+    psize = []
     for side in (0, 1):
-        prog.step("  %s: warp_epipolar %d" % (name, side), t.warp_epipolar,
-                  (i0, i1)[side], f("H%d.txt" % side), f("rectified_%d.png" % side),
-                  size=size, lines=LINES, inliers=inl if have_inl else None,
-                  side=side, original=f("original_%d.png" % side),
-                  plain=f("plain_%d.png" % side) if have_inl else None, lens=lens,
-                  plain_max_pixels=DISPARITY_MAX_PIXELS if have_inl else None)
+        kw = prog.step("  %s: warp_epipolar %d" % (name, side), t.warp_epipolar,
+                       srcs[side][0], f("H%d.txt" % side), f("preview_%d.png" % side),
+                       size=size, max_pixels=PREVIEW_MAX_PIXELS, source_size=srcs[side][1],
+                       lines=LINES, inliers=inl if have_inl else None, side=side,
+                       original=f("original_%d.png" % side),
+                       plain=f("plain_%d.png" % side) if have_inl else None, lens=lens)
+        psize.append([int(v) for v in kw["output_size"].split()])
+    entry["_full"] = {"lens": lens, "same": psize[0] == size and not srcs[0][1] and
+                      not srcs[1][1]}  # the preview is the full-size image
     if have_inl:
         entry["disparity"] = disparity(t, prog, out, d, lens, size)
     if lens:
         entry["lens"] = True
-    prog.step("  %s: compose_pair" % name, t.compose_pair, f("rectified_0.png"),
-              f("rectified_1.png"),
-              f("composite.png"), lines=LINES, max_pixels=COMPOSITE_MAX_PIXELS)
+    prog.step("  %s: compose_pair" % name, t.compose_pair, f("preview_0.png"),
+              f("preview_1.png"), f("composite.png"), lines=LINES,
+              max_pixels=COMPOSITE_MAX_PIXELS)
     entry.update({
         "status": "ok", "error": "",
         "H0": epirect.read_matrix(f("H0.txt")), "H1": epirect.read_matrix(f("H1.txt")),
@@ -376,9 +400,58 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
         entry["focals_px"] = epirect.floats(k["focals_px"])
 
 
+def display_source(out, k):
+    """(path, full size or None): the image a preview of image k is made from,
+    its display copy when that is a reduced one."""
+    full, copy = (os.path.join(out, "input_%d%s.png" % (k, x)) for x in ("", "_preview"))
+    size = epirect.png_size(full)
+    return (copy, list(size)) if epirect.png_size(copy) != size else (full, None)
+
+
+def display_copies(t, prog, out, summary):
+    """input_k_preview.png: the inputs at display size (the page, the previews)."""
+    for k in (0, 1):
+        src, dst = (os.path.join(out, "input_%d%s.png" % (k, x)) for x in ("", "_preview"))
+        im = summary["image%d" % k]
+        if im["w"] * im["h"] <= SOURCE_MAX_PIXELS:
+            shutil.copyfile(src, dst)
+        else:
+            prog.step("to_png %d (display copy)" % k, t.to_png, src, dst,
+                      max_pixels=SOURCE_MAX_PIXELS, compression=1)
+
+
+def write_full_size(t, prog, out, name, entry):
+    """The method's full-size rectified pair (with its lines and inliers), or
+    its preview copied when that is the full-size image already."""
+    d = os.path.join(out, name)
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    plan = entry["_full"]
+    inl = os.path.join(out, "inliers.txt")
+    for side in (0, 1):
+        if plan["same"]:
+            shutil.copyfile(f("preview_%d.png" % side), f("rectified_%d.png" % side))
+            continue
+        prog.step("  %s: warp_epipolar %d (full size)" % (name, side), t.warp_epipolar,
+                  os.path.join(out, "input_%d.png" % side), f("H%d.txt" % side),
+                  f("rectified_%d.png" % side), size=entry["output_size"], lines=LINES,
+                  inliers=inl if os.path.exists(inl) else None, side=side, lens=plan["lens"])
+    entry["full_size"] = True
+
+
+def full_size_methods(a, summary):
+    """The methods whose full-size pair is written: all when the inputs are
+    small (or --full-size all), else the recommended one alone."""
+    ok = [n for n, m in summary["methods"].items() if m["status"] == "ok" and "_full" in m]
+    pixels = max(summary["image%d" % k]["w"] * summary["image%d" % k]["h"] for k in (0, 1))
+    if a.full_size == "all" or pixels <= FULL_SIZE_ALL_MAX_PIXELS:
+        return ok
+    rec = (summary.get("recommendation") or {}).get("method")
+    return [rec] if rec in ok else []
+
+
 def disparity(t, prog, out, d, lens, size):
-    """The semi-global matcher on the rectified pair (without overlays, then
-    removed): its preview and figures, or the reason it could not run."""
+    """The semi-global matcher on the rectified previews without overlays
+    (then removed): its preview and figures, or the reason it could not run."""
     f = lambda n: os.path.join(d, n)  # noqa: E731
     sizes = [epirect.png_size(os.path.join(out, "input_%d.png" % k)) for k in (0, 1)]
     try:
@@ -434,9 +507,10 @@ def match_and_fit(t, prog, a, out, summary, need_f):
 def draw_matches(t, prog, out):
     """The input pair with all matches (outliers red, inliers green)."""
     f = lambda n: os.path.join(out, n)  # noqa: E731
-    prog.step("compose_pair (inputs)", t.compose_pair, f("input_0.png"), f("input_1.png"),
+    src = [display_source(out, k) for k in (0, 1)]
+    prog.step("compose_pair (inputs)", t.compose_pair, src[0][0], src[1][0],
               f("inputs_matches.png"), matches=f("matches.txt"), inliers=f("inliers.txt"),
-              max_pixels=COMPOSITE_MAX_PIXELS)
+              max_pixels=COMPOSITE_MAX_PIXELS, size0=src[0][1], size1=src[1][1])
 
 
 def algo_info(summary, messages):
@@ -452,6 +526,7 @@ def algo_info(summary, messages):
     for n in ALL_METHODS:
         m = s["methods"].get(n)
         items.append((n + "_ok", 1 if m and m["status"] == "ok" else 0))
+        items.append((n + "_full", 1 if m and m.get("full_size") else 0))
         items.append((n + "_disparity_ok", 1 if m and m["status"] == "ok" and
                       (m.get("disparity") or {}).get("valid_fraction") is not None else 0))
         if not m:
@@ -518,6 +593,7 @@ def run(a, out):
     for k in (0, 1):
         w, h = epirect.png_size(f("input_%d.png" % k))
         summary["image%d" % k] = {"w": w, "h": h}
+    display_copies(t, prog, out, summary)
     kf = match_and_fit(t, prog, a, out, summary, any(m != "calibrated" for m in methods))
     summary["inliers"] = int(kf.get("inliers", 0))
     summary["F"] = epirect.read_matrix(f("F.txt")) if os.path.exists(f("F.txt")) else None
@@ -552,6 +628,16 @@ def run(a, out):
     for m in summary["methods"].values():  # the inputs as the user knows them
         m["error"] = name_inputs(m.get("error", ""), out, a)
     verdict.judge(summary)
+    for name in full_size_methods(a, summary):
+        try:
+            write_full_size(t, prog, out, name, summary["methods"][name])
+        except epirect.ToolError as e:
+            summary["methods"][name]["full_size_error"] = name_inputs(e.message, out, a)
+            if crashed(e):
+                crashes.append(e)
+    for m in summary["methods"].values():
+        m.pop("_full", None)
+        m.setdefault("full_size", m.get("kind") == "polar" and m["status"] == "ok")
     messages = messages_of(summary)
     summary["messages"] = messages
     write_text(f("summary.json"), json.dumps(json_safe(summary), indent=1, allow_nan=False)
@@ -608,6 +694,10 @@ def parse_args(argv):
     ap.add_argument("--frame", default="valid", choices=["full", "valid", "input"],
                     help="framing of the rectified pair (default valid: every inlier, "
                          "no black border where possible, at the content's resolution)")
+    ap.add_argument("--full-size", default="auto", choices=["auto", "all"],
+                    help="the full-size rectified pairs: auto (default) for every method when "
+                         "the inputs are at most %d Mpx, else for the recommended one; all: "
+                         "for every method" % (FULL_SIZE_ALL_MAX_PIXELS // 1000000))
     ap.add_argument("--match-max-pixels", type=float, default=MATCH_MAX_PIXELS,
                     help="match on copies reduced to this many pixels per image "
                          "(default %d; 0: full size)" % MATCH_MAX_PIXELS)

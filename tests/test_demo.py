@@ -357,3 +357,60 @@ def test_output_folder_owned():
     assert demo(LEFT, RIGHT, "--out", w, "--method", "gluckman").returncode == 0
     assert not os.path.exists(os.path.join(w, "hartley", "H0.txt"))
     assert open(os.path.join(w, "notes.txt")).read() == "mine\n"
+
+
+def test_display_sizes_and_full_size_pairs():
+    """The page's images at display size, made from display copies of the
+    inputs, and the full-size pair: on a 2.5 Mpx pair (books upsampled) every
+    image the galleries show is within its budget, the full-size rectified
+    images are those warp_epipolar makes from the full inputs; above the
+    budget only the recommended method's pair is written."""
+    sys.path.insert(0, os.path.join(ROOT, "demo"))
+    import epirect
+    import run_demo
+    d = tmpdir()
+    big = []
+    for k, src in enumerate((LEFT, RIGHT)):
+        Hm = os.path.join(d, "up.txt")
+        with open(Hm, "w") as f:  # 3x about pixel centres
+            f.write("3 0 1\n0 3 1\n0 0 1\n")
+        big.append(os.path.join(d, "big%d.png" % k))
+        run("warp_epipolar", "--size", "1836", "1377", src, Hm, big[-1], check=0)
+    out = os.path.join(d, "out")
+    p = demo(big[0], big[1], "--out", out, "--method", "loop_zhang", "--frame", "input")
+    assert p.returncode == 0, p.stdout + p.stderr
+    s = strict_json(os.path.join(out, "summary.json"))
+    m = s["methods"]["loop_zhang"]
+    assert m["status"] == "ok" and m["full_size"], m
+    px = lambda f: epirect.png_size(os.path.join(out, f))  # noqa: E731
+    for k in (0, 1):
+        w, h = px("input_%d_preview.png" % k)
+        assert w * h <= run_demo.SOURCE_MAX_PIXELS and w < 1836, (w, h)
+        w, h = px("loop_zhang/preview_%d.png" % k)
+        assert w * h <= run_demo.PREVIEW_MAX_PIXELS and w < m["output_size"][0], (w, h)
+        assert px("loop_zhang/original_%d.png" % k) == px("input_%d_preview.png" % k)
+        assert list(px("loop_zhang/rectified_%d.png" % k)) == m["output_size"]
+        # the full-size image: the warp of the full input, byte for byte
+        ref = os.path.join(d, "ref%d.png" % k)
+        run("warp_epipolar", "--size", *m["output_size"], "--lines", run_demo.LINES,
+            "--inliers", os.path.join(out, "inliers.txt"), "--side", k,
+            os.path.join(out, "input_%d.png" % k), os.path.join(out, "loop_zhang",
+                                                                "H%d.txt" % k), ref, check=0)
+        with open(ref, "rb") as a, open(os.path.join(out, "loop_zhang",
+                                                     "rectified_%d.png" % k), "rb") as b:
+            assert a.read() == b.read(), k
+    for f in ("inputs_matches.png", "loop_zhang/composite.png"):
+        w, h = px(f)
+        assert w * h <= run_demo.COMPOSITE_MAX_PIXELS + 4 * h, (f, w, h)
+    # the rule above the budget: the recommended method alone, or none
+    class A:
+        full_size = "auto"
+    big_s = {"image0": {"w": 4000, "h": 3000}, "image1": {"w": 4000, "h": 3000},
+             "methods": {n: {"status": "ok", "_full": {}} for n in ("hartley", "loop_zhang")},
+             "recommendation": {"method": "loop_zhang"}}
+    assert run_demo.full_size_methods(A, big_s) == ["loop_zhang"]
+    big_s["recommendation"] = {"method": None}
+    assert run_demo.full_size_methods(A, big_s) == []
+    A.full_size = "all"
+    assert run_demo.full_size_methods(A, big_s) == ["hartley", "loop_zhang"]
+    shutil.rmtree(d)

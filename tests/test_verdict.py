@@ -73,6 +73,19 @@ def test_every_threshold_both_sides():
         li, lo = level(inside), level(outside)
         assert verdict._RANK[li] < verdict._RANK[lv], (inside, li)
         assert lo == lv, (outside, lo, lv)
+    # matched on copies reduced by 2: every pixel threshold doubles (precision
+    # 3 < 3.5 < 6 px: usable, not unusable; rows error 3.5 px < min(3 e, 2 s) = 4)
+    half = {"matched_size0": [320, 240], "matched_size1": [320, 240],
+            "image1": {"w": 640, "h": 480}}
+    assert verdict.match_scale(summary(**half)) == 2
+    assert level(summary(precision_px=3.5)) == "unusable"
+    assert level(summary(precision_px=3.5, **half)) == "usable"
+    assert level(summary(precision_px=6.01, **half)) == "unusable"
+    assert level(summary(precision_px=2.9, **half)) == "good"
+    m = good_method()
+    m["rect_error_px"] = {"rms": 3.5}
+    assert level(summary(precision_px=1.5, methods={"loop_zhang": m})) == "unusable"
+    assert level(summary(precision_px=1.5, methods={"loop_zhang": m}, **half)) == "usable"
     # the quasi-Euclidean focal on a bound of its search ((w + h) / 3 = 373.3)
     for f, lv in ((373.4, "usable"), (380.0, "good"), (3360.0, "usable"), (3000.0, "good")):
         m = good_method()

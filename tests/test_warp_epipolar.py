@@ -280,3 +280,66 @@ def test_extreme_shrink_bounded():
                            capture_output=True, text=True, timeout=60)
         assert p.returncode == 0, p.stderr
         assert os.path.getsize(out) > 0
+
+
+def test_reduced_output_and_reduced_source():
+    """--max-pixels resamples once at the reduced size (S^-1 H, pixel centres);
+    --source-size reads a reduced copy (to_png --max-pixels) as the full image
+    through H R; the crosses (full-size coordinates) land where they belong."""
+    d = tmpdir()
+    src = make_smooth(d)
+    Hm = os.path.join(d, "T.txt")
+    write_matrix(Hm, [[1, 0, 0.5], [0, 1, 0.25], [0, 0, 1]])
+    pts = os.path.join(d, "inl.txt")
+    with open(pts, "w") as f:
+        f.write("60 40 60 40\n")
+    out = os.path.join(d, "small.png")
+    k = kv(run(PROG, "--max-pixels", str(W * H // 4), src, Hm, out, check=0).stdout)
+    assert k["output_size"] == "48 36", k
+    w, h, c, px = read_png(out)
+    assert (w, h, c) == (48, 36, 1)
+    # the same as the full output reduced afterwards (to_png --max-pixels:
+    # the same Gaussian prefilter and pixel centres); half a pixel off would
+    # be 5 grey levels on this image
+    full, ref = os.path.join(d, "full.png"), os.path.join(d, "ref.png")
+    run(PROG, src, Hm, full, check=0)
+    run("to_png", "--max-pixels", str(W * H // 4), full, ref, check=0)
+    _, _, _, r = read_png(ref)
+    worst = max(abs(px[y * w + x] - r[y * w + x]) for y in range(3, h - 3)
+                for x in range(3, w - 3))
+    assert worst <= 2, worst
+    # the cross of (60, 40): full output (60.5, 40.25), reduced (30, 19.9)
+    run(PROG, "--max-pixels", str(W * H // 4), "--inliers", pts, src, Hm, out, check=0)
+    w, h, c, px = read_png(out)
+    assert c == 3 and px[3 * (20 * w + 30) + 1] > 200 and px[3 * (20 * w + 30)] < 80
+    # a reduced copy read as the full image: close to the warp of the full one
+    copy = os.path.join(d, "copy.png")
+    k = kv(run("to_png", "--max-pixels", str(W * H // 4), src, copy, check=0).stdout)
+    assert (k["width"], k["height"], k["source_size"]) == ("48", "36", "%d %d" % (W, H))
+    viacopy = os.path.join(d, "viacopy.png")
+    k = kv(run(PROG, "--source-size", str(W), str(H), "--inliers", pts, copy, Hm, viacopy,
+               check=0).stdout)
+    assert k["output_size"] == "%d %d" % (W, H)
+    w, h, c, b = read_png(viacopy)
+    assert (w, h, c) == (W, H, 3)
+    # the same as the copy warped by T R, R its pixels to the full image's
+    # written out by hand: x = 2 (x' + 1/2) - 1/2 = 2 x' + 1/2
+    TR = os.path.join(d, "TR.txt")
+    write_matrix(TR, [[2, 0, 0.5 + 0.5], [0, 2, 0.5 + 0.25], [0, 0, 1]])
+    byhand = os.path.join(d, "byhand.png")
+    run(PROG, "--size", str(W), str(H), copy, TR, byhand, check=0)
+    _, _, _, a = read_png(byhand)
+    worst = max(abs(a[y * W + x] - b[3 * (y * W + x)]) for y in range(H) for x in range(W)
+                if abs(x - 60) > 8 or abs(y - 40) > 8)
+    assert worst <= 1, worst
+    assert b[3 * (40 * W + 60) + 1] > 200 and b[3 * (40 * W + 60)] < 80  # the cross
+    # refused: a copy larger than the size it claims, and a lens with a copy
+    assert_error(run(PROG, "--source-size", "20", "20", copy, Hm, viacopy), PROG, 1,
+                 "smaller than")
+    lens = os.path.join(d, "lens.txt")
+    with open(lens, "w") as f:
+        f.write("division 0 48 36 60\ndivision 0 48 36 60\n")
+    assert_error(run(PROG, "--source-size", str(W), str(H), "--lens", lens, copy, Hm,
+                     viacopy), PROG, 1, "--lens")
+    for n in ("small.png", "copy.png", "full.png", "ref.png", "viacopy.png", "byhand.png"):
+        os.remove(os.path.join(d, n))

@@ -152,5 +152,5 @@ class Tools:
     def fit_fundamental(self, matches, F, normalization=True):
         return self.call("fit_fundamental", matches, F, no_normalization=not normalization)
 
-    def to_png(self, src, out):
-        return self.call("to_png", src, out)
+    def to_png(self, src, out, **options):
+        return self.call("to_png", src, out, **options)

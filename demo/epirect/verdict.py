@@ -24,6 +24,13 @@ test below gives a reason and a level; the verdict is the worst level.
     3 (w + h), within 1%)                                     -> usable
   dense matching (disparity): matched fraction < 0.1 -> usable
 
+Every length in pixels above (precision, rows errors, the 2 px and 1 px
+limits) is one of the images SIFT matched: when the matches were found on
+reduced copies (run_demo.py --match-max-pixels; a 12 Mpx pair is matched at
+3 Mpx), the figures in the inputs' pixels are divided by the reduction s
+before the comparison (SIFT's localisation error grows with s), and printed
+as they are.
+
 The recommendation: the best verdict, and among equal verdicts the first of
 PREFERENCE: the calibrated method when cameras are given (metric, exact),
 then Loop-Zhang (no shear; lowest bad-pixel rate of the matcher on gt-warped,
@@ -41,24 +48,36 @@ def _finite(v):
     return v is not None and isinstance(v, (int, float)) and math.isfinite(v)
 
 
+def match_scale(summary):
+    """s >= 1: how much larger the inputs are than the copies SIFT matched
+    (the larger of the two images' and axes' ratios; 1 without a record)."""
+    s = 1.0
+    for k in (0, 1):
+        im, ms = summary.get("image%d" % k) or {}, summary.get("matched_size%d" % k) or []
+        if len(ms) == 2 and ms[0] > 0 and ms[1] > 0 and im.get("w") and im.get("h"):
+            s = max(s, im["w"] / float(ms[0]), im["h"] / float(ms[1]))
+    return s
+
+
 def f_reasons(summary):
     """The reasons that concern F, with their levels."""
     out = []
     n, m = summary.get("inliers", 0), summary.get("matches", 0)
     prec = summary.get("precision_px")
+    s = match_scale(summary)
     if n < 15:
         out.append((UNUSABLE, "only %d inliers: F is not determined" % n))
     elif n < 40:
         out.append((USABLE, "%d inliers only: F is weakly determined" % n))
     if m and n / m < 0.3:
         out.append((USABLE, "%.0f%% of the matches are inliers" % (100.0 * n / m)))
-    if _finite(prec) and prec > 3:
+    if _finite(prec) and prec > 3 * s:
         out.append((UNUSABLE, "ORSA's precision is %.1f px: the matches do not fit one "
                     "epipolar geometry" % prec))
-    elif _finite(prec) and prec > 1.5:
+    elif _finite(prec) and prec > 1.5 * s:
         out.append((USABLE, "ORSA's precision is %.1f px" % prec))
     unc = summary.get("rows_uncertainty_corner_px")
-    if _finite(unc) and unc > 1:
+    if _finite(unc) and unc > 1 * s:
         out.append((USABLE, "F's predicted rows error reaches %.1f px at the corners" % unc))
     return out
 
@@ -67,14 +86,15 @@ def method_reasons(summary, name, m):
     """The reasons of one method's result (F's excepted)."""
     out = []
     prec = summary.get("precision_px")
-    e = max(0.3, prec if _finite(prec) else 0.3)
+    s = match_scale(summary)
+    e = max(0.3 * s, prec if _finite(prec) else 0.3 * s)
     rms = (m.get("rect_error_px") or {}).get("rms")
     if name == "polar" and _finite(m.get("rect_error_input_rms_px")):
         # polar rows are angles: near the epipole a row is less than a pixel
         # of the original, far from it more - its error in image 0's pixels
         rms = m["rect_error_input_rms_px"]
     if _finite(rms):
-        if rms > min(3 * e, 2):
+        if rms > min(3 * e, 2 * s):
             out.append((UNUSABLE, "rows error %.2f px on the inliers" % rms))
         elif rms > 1.5 * e:
             out.append((USABLE, "rows error %.2f px on the inliers" % rms))

@@ -13,7 +13,7 @@
 #define PROG "compose_pair"
 
 typedef struct {
-    int lines, gap, level;
+    int lines, gap, level, size[2][2];
     double max_pixels;
     const char *matches, *inliers;
 } opts_t;
@@ -34,6 +34,16 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         if (er_png_read_size(&w[k], &h[k], pos[k], err) != ER_OK)
             goto done;
     er_compose_plan(&L, w[0], h[0], w[1], h[1], o->gap, o->max_pixels);
+    for (k = 0; k < 2; k++) /* reduced copies: their reductions compose (er_reduce.h) */
+        if (o->size[k][0] > 0) {
+            if (o->size[k][0] < w[k] || o->size[k][1] < h[k]) {
+                er_fail(err, ER_ERR_USAGE, "--size%d %d %d is smaller than %s (%dx%d)", k,
+                        o->size[k][0], o->size[k][1], pos[k], w[k], h[k]);
+                goto done;
+            }
+            L.sx[k] *= (double)o->size[k][0] / w[k];
+            L.sy[k] *= (double)o->size[k][1] / h[k];
+        }
     cv = er_canvas_new(L.W, L.H, err);
     if (!cv)
         goto done;
@@ -75,6 +85,11 @@ int main(int argc, char **argv)
         {"matches", ER_OPT_STRING, &o.matches, NULL, 0, 0, NULL, "FILE",
          "crosses at both points of these matches (x0 y0 x1 y1 of the two images)", 'i'},
         ER_OPT_INLIERS(&o.inliers),
+        {"size0", ER_OPT_INT2, o.size[0], "0 0", 0, 1e6, NULL, "W H",
+         "left.png is a reduced copy (to_png --max-pixels) of a W x H image: the matches' "
+         "x0 y0 are in that image's pixels (0 0 = left.png is the image)", 0},
+        {"size1", ER_OPT_INT2, o.size[1], "0 0", 0, 1e6, NULL, "W H",
+         "the same for right.png and x1 y1", 0},
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
          "reduce both images by one factor (Gaussian prefilter) so that the composite "
          "has at most P pixels (0 = full size)", 0},

@@ -246,5 +246,6 @@ int main(int argc, char **argv)
         opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio",
         "matcher keypoints0 keypoints1 matches matched_size0 matched_size1 "
         "refined rejected refined_median_move_px"};
+    er_sift_keep_memory();
     return er_cli_run(&cli, argc, argv, body, &o);
 }

@@ -6,31 +6,51 @@
 #include "er_cli.h"
 #include "er_decode.h"
 #include "er_png.h"
+#include "er_reduce.h"
 
 #define PROG "to_png"
 
+typedef struct {
+    double max_pixels;
+    int level;
+} opts_t;
+
 static int run(char **pos, int npos, void *ctx, er_error *err)
 {
-    er_image *im = NULL;
+    const opts_t *o = ctx;
+    er_image *im = NULL, *red = NULL;
+    int w, h, rc = ER_ERR;
     (void)npos;
-    (void)ctx;
-    if (er_decode_image(&im, pos[0], err) != ER_OK ||
-        er_png_write(pos[1], im, 6, err) != ER_OK) {
-        er_image_delete(im);
+    if (er_decode_image(&im, pos[0], err) != ER_OK)
         return ER_ERR;
-    }
-    printf("width=%d\nheight=%d\nchannels=%d\n", im->w, im->h, im->c);
+    er_reduce_size(im->w, im->h, o->max_pixels > 0 ? o->max_pixels : 1e18, &w, &h);
+    if ((w == im->w && h == im->h) || (red = er_reduce(im, w, h, err)) != NULL)
+        rc = er_png_write(pos[1], red ? red : im, o->level, err);
+    if (rc == ER_OK)
+        printf("width=%d\nheight=%d\nchannels=%d\nsource_size=%d %d\n", w, h, im->c, im->w,
+               im->h);
     er_image_delete(im);
-    return ER_OK;
+    er_image_delete(red);
+    return rc;
 }
 
 int main(int argc, char **argv)
 {
+    opts_t o;
+    const er_opt opts[] = {
+        {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
+         "write a copy reduced to at most P pixels (Gaussian prefilter, pixel centres: "
+         "er_reduce.h), e.g. for display (0 = the image's own size)", 0},
+        {"compression", ER_OPT_INT, &o.level, "6", 0, 9, NULL, "L",
+         "PNG (zlib) compression level (6: a conversion is kept; the programs' outputs use 1)",
+         0},
+    };
     const er_cli cli = {
         PROG, "in.img out.png", "Convert an image (JPEG, TIFF, BMP, ...) to PNG.",
         "  in.img   any image OpenCV's imgcodecs decodes\n"
         "  out.png  output, 8-bit grey or RGB\n"
-        "stdout: width=, height=, channels=\n",
-        NULL, 0, 2, 2, "io", "width height channels"};
-    return er_cli_run(&cli, argc, argv, run, NULL);
+        "stdout: width=, height=, channels= (of out.png), source_size=W H (in.img's)\n",
+        opts, (int)(sizeof opts / sizeof *opts), 2, 2, "io",
+        "width height channels source_size"};
+    return er_cli_run(&cli, argc, argv, run, &o);
 }

@@ -25,8 +25,8 @@
 #define PROG "warp_epipolar"
 
 typedef struct {
-    int size[2], lines, side, noaa, supersample, level, threads, timing;
-    double fill, plain_max_pixels;
+    int size[2], source_size[2], lines, side, noaa, supersample, level, threads, timing;
+    double fill, plain_max_pixels, max_pixels;
     const char *interp, *mask, *matches, *inliers, *original, *plain, *lens;
 } opts_t;
 
@@ -53,6 +53,51 @@ typedef struct {
     int have_lens;  /* its lambda is not 0 */
 } warp_run;
 
+/* The points of image `side` of n matches through the homography A. */
+static void map_matches(er_match *m, int n, int side, const double *A)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        double *x = side ? &m[i].x1 : &m[i].x0, *y = side ? &m[i].y1 : &m[i].y0;
+        er_homog_apply(x, y, A, *x, *y);
+    }
+}
+
+/* The reductions (er_reduce.h), folded into r->H so that it maps the
+ * input file's pixels to the output file's: with --source-size the input is
+ * a reduced copy, H R (R: the copy's pixels to the full image's), and the
+ * matches are taken to the copy by R^-1; with --max-pixels the output is
+ * reduced, S^-1 H (S: the reduced output's pixels to the full output's). */
+static int stage_scales(warp_run *r, er_error *err)
+{
+    const opts_t *o = r->o;
+    double S[9], Si[9], T[9];
+    int w, h;
+    if (o->source_size[0] > 0) {
+        if (o->source_size[0] < r->in->w || o->source_size[1] < r->in->h)
+            return er_fail(err, ER_ERR_USAGE, "--source-size %d %d is smaller than %s (%dx%d)",
+                           o->source_size[0], o->source_size[1], r->pos[0], r->in->w,
+                           r->in->h);
+        er_reduce_matrix(S, o->source_size[0], o->source_size[1], r->in->w, r->in->h);
+        er_mat3_inverse(Si, S);
+        er_mat3_mul(T, r->H, S);
+        memcpy(r->H, T, sizeof T);
+        map_matches(r->m, r->nm, o->side, Si);
+        map_matches(r->inl, r->ni, o->side, Si);
+    }
+    if (o->max_pixels > 0) {
+        er_reduce_size(r->W, r->Hh, o->max_pixels, &w, &h);
+        er_reduce_matrix(S, r->W, r->Hh, w, h);
+        er_mat3_inverse(Si, S);
+        er_mat3_mul(T, Si, r->H);
+        memcpy(r->H, T, sizeof T);
+        r->W = w;
+        r->Hh = h;
+    }
+    er_mat3_normalize(r->H);
+    return ER_OK;
+}
+
 /* The homography, the overlay files, the image, the output size. */
 static int stage_read(warp_run *r, er_error *err)
 {
@@ -62,6 +107,9 @@ static int stage_read(warp_run *r, er_error *err)
     er_mat3_normalize(r->H); /* any scale: 1e300 H is H */
     if (!er_mat3_inverse(r->Hi, r->H))
         return er_fail(err, ER_ERR, "%s: the homography is singular", r->pos[1]);
+    if (o->source_size[0] > 0 && o->lens)
+        return er_fail(err, ER_ERR_USAGE, "--source-size does not go with --lens (the lens is "
+                       "that of the full image)");
     if ((o->matches && er_matches_read(&r->m, NULL, &r->nm, o->matches, err) != ER_OK) ||
         (o->inliers && er_matches_read(&r->inl, NULL, &r->ni, o->inliers, err) != ER_OK) ||
         er_png_read(&r->in, r->pos[0], err) != ER_OK)
@@ -73,9 +121,13 @@ static int stage_read(warp_run *r, er_error *err)
         r->L = L[o->side];
         r->have_lens = !er_lens_is_pinhole(&L[o->side]);
     }
-    r->W = o->size[0] > 0 ? o->size[0] : r->in->w;
-    r->Hh = o->size[1] > 0 ? r->o->size[1] : r->in->h;
-    return er_image_check_size(r->W, r->Hh, err);
+    r->W = o->size[0] > 0 ? o->size[0] : o->source_size[0] > 0 ? o->source_size[0] : r->in->w;
+    r->Hh = o->size[1] > 0 ? o->size[1] : o->source_size[1] > 0 ? o->source_size[1] : r->in->h;
+    if (er_image_check_size(r->W, r->Hh, err) != ER_OK || stage_scales(r, err) != ER_OK)
+        return ER_ERR;
+    if (!er_mat3_inverse(r->Hi, r->H))
+        return er_fail(err, ER_ERR, "%s: the homography is singular", r->pos[1]);
+    return ER_OK;
 }
 
 static double now(void)
@@ -303,6 +355,14 @@ int main(int argc, char **argv)
          "interpolation: bilinear, Keys bicubic (a=-0.5), quintic B-spline", 0},
         {"fill", ER_OPT_DOUBLE, &o.fill, "0", 0, 255, NULL, "V",
          "value of the pixels that map outside the input", 0},
+        {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
+         "write the output reduced to at most P pixels (a preview): resampled once at that "
+         "size through S^-1 H, S the reduction (pixel centres, er_reduce.h); lines and "
+         "crosses drawn at that size (0 = the full output)", 0},
+        {"source-size", ER_OPT_INT2, o.source_size, "0 0", 0, 1e6, NULL, "W H",
+         "im.png is a reduced copy (to_png --max-pixels) of a W x H image: H.txt, --matches "
+         "and --inliers are in the full image's pixels, --size is the full output's "
+         "(0 0 = im.png is the image itself)", 0},
         {"plain-max-pixels", ER_OPT_DOUBLE, &o.plain_max_pixels, "0", 0, 1e9, NULL, "P",
          "--plain at most P pixels: a larger output is written grey and reduced (Gaussian "
          "prefilter), a matcher's copy (0 = the output itself)", 0},

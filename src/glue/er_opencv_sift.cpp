@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <numeric>
 #include <thread>
 #include <vector>
@@ -96,11 +99,14 @@ extern "C" int er_sift_detect_pair(er_features **out0, er_features **out1,
     er_error_clear(&e0);
     er_error_clear(&e1);
     try {
+        if ((long)grey0->w * grey0->h > ER_SIFT_PARALLEL_MAX_PIXELS ||
+            (long)grey1->w * grey1->h > ER_SIFT_PARALLEL_MAX_PIXELS)
+            throw 0; /* one after the other */
         std::thread t([&] { r1 = er_sift_detect(out1, grey1, max_features, &e1); });
         r0 = er_sift_detect(out0, grey0, max_features, &e0);
         t.join();
     } catch (...) {
-        // no thread available: sequentially
+        // large images, or no thread available: sequentially
         if (!*out0) r0 = er_sift_detect(out0, grey0, max_features, &e0);
         if (!*out1) r1 = er_sift_detect(out1, grey1, max_features, &e1);
     }
@@ -112,6 +118,17 @@ extern "C" int er_sift_detect_pair(er_features **out0, er_features **out1,
                        r0 != ER_OK ? e0.msg : e1.msg);
     }
     return ER_OK;
+}
+
+extern "C" void er_sift_keep_memory(void)
+{
+#ifdef __GLIBC__
+    // Allocations of any size from the heap, and the heap never trimmed
+    // (both thresholds at 1 GB: glibc's maximum for the mmap one on 64 bits
+    // is larger, and beyond the images this program accepts).
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
 }
 
 // ---- approximate matching (er_flann.h) ----

@@ -31,13 +31,28 @@ extern "C" {
 int er_sift_detect(er_features **out, const er_image *grey, int max_features,
                    er_error *err);
 
-/* The same for two images at once, computed concurrently (one thread per
- * image; both cores of a small machine are used).  On failure both outputs
- * are NULL and err names the image (0 or 1) that failed. */
+/* Above this many pixels in either image, er_sift_detect_pair detects one
+ * image after the other: OpenCV's SIFT already runs its own loops on both
+ * cores, and two scale spaces at once double the peak memory (12 Mpx pair:
+ * 5.0 GB concurrently against 2.9 GB one after the other, and no faster;
+ * scripts/bench_sift.py).  Below, two threads win a little wall time. */
+#define ER_SIFT_PARALLEL_MAX_PIXELS 1000000L
+
+/* The same for two images, concurrently (one thread per image) when both
+ * are at most ER_SIFT_PARALLEL_MAX_PIXELS, else one after the other.  On
+ * failure both outputs are NULL and err names the image (0 or 1) that
+ * failed. */
 int er_sift_detect_pair(er_features **out0, er_features **out1,
                         const er_image *grey0, const er_image *grey1,
                         int max_features, er_error *err);
 
+/* Ask the C library to keep freed memory for the next allocation instead of
+ * returning it to the system (glibc's mallopt; nothing elsewhere).  OpenCV's
+ * SIFT allocates and frees its scale space at every image and octave, and
+ * each fresh mapping is paid again in page faults: on a 12 Mpx pair this
+ * halves them (1.6 M to 0.84 M) and the system time with them.  A process
+ * setting, for the main of a program that detects (sift_match). */
+void er_sift_keep_memory(void);
 
 #ifdef __cplusplus
 }

@@ -133,3 +133,16 @@ er_image *er_reduce(const er_image *im, int w_out, int h_out, er_error *err)
     free(ty.wt);
     return out;
 }
+
+void er_reduce_matrix(double *S, int w, int h, int w_red, int h_red)
+{
+    const double sx = (double)w / w_red, sy = (double)h / h_red;
+    int k;
+    for (k = 0; k < 9; k++)
+        S[k] = 0;
+    S[0] = sx;
+    S[2] = 0.5 * sx - 0.5;
+    S[4] = sy;
+    S[5] = 0.5 * sy - 0.5;
+    S[8] = 1;
+}

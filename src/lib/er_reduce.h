@@ -38,6 +38,12 @@ static inline double er_reduce_to_full(double x, double s)
     return (x + 0.5) * s - 0.5;
 }
 
+/* The same as a homography (row-major 3x3): S maps the pixels of a
+ * w_red x h_red reduction back to those of its w x h original,
+ * x = sx (x' + 1/2) - 1/2 with sx = w / w_red (and y likewise); its inverse
+ * maps the original to the reduction. */
+void er_reduce_matrix(double *S, int w, int h, int w_red, int h_red);
+
 #ifdef __cplusplus
 }
 #endif
