@@ -233,9 +233,12 @@ def test_results_page_in_browser():
                         "bad.push(im[i].getAttribute('src'));}"
                         "var r=document.getElementById('recommendation');"
                         "var pos=r?Math.round(r.getBoundingClientRect().bottom):-1;"
+                        "var c=document.querySelector('.card');"
+                        "var card=c?(c.className+'@'+Math.round(c.getBoundingClientRect().top)"
+                        "+'#'+c.querySelector('a').getAttribute('href')):'none';"
                         "document.title=(bad.length?"
                         "'IMAGES BROKEN: '+bad.join(' '):'images ok: '+im.length)+"
-                        "' recommendation-bottom: '+pos;});"
+                        "' first-card: '+card+' recommendation-bottom: '+pos;});"
                         "</script></body>")
     with open(check, "w") as f:
         f.write(html)
@@ -254,6 +257,15 @@ def test_results_page_in_browser():
     # (--dump-dom lays the page out at the default 800x600: as strict)
     bottom = int(m.group(1).split("recommendation-bottom: ")[1])
     assert 0 < bottom <= 600, m.group(1)
+    # a card per result, the recommended one first, its top in the first screen
+    card = m.group(1).split("first-card: ")[1].split()
+    rec = strict_json(os.path.join(out, "summary.json"))["recommendation"]["method"]
+    assert card[0] == "card" and card[1].startswith("rec@"), m.group(1)
+    top, href = card[1][4:].split("#", 1)
+    assert 0 < int(top) <= 600 and href == "#" + rec, m.group(1)
+    assert html.count("<div class='card'>") + html.count("<div class='card rec'>") == sum(
+        1 for v in strict_json(os.path.join(out, "summary.json"))["methods"].values()
+        if v["status"] == "ok")
     assert html.count("disparity_preview.png") >= 2, "no disparity preview on the page"
     assert int(m.group(1).split(": ")[1].split()[0]) >= 10
     shot_dir = os.path.join(BUILD, "screenshots")

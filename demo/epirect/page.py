@@ -72,6 +72,29 @@ def _disparity(n, m):
                dp["matched_size"][1], n, n, n))
 
 
+def _cards(summary, ok):
+    """One card per result, the recommended first, then the verdicts' order:
+    the rectified pair at preview size, its verdict, three key figures."""
+    rec = (summary.get("recommendation") or {}).get("method")
+    rank = {"good": 0, "usable": 1, "unusable": 2}
+    order = sorted(ok, key=lambda n: (n != rec, rank.get(_level(summary["methods"][n]), 3)))
+    b = ["<div class='cards'>"]
+    for n in order:
+        m = summary["methods"][n]
+        orth = [abs(a - 90) for a in m.get("orthogonality_deg", []) if a == a]
+        dp = (m.get("disparity") or {}).get("valid_fraction")
+        b.append("<div class='card%s'><a href='#%s'><img src='%s/composite.png' alt='%s'></a>"
+                 "<div><b>%s</b>%s: <span class='v-%s'>%s</span><br>rows error %s px RMS; "
+                 "shear %s deg; dense matcher %s</div></div>" % (
+                     " rec" if n == rec else "", n, n, _e(TITLES[n]), _e(TITLES[n]),
+                     " (recommended)" if n == rec else "", _level(m), _level(m),
+                     _num(m["rect_error_px"]["rms"], "%.3f"),
+                     _num(max(orth) if orth else None, "%.1f"),
+                     "%.0f%% matched" % (100 * dp) if dp is not None else "-"))
+    b.append("</div>")
+    return "".join(b)
+
+
 def render(out, summary, lines):
     """The page's HTML for the summary of a run written into out."""
     methods = summary["methods"]
@@ -112,6 +135,8 @@ def render(out, summary, lines):
         else:
             b.append("<div class='recommend none' id='recommendation'><b>%s.</b></div>"
                      % _e(rec["reason"][:1].upper() + rec["reason"][1:]))
+    if ok:
+        b.append(_cards(s, ok))
     if os.path.exists(os.path.join(out, "inputs_matches.png")):
         b.append("<h2>Input pair and matches (inliers green, outliers red)</h2>"
                  "<img src='inputs_matches.png' alt='input pair'>")
