@@ -276,17 +276,22 @@ def rectify_polar(t, prog, out, entry):
     d = os.path.join(out, "polar")
     os.makedirs(d, exist_ok=True)
     f = lambda n: os.path.join(d, n)  # noqa: E731
-    i0, i1 = os.path.join(out, "input_0.png"), os.path.join(out, "input_1.png")
+    srcs = [display_source(out, k) for k in (0, 1)]
+    reduced = bool(srcs[0][1] or srcs[1][1])  # on display copies: a preview
     t0 = time.time()
-    k = prog.step("rectify_polar", t.rectify_polar, i0, i1, os.path.join(out, "F.txt"),
-                  os.path.join(out, "inliers.txt"), f("rectified_0.png"), f("rectified_1.png"),
-                  f("map0.txt"), f("map1.txt"), lines=LINES, composite=f("composite.png"),
+    k = prog.step("rectify_polar", t.rectify_polar, srcs[0][0], srcs[1][0],
+                  os.path.join(out, "F.txt"), os.path.join(out, "inliers.txt"),
+                  f("preview_0.png"), f("preview_1.png"), None if reduced else f("map0.txt"),
+                  None if reduced else f("map1.txt"), lines=LINES, composite=f("composite.png"),
                   composite_max_pixels=COMPOSITE_MAX_PIXELS, disparity=f("disparity.png"),
-                  disparity_preview=f("disparity_preview.png"))
+                  disparity_preview=f("disparity_preview.png"),
+                  disparity_max_pixels=DISPARITY_MAX_PIXELS, source_size0=srcs[0][1],
+                  source_size1=srcs[1][1])
+    entry["_full"] = {"same": not reduced, "polar": True}
     seconds = time.time() - t0  # the composite included: made from the images in memory
     nan = float("nan")
     entry.update({
-        "status": "ok", "error": "", "kind": "polar",
+        "status": "ok", "error": "", "kind": "polar", "on_display_copies": reduced,
         "output_size": [int(v) for v in k["output_size0"].split()],
         "output_size1": [int(v) for v in k["output_size1"].split()],
         "rect_error_px": {"mean": nan, "rms": float(k.get("rect_error_rms_px", "nan")),
@@ -427,6 +432,16 @@ def write_full_size(t, prog, out, name, entry):
     f = lambda n: os.path.join(d, n)  # noqa: E731
     plan = entry["_full"]
     inl = os.path.join(out, "inliers.txt")
+    if plan.get("polar") and not plan["same"]:  # its own resampling, at full size
+        k = prog.step("  polar: rectify_polar (full size)", t.rectify_polar,
+                      os.path.join(out, "input_0.png"), os.path.join(out, "input_1.png"),
+                      os.path.join(out, "F.txt"), inl, f("rectified_0.png"),
+                      f("rectified_1.png"), f("map0.txt"), f("map1.txt"), lines=LINES)
+        entry["output_size"] = [int(v) for v in k["output_size0"].split()]
+        entry["output_size1"] = [int(v) for v in k["output_size1"].split()]
+        entry["on_display_copies"] = False
+        entry["full_size"] = True
+        return
     for side in (0, 1):
         if plan["same"]:
             shutil.copyfile(f("preview_%d.png" % side), f("rectified_%d.png" % side))
@@ -637,7 +652,7 @@ def run(a, out):
                 crashes.append(e)
     for m in summary["methods"].values():
         m.pop("_full", None)
-        m.setdefault("full_size", m.get("kind") == "polar" and m["status"] == "ok")
+        m.setdefault("full_size", False)
     messages = messages_of(summary)
     summary["messages"] = messages
     write_text(f("summary.json"), json.dumps(json_safe(summary), indent=1, allow_nan=False)

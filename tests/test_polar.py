@@ -150,6 +150,38 @@ def test_true_F_is_exact():
     assert w * h <= 4 * W * H, k
 
 
+def test_reduced_copies():
+    """--source-size0/1: the polar rectification of reduced copies (to_png
+    --max-pixels), F and the matches given in the full images' pixels: the
+    true F stays exact (F' = S1^T F S0), the epipole and the sizes scale by the
+    reduction, the input-pixel error is in the full images' pixels."""
+    s = scene()
+    d = tmpdir()
+    copies = []
+    for k in (0, 1):
+        copies.append(os.path.join(d, "c%d.png" % k))
+        run("to_png", "--max-pixels", W * H // 4, s["im%d" % k], copies[-1], check=0)
+    full = polar(s["im0"], s["im1"], s["F"], s["dense"], d)
+    k = polar(copies[0], copies[1], s["F"], s["dense"], d, "--source-size0", W, H,
+              "--source-size1", W, H)
+    assert int(k["inliers_located"]) >= 0.98 * s["n"], k
+    assert int(k["orientation_conflicts"]) == 0, k
+    assert float(k["rect_error_input_rms_px"]) <= 0.2, k
+    # the epipole in the copy's pixels: (e + 1/2) / 2 - 1/2
+    e, ec = ([float(v) for v in x["epipole0"].split()] for x in (full, k))
+    assert all(abs((e[i] + 0.5) / 2 - 0.5 - ec[i]) < 1e-3 for i in (0, 1)), (e, ec)
+    w, h = (int(v) for v in full["output_size0"].split())
+    wc, hc = (int(v) for v in k["output_size0"].split())
+    assert abs(wc - w / 2) <= 2 and abs(hc - h / 2) <= 0.05 * h, (w, h, wc, hc)
+    # without the options the copies do not fit F: refused or far off
+    p = run("rectify_polar", copies[0], copies[1], s["F"], s["dense"],
+            os.path.join(d, "p0.png"), os.path.join(d, "p1.png"))
+    assert p.returncode != 0 or float(kv(p.stdout)["rect_error_input_rms_px"]) > 1, p.stdout
+    assert_error(run("rectify_polar", "--source-size0", 10, 10, copies[0], copies[1], s["F"],
+                     s["dense"], os.path.join(d, "p0.png"), os.path.join(d, "p1.png")),
+                 "rectify_polar", 1, "smaller than")
+
+
 def test_orsa_F_on_rendered_pair():
     s = scene()
     d = tmpdir()
@@ -341,3 +373,26 @@ def test_polar_disparity_and_flow():
     n = len(open(inl).read().splitlines())
     assert len(errs) >= 0.6 * n, (len(errs), n)
     assert errs[len(errs) // 2] < 1.5 and sum(e < 2 for e in errs) >= 0.7 * len(errs), errs
+    # matched on reduced copies (--disparity-max-pixels): the grid shrinks, d
+    # stays in output columns, and the flow still sends the inliers home
+    ws, hs = (int(v) for v in k["disparity_size"].split())
+    k2 = kv(run("rectify_polar", "--disparity", f("d.png"), "--disparity-flow", f("fl.png"),
+                "--disparity-max-pixels", ws * hs // 4, ims[0], ims[1], F, inl, f("o0.png"),
+                f("o1.png"), check=0).stdout)
+    wr, hr = (int(v) for v in k2["disparity_size"].split())
+    assert wr * hr <= ws * hs // 4 and wr < ws, k2
+    lo2, hi2 = (float(v) for v in k2["disparity_legend"].split()[:2])
+    lo1, hi1 = (float(v) for v in k["disparity_legend"].split()[:2])
+    assert abs(lo2 - lo1) <= 4 and abs(hi2 - hi1) <= 4, (k["disparity_legend"], k2)
+    w, h, c, fl = read_png(f("fl.png"))
+    errs = []
+    for line in open(inl):
+        x0, y0, x1, y1 = map(float, line.split())
+        i = 3 * (int(round(y0)) * w + int(round(x0)))
+        if fl[i + 2] == 1:
+            u, v = (fl[i] - 32768) / 64.0, (fl[i + 1] - 32768) / 64.0
+            errs.append(math.hypot(x0 + u - x1, y0 + v - y1))
+    errs.sort()
+    print("reduced: %d inliers with a flow, median error %.2f px" % (len(errs),
+                                                                   errs[len(errs) // 2]))
+    assert len(errs) >= 0.5 * n and errs[len(errs) // 2] < 3, errs

@@ -179,15 +179,18 @@ def render(out, summary, lines):
         if m.get("kind") == "polar":
             vf = m.get("valid_fraction") or [float("nan")] * 2
             b.append("<p>Polar rectification: each row is one pair of corresponding epipolar "
-                     "half-lines, each column a distance to the epipole (%dx%d and %dx%d; %.0f%% "
+                     "half-lines, each column a distance to the epipole (%dx%d and %dx%d%s; %.0f%% "
                      "and %.0f%% image; minimum local scale %.2f: no pixel compressed; inlier "
-                     "row error %s px in the original, %s output rows).  Maps back to the "
-                     "originals: <a href='%s/map0.txt'>map0.txt</a>, "
-                     "<a href='%s/map1.txt'>map1.txt</a>.</p>"
+                     "row error %s px in the original, %s output rows).  %s</p>"
                      % (m["output_size"][0], m["output_size"][1], m["output_size1"][0],
-                        m["output_size1"][1], 100 * vf[0], 100 * vf[1], m["min_local_scale"],
-                        _num(m.get("rect_error_input_rms_px"), "%.3f"),
-                        _num(m["rect_error_px"]["rms"], "%.3f"), n, n))
+                        m["output_size1"][1], ", computed on the display copies of the inputs"
+                        if m.get("on_display_copies") else "", 100 * vf[0], 100 * vf[1],
+                        m["min_local_scale"], _num(m.get("rect_error_input_rms_px"), "%.3f"),
+                        _num(m["rect_error_px"]["rms"], "%.3f"),
+                        ("Maps back to the originals: <a href='%s/map0.txt'>map0.txt</a>, "
+                         "<a href='%s/map1.txt'>map1.txt</a>." % (n, n)) if m.get("full_size")
+                        else "The full-size polar pair is written when this method is the "
+                        "recommended one (or with --full-size all)."))
             b.append("<img src='%s/composite.png' alt='%s composite'>" % (n, n))
             b.append(_disparity(n, m))
             continue

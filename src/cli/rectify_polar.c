@@ -23,13 +23,14 @@
 #include "er_polar.h"
 #include "er_rect_cli.h"
 #include "er_rectify.h"
+#include "er_reduce.h"
 #include "er_warp.h"
 
 #define PROG "rectify_polar"
 
 typedef struct {
-    int lines, level, max_rows;
-    double composite_max;
+    int lines, level, max_rows, source_size[2][2];
+    double composite_max, disparity_max;
     const char *interp, *composite, *disparity, *disparity_preview, *disparity_flow;
 } opts_t;
 
@@ -179,7 +180,7 @@ static double theta_at(const er_polar *p, double row)
  * the opposite half-line: counted as an orientation conflict), in output
  * rows at x0's row and in pixels of image 0 at x0's radius; the disparity:
  * column of image 1 minus column of image 0. */
-static void figures(const er_polar *p, const er_match *m, int n)
+static void figures(const er_polar *p, const er_match *m, int n, double scale0)
 {
     double s = 0, worst = 0, si = 0;
     er_match *cols = malloc(sizeof *cols * (size_t)(n ? n : 1));
@@ -213,18 +214,55 @@ static void figures(const er_polar *p, const er_match *m, int n)
     }
     printf("inliers_located=%d\norientation_conflicts=%d\n", k, conflicts);
     printf("rect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n", k ? sqrt(s / k) : 0, worst);
-    printf("rect_error_input_rms_px=%.6g\n", k ? sqrt(si / k) : 0);
+    printf("rect_error_input_rms_px=%.6g\n", k ? scale0 * sqrt(si / k) : 0);
     if (k && er_disparity_range(&dr, I, I, cols, k) == ER_OK)
         er_rect_cli_print_disparity(&dr);
     free(cols);
 }
 
+/* Reduced copies (--source-size0/1, er_reduce.h): F and the inliers, given
+ * in the full images' pixels, taken to the copies' (x = S x', S the copy's
+ * pixels to the full image's: F' = S1^T F S0, x' = S^-1 x); *scale0: the
+ * size of a pixel of copy 0 in pixels of its image (1 without a copy). */
+static int to_copies(double *F, er_match *m, int n, er_image *const *im, const opts_t *o,
+                     double *scale0, er_error *err)
+{
+    double S[2][9], Si[9], T[9], U[9];
+    int k, i;
+    *scale0 = 1;
+    for (k = 0; k < 2; k++) {
+        const int *sz = o->source_size[k];
+        if (sz[0] <= 0) {
+            er_reduce_matrix(S[k], im[k]->w, im[k]->h, im[k]->w, im[k]->h);
+            continue;
+        }
+        if (sz[0] < im[k]->w || sz[1] < im[k]->h)
+            return er_fail(err, ER_ERR_USAGE, "--source-size%d %d %d is smaller than image %d "
+                           "(%dx%d)", k, sz[0], sz[1], k, im[k]->w, im[k]->h);
+        er_reduce_matrix(S[k], sz[0], sz[1], im[k]->w, im[k]->h);
+        er_mat3_inverse(Si, S[k]);
+        for (i = 0; i < n; i++) {
+            double *x = k ? &m[i].x1 : &m[i].x0, *y = k ? &m[i].y1 : &m[i].y0;
+            er_homog_apply(x, y, Si, *x, *y);
+        }
+        if (k == 0)
+            *scale0 = sqrt(S[0][0] * S[0][4]);
+    }
+    er_mat3_transpose(T, S[1]);
+    er_mat3_mul3(U, T, F, S[0]);
+    memcpy(F, U, sizeof U);
+    er_mat3_normalize(F);
+    return ER_OK;
+}
+
 /* The semi-global matcher along the polar rows (glue/er_sgbm.h): the two
- * outputs padded to one width, the range from the inliers' columns (col1 -
- * col0, er_disparity_of_values), the pixels whose point or match lies
- * outside its image invalid; d = col1 - col0 (pixels along the radius).
- * Written as disparity's files (lib/er_disparity.h); with
- * --disparity-flow, the flow of original image 0's pixels. */
+ * outputs padded to one width (and reduced to --disparity-max-pixels, the
+ * Gaussian prefilter of er_reduce.h), the range from the inliers' columns
+ * (col1 - col0, er_disparity_of_values), the pixels whose point or match
+ * lies outside its image invalid; d = col1 - col0 in output columns
+ * (pixels along the radius), on the matched grid.  Written as disparity's
+ * files (lib/er_disparity.h); with --disparity-flow, the flow of original
+ * image 0's pixels. */
 #define POLAR_DISPARITY_MAX_PIXELS 8000000L
 static int polar_disparity(const er_polar *p, er_image *const *plain, const er_match *m,
                            int n, const int *sizes, const opts_t *o, er_error *err)
@@ -233,11 +271,11 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
     er_image *g[2] = {NULL, NULL};
     er_disparity range;
     er_sgbm_params sp;
-    double *v = malloc((size_t)(n ? n : 1) * sizeof *v);
+    double *v = malloc((size_t)(n ? n : 1) * sizeof *v), sx, sy;
     float *d = NULL, *uv = NULL;
     uint16_t *code = NULL;
     unsigned char *rgb = NULL;
-    int i, j, k, nv = 0, dmin, dmax, r = ER_ERR;
+    int i, j, k, nv = 0, dmin, dmax, r = ER_ERR, Wm = Wc, Hm = H;
     long q, valid = 0;
     if (!v)
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
@@ -253,22 +291,33 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
         er_fail(err, ER_ERR, "no inlier lies on the polar rows: no disparity range");
         goto done;
     }
-    if ((double)Wc * H > POLAR_DISPARITY_MAX_PIXELS) {
+    if (o->disparity_max > 0)
+        er_reduce_size(Wc, H, o->disparity_max, &Wm, &Hm);
+    if ((double)Wm * Hm > POLAR_DISPARITY_MAX_PIXELS) {
         er_fail(err, ER_ERR, "the polar outputs are %dx%d: too large for the matcher (at most "
-                "%.0f Mpx)", Wc, H, POLAR_DISPARITY_MAX_PIXELS / 1e6);
+                "%.0f Mpx; --disparity-max-pixels reduces them)", Wc, H,
+                POLAR_DISPARITY_MAX_PIXELS / 1e6);
         goto done;
     }
-    if (er_disparity_search(&dmin, &dmax, range.min, range.max, 1, Wc, err) != ER_OK)
+    sx = (double)Wc / Wm;
+    sy = (double)H / Hm;
+    if (er_disparity_search(&dmin, &dmax, range.min, range.max, 1 / sx, Wm, err) != ER_OK)
         goto done;
     for (k = 0; k < 2; k++) {
-        if (!(g[k] = er_image_new(Wc, H, 1, err)))
+        er_image *pad = er_image_new(Wc, H, 1, err);
+        if (!pad)
             goto done;
         for (i = 0; i < H; i++)
-            memcpy(g[k]->data + (size_t)i * Wc, plain[k]->data + (size_t)i * plain[k]->w,
+            memcpy(pad->data + (size_t)i * Wc, plain[k]->data + (size_t)i * plain[k]->w,
                    (size_t)plain[k]->w * sizeof(float));
+        g[k] = Wm == Wc && Hm == H ? pad : er_reduce(pad, Wm, Hm, err);
+        if (g[k] != pad)
+            er_image_delete(pad);
+        if (!g[k])
+            goto done;
     }
-    d = malloc((size_t)Wc * H * sizeof *d);
-    code = malloc((size_t)Wc * H * sizeof *code);
+    d = malloc((size_t)Wm * Hm * sizeof *d);
+    code = malloc((size_t)Wm * Hm * sizeof *code);
     if (!d || !code) {
         er_fail(err, ER_ERR_ALLOC, "out of memory");
         goto done;
@@ -276,35 +325,38 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
     er_sgbm_params_default(&sp);
     if (er_sgbm(d, g[0], g[1], dmin, dmax, &sp, err) != ER_OK)
         goto done;
-    for (i = 0; i < H; i++)
-        for (j = 0; j < Wc; j++) {
-            float *dd = &d[(size_t)i * Wc + j];
+    for (i = 0; i < Hm; i++)
+        for (j = 0; j < Wm; j++) {
+            float *dd = &d[(size_t)i * Wm + j];
+            const double jf = er_reduce_to_full(j, sx);
+            int row = (int)floor(er_reduce_to_full(i, sy) + 0.5), in = isfinite(*dd);
             double x, y;
-            int in = isfinite(*dd);
+            row = row < 0 ? 0 : row >= H ? H - 1 : row;
             if (in) {
-                er_polar_point(p, 0, i, j, &x, &y);
+                *dd = (float)(*dd * sx); /* output columns */
+                er_polar_point(p, 0, row, jf, &x, &y);
                 in = x >= -0.5 && y >= -0.5 && x <= sizes[0] - 0.5 && y <= sizes[1] - 0.5;
             }
             if (in) {
-                er_polar_point(p, 1, i, j + *dd, &x, &y);
+                er_polar_point(p, 1, row, jf + *dd, &x, &y);
                 in = x >= -0.5 && y >= -0.5 && x <= sizes[2] - 0.5 && y <= sizes[3] - 0.5;
             }
             if (!in)
                 *dd = NAN;
             valid += in;
         }
-    for (q = 0; q < (long)Wc * H; q++)
+    for (q = 0; q < (long)Wm * Hm; q++)
         code[q] = er_disparity_code(d[q]);
-    if (er_png_write16(o->disparity, code, Wc, H, 1, o->level, err) != ER_OK)
+    if (er_png_write16(o->disparity, code, Wm, Hm, 1, o->level, err) != ER_OK)
         goto done;
     if (o->disparity_preview) {
-        const int bar = er_disparity_legend_height(Wc);
-        if (!(rgb = malloc((size_t)Wc * (H + bar) * 3))) {
+        const int bar = er_disparity_legend_height(Wm);
+        if (!(rgb = malloc((size_t)Wm * (Hm + bar) * 3))) {
             er_fail(err, ER_ERR_ALLOC, "out of memory");
             goto done;
         }
-        er_disparity_colour(rgb, d, Wc, H, dmin, dmax);
-        if (er_png_write8(o->disparity_preview, rgb, Wc, H + bar, 3, o->level, err) != ER_OK)
+        er_disparity_colour(rgb, d, Wm, Hm, dmin * sx, dmax * sx);
+        if (er_png_write8(o->disparity_preview, rgb, Wm, Hm + bar, 3, o->level, err) != ER_OK)
             goto done;
     }
     if (o->disparity_flow) {
@@ -324,7 +376,8 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
                 double row, col, dv = NAN, x1, y1;
                 f[0] = f[1] = NAN;
                 if (er_polar_locate(p, 0, j, i, &row, &col) && row >= 0 && row <= H - 1)
-                    dv = er_disparity_sample(d, Wc, H, col, row);
+                    dv = er_disparity_sample(d, Wm, Hm, (col + 0.5) / sx - 0.5,
+                                             (row + 0.5) / sy - 0.5);
                 if (!isfinite(dv))
                     continue;
                 er_polar_point(p, 1, (int)floor(row + 0.5), col + dv, &x1, &y1);
@@ -342,9 +395,9 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
         printf("disparity_flow_fraction=%.4f\n", (double)nf / ((double)sizes[0] * sizes[1]));
     }
     printf("disparity_search_range=%d %d\ndisparity_valid_fraction=%.4f\n", dmin, dmax,
-           (double)valid / ((double)Wc * H));
-    printf("disparity_legend=%d %d %.6g\ndisparity_size=%d %d\n", dmin, dmax,
-           er_disparity_legend_step(dmin, dmax), Wc, H);
+           (double)valid / ((double)Wm * Hm));
+    printf("disparity_legend=%.6g %.6g %.6g\ndisparity_size=%d %d\n", dmin * sx, dmax * sx,
+           er_disparity_legend_step(dmin * sx, dmax * sx), Wm, Hm);
     r = ER_OK;
 done:
     er_image_delete(g[0]);
@@ -364,7 +417,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     er_canvas *cv[2] = {NULL, NULL};
     er_polar p;
     int sizes[4];
-    double F[9], valid[2];
+    double F[9], valid[2], scale0 = 1;
     int n = 0, k, r = ER_ERR;
     er_interp interp = er_interp_named(o->interp);
     memset(&p, 0, sizeof p);
@@ -372,7 +425,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         if (er_png_read(&im[k], pos[k], err) != ER_OK)
             goto done;
     if (er_matrix_read(F, 3, 3, pos[2], err) != ER_OK ||
-        er_matches_read(&m, NULL, &n, pos[3], err) != ER_OK)
+        er_matches_read(&m, NULL, &n, pos[3], err) != ER_OK ||
+        to_copies(F, m, n, im, o, &scale0, err) != ER_OK)
         goto done;
     if ((k = er_matches_check(m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h)) >= 0) {
         er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[3], k + 1);
@@ -419,7 +473,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     printf("epipole0=%.6g %.6g\nepipole1=%.6g %.6g\n", p.e[0][0], p.e[0][1], p.e[1][0],
            p.e[1][1]);
     printf("orientation=%d\norientation_votes=%d\n", p.sign, p.oriented_by);
-    figures(&p, m, n);
+    figures(&p, m, n, scale0);
     r = ER_OK;
 done:
     er_polar_free(&p);
@@ -453,11 +507,20 @@ int main(int argc, char **argv)
          "disparity's 16-bit PNG: d = (v - 32768) / 16, 0 invalid; printed: "
          "disparity_search_range=, disparity_valid_fraction=, disparity_legend=, "
          "disparity_size=, or disparity_error= (the rectification still written)", 'o'},
+        {"disparity-max-pixels", ER_OPT_DOUBLE, &o.disparity_max, "0", 0, 1e9, NULL, "P",
+         "with --disparity: match copies of the outputs reduced to at most P pixels (Gaussian "
+         "prefilter; d still in output columns; 0 = the outputs, at most 8 Mpx)", 0},
         {"disparity-preview", ER_OPT_STRING, &o.disparity_preview, NULL, 0, 0, NULL, "FILE",
          "with --disparity: its colour preview with a legend (as disparity's)", 'o'},
         {"disparity-flow", ER_OPT_STRING, &o.disparity_flow, NULL, 0, 0, NULL, "FILE",
          "with --disparity: each pixel of original image 0 to its match in image 1, KITTI's "
          "flow PNG", 'o'},
+        {"source-size0", ER_OPT_INT2, o.source_size[0], "0 0", 0, 1e6, NULL, "W H",
+         "im0.png is a reduced copy (to_png --max-pixels) of a W x H image, F.txt and "
+         "inliers.txt in that image's pixels: the rectification of the copies (a preview; "
+         "maps in the copies' pixels; rect_error_input_rms_px in the full image's)", 0},
+        {"source-size1", ER_OPT_INT2, o.source_size[1], "0 0", 0, 1e6, NULL, "W H",
+         "the same for im1.png", 0},
         {"composite-max-pixels", ER_OPT_DOUBLE, &o.composite_max, "0", 0, 1e9, NULL, "P",
          "reduce the composite's two images by one factor to at most P pixels (0 = full "
          "size)", 0},
