@@ -17,7 +17,7 @@ static const er_opt opts[] = {
     {"size", ER_OPT_INT2, sz, "0 0", 0, 100, NULL, "W H", "two integers", 0},
     {"name", ER_OPT_STRING, &st, NULL, 0, 0, NULL, "S", "a string", 0},
 };
-static const er_cli cli = {"prog", "in out", "test", NULL, opts, 6, 2, 2, NULL};
+static const er_cli cli = {"prog", "in out", "test", NULL, opts, 6, 2, 2, NULL, NULL};
 
 static int parse(const char *line, char **pos, int *npos, er_error *err)
 {

@@ -88,5 +88,40 @@ int main(void)
         }
         printf("%s", rep);
     }
+    /* more inliers than ER_QE_MAX_INLIERS: a strided subset is solved (the
+     * report says how many), and its homographies rectify every inlier */
+    {
+        synth_rig g;
+        double ang[3] = {0.03, -0.08, 0.02}, tt[3] = {-1, 0.08, 0.05}, H0[9], H1[9], worst = 0;
+        const int n = 3 * ER_QE_MAX_INLIERS + 7;
+        er_match *m = malloc((size_t)n * sizeof *m);
+        er_rect_input in;
+        er_error err;
+        char rep[ER_REPORT_SIZE];
+        double K[9] = {700, 0, 319.5, 0, 700, 239.5, 0, 0, 1};
+        check(m != NULL, "alloc");
+        synth_make_rig(&g, 700, 700, 640, 480, ang, tt);
+        memcpy(g.K0, K, sizeof K);
+        memcpy(g.K1, K, sizeof K);
+        synth_rig_finish(&g);
+        synth_matches(m, n, &g, 640, 480, &rng);
+        er_rect_input_set_F(&in, g.F);
+        in.m = m;
+        in.n = n;
+        in.w0 = in.w1 = 640;
+        in.h0 = in.h1 = 480;
+        in.report = rep;
+        in.lens = NULL;
+        check(er_rectify_quasi_euclidean(H0, H1, &in, &err) == ER_OK, "solve: %s", err.msg);
+        check(strstr(rep, "inliers_used=2000\n") != NULL, "the subset: %s", rep);
+        for (i = 0; i < n; i++) {
+            double u0, v0, u1, v1;
+            er_homog_apply(&u0, &v0, H0, m[i].x0, m[i].y0);
+            er_homog_apply(&u1, &v1, H1, m[i].x1, m[i].y1);
+            worst = fmax(worst, fabs(v0 - v1));
+        }
+        check(worst < 1e-4, "subset: rows differ by %g px over all %d inliers", worst, n);
+        free(m);
+    }
     return check_report("test_quasi_euclidean");
 }

@@ -207,8 +207,8 @@ def test_max_pixels_reduced_matching():
 
 
 def test_flann_agrees_with_exhaustive():
-    """FLANN (kd-trees, 256 checks) finds >= 99% of the exhaustive matches
-    (ratio test unchanged) on the test pairs."""
+    """FLANN (kd-trees) finds >= 97% of the exhaustive matches at its default
+    64 checks, >= 99% at 256 (ratio test unchanged), on the test pairs."""
     from testlib import SHARED
     pairs = [(LEFT, RIGHT)]
     for p in ("cones_dev", "moto_dev"):
@@ -217,15 +217,17 @@ def test_flann_agrees_with_exhaustive():
             pairs.append((os.path.join(g, "im0.png"), os.path.join(g, "im1.png")))
     d = tmpdir()
     for a, b in pairs:
-        out = {}
-        for m in ("exact", "flann"):
-            f = os.path.join(d, m + ".txt")
-            k = kv(run("sift_match", "--matcher", m, "--ratio", 0.8, a, b, f, check=0).stdout)
-            assert k["matcher"] == m
-            out[m] = set(read_matches(f))
-        same = len(out["exact"] & out["flann"]) / len(out["exact"])
-        assert same >= 0.99, (a, same, len(out["exact"]), len(out["flann"]))
-        assert abs(len(out["flann"]) - len(out["exact"])) <= 0.02 * len(out["exact"])
+        for checks, agree in ((None, 0.97), (256, 0.99)):
+            out = {}
+            for m in ("exact", "flann"):
+                f = os.path.join(d, m + ".txt")
+                k = kv(run("sift_match", "--matcher", m, "--ratio", 0.8, *(
+                    ("--flann-checks", checks) if checks else ()), a, b, f, check=0).stdout)
+                assert k["matcher"] == m
+                out[m] = set(read_matches(f))
+            same = len(out["exact"] & out["flann"]) / len(out["exact"])
+            assert same >= agree, (a, checks, same, len(out["exact"]), len(out["flann"]))
+            assert abs(len(out["flann"]) - len(out["exact"])) <= 0.03 * len(out["exact"])
     # auto: exhaustive below 5000 keypoints
     k = kv(run("sift_match", LEFT, RIGHT, os.path.join(d, "a.txt"), check=0).stdout)
     assert k["matcher"] == "exact"

@@ -5,7 +5,8 @@
  * analytic Jacobian).  F is used only for the epipole check and the report;
  * the method is in er_quasi_euclidean.h, the command line in er_rect_cli.h.
  * Prints also initial_error_px=, final_error_px= (RMS of the residual of
- * eq. 36 before and after), iterations=, focal_px=. */
+ * eq. 36 before and after), iterations=, focal_px=, inliers_used= (at most
+ * ER_QE_MAX_INLIERS: an evenly strided subset of more). */
 #include "er_qe_solve.h"
 #include "er_rect_cli.h"
 
@@ -18,5 +19,5 @@ int main(int argc, char **argv)
                             ER_KEYS_RECTIFIER
                             "initial_error_px final_error_px iterations solver_stop model "
                             "focal_px focals_px one_focal_error_px two_focals_error_px "
-                            "model_test_F model_test_threshold beta_sigma focal_prior");
+                            "model_test_F model_test_threshold beta_sigma focal_prior inliers_used");
 }

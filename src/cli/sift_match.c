@@ -218,7 +218,7 @@ int main(int argc, char **argv)
         {"matcher", ER_OPT_CHOICE, &o.matcher, "auto", 0, 0, "auto|exact|flann", NULL,
          "nearest neighbours: exhaustive, FLANN's kd-trees, or auto (FLANN above 5000 "
          "keypoints in both images)", 0},
-        {"flann-checks", ER_OPT_INT, &o.checks, "256", 1, 100000, NULL, "C",
+        {"flann-checks", ER_OPT_INT, &o.checks, "64", 1, 100000, NULL, "C",
          "leaves FLANN visits per query (more: closer to exhaustive)", 0},
         {"subpixel", ER_OPT_CHOICE, &o.subpixel, "affine", 0, 0, "affine|none", NULL,
          "x1 refined by affine patch alignment (Lucas-Kanade from the keypoints' scales and "

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <vector>
 
 #include <ceres/ceres.h>
 
@@ -228,7 +229,15 @@ extern "C" int er_rectify_quasi_euclidean(double *H0, double *H1, const er_rect_
     er_qe_result r;
     er_qe_sizes s = {in->w0, in->h0, in->w1, in->h1};
     double alpha[2];
-    if (er_qe_solve(&r, in->m, in->n, &s, err) != ER_OK)
+    const int n = in->n > ER_QE_MAX_INLIERS ? ER_QE_MAX_INLIERS : in->n;
+    std::vector<er_match> sub;
+    try {
+        for (int i = 0; n < in->n && i < n; i++) /* evenly strided */
+            sub.push_back(in->m[(long)i * in->n / n]);
+    } catch (...) {
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    }
+    if (er_qe_solve(&r, n < in->n ? sub.data() : in->m, n, &s, err) != ER_OK)
         return ER_ERR;
     er_qe_homographies(H0, H1, alpha, r.p, &s);
     if (in->report)
@@ -237,11 +246,11 @@ extern "C" int er_rectify_quasi_euclidean(double *H0, double *H1, const er_rect_
                  "solver_stop=%s\nmodel=%s\nfocal_px=%.6g\nfocals_px=%.6g %.6g\n"
                  "one_focal_error_px=%.6g\ntwo_focals_error_px=%.6g\n"
                  "model_test_F=%.4g\nmodel_test_threshold=%.4g\nbeta_sigma=%.3g\n"
-                 "focal_prior=%s\n%s",
+                 "focal_prior=%s\ninliers_used=%d\n%s",
                  r.initial_rms, r.final_rms, r.iterations, r.stop,
                  r.two_focals ? "two_focals" : "one_focal", sqrt(alpha[0] * alpha[1]),
                  alpha[0], alpha[1], r.rms_one, r.rms_two, r.f_stat, r.f_threshold,
-                 r.beta_sigma, r.prior_used ? "on" : "off",
+                 r.beta_sigma, r.prior_used ? "on" : "off", n,
                  strcmp(r.stop, "iteration_limit") == 0
                      ? "warning=the quasi-Euclidean solver stopped at its iteration limit\n"
                      : "");

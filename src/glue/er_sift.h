@@ -36,7 +36,7 @@ int er_sift_detect(er_features **out, const er_image *grey, int max_features,
  * cores, and two scale spaces at once double the peak memory (12 Mpx pair:
  * 5.0 GB concurrently against 2.9 GB one after the other, and no faster;
  * scripts/bench_sift.py).  Below, two threads win a little wall time. */
-#define ER_SIFT_PARALLEL_MAX_PIXELS 1000000L
+#define ER_SIFT_PARALLEL_MAX_PIXELS 500000L
 
 /* The same for two images, concurrently (one thread per image) when both
  * are at most ER_SIFT_PARALLEL_MAX_PIXELS, else one after the other.  On

@@ -53,6 +53,13 @@ typedef struct {
 
 #define ER_QE_NPARAM 7
 
+/* The solve uses at most this many inliers, an evenly strided subset of a
+ * longer list (every (n / ER_QE_MAX_INLIERS)-th, deterministic): its 8
+ * parameters are then known to sigma / 45 already (sigma: the inliers'
+ * noise), far below what the rectification can show, while the solve's
+ * cost grows with the inliers (0.85 ms each, 12 Mpx carcassonne). */
+#define ER_QE_MAX_INLIERS 2000
+
 /* The focal of a beta: (w0 + h0) 3^beta. */
 double er_qe_focal(double beta, const er_qe_sizes *s);
 

@@ -109,13 +109,15 @@ static double sample(const er_image *im, double u, double v, double *gu, double 
 {
     int iu = (int)floor(u), iv = (int)floor(v), i, j;
     double wu[4], dwu[4], wv[4], dwv[4], val = 0, du = 0, dv = 0;
+    const int inside = iu >= 1 && iv >= 1 && iu + 2 < im->w && iv + 2 < im->h;
     keys(wu, dwu, u - iu);
     keys(wv, dwv, v - iv);
     for (j = 0; j < 4; j++) {
-        const float *row = im->data + (size_t)im->w * er_image_mirror(iv - 1 + j, im->h);
+        const float *row = im->data + (size_t)im->w * (inside ? iv - 1 + j :
+                                                       er_image_mirror(iv - 1 + j, im->h));
         double r = 0, dr = 0;
-        for (i = 0; i < 4; i++) {
-            double s = row[er_image_mirror(iu - 1 + i, im->w)];
+        for (i = 0; i < 4; i++) { /* the same sums, without the mirror inside */
+            double s = inside ? row[iu - 1 + i] : row[er_image_mirror(iu - 1 + i, im->w)];
             r += wu[i] * s;
             dr += dwu[i] * s;
         }

@@ -242,8 +242,8 @@ static double local_scale2(const double *Hi, double x, double y)
     double u = (Hi[0] * x + Hi[1] * y + Hi[2]) * iz, v = (Hi[3] * x + Hi[4] * y + Hi[5]) * iz;
     double a = (Hi[0] - u * Hi[6]) * iz, b = (Hi[1] - u * Hi[7]) * iz;
     double c = (Hi[3] - v * Hi[6]) * iz, d = (Hi[4] - v * Hi[7]) * iz;
-    double t = a * a + b * b + c * c + d * d, det = a * d - b * c;
-    return 0.5 * t + sqrt(fmax(0, 0.25 * t * t - det * det));
+    double t = a * a + b * b + c * c + d * d, det = a * d - b * c, q = 0.25 * t * t - det * det;
+    return 0.5 * t + sqrt(q > 0 ? q : 0); /* fmax(0, q), inlined: the loop vectorises */
 }
 
 static double local_scale(const double *Hi, double x, double y)
@@ -558,7 +558,7 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
 {
     const int w = in->w, h = in->h;
     const double nu = Hi[1] * y + Hi[2], nv = Hi[4] * y + Hi[5], nz = Hi[7] * y + Hi[8];
-    double us[ER_TILE], vs[ER_TILE];
+    double us[ER_TILE], vs[ER_TILE], ls2s[ER_TILE];
     int ius[ER_TILE], ivs[ER_TILE];
     long valid = 0;
     int x, k;
@@ -575,6 +575,9 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
         ius[x - x0] = (int)(uc + 1) - 1;
         ivs[x - x0] = (int)(vc + 1) - 1;
     }
+    if (L) /* the local scales, in a loop of their own (vectorised) */
+        for (x = x0; x < x1; x++)
+            ls2s[x - x0] = local_scale2(Hi, x, y);
     for (x = x0; x < x1; x++, o += c_out) {
         double u = us[x - x0], v = vs[x - x0], ls2;
         float a[3], b[3];
@@ -587,7 +590,7 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
             continue;
         }
         valid++;
-        if (!L || (ls2 = local_scale2(Hi, x, y)) <= 1.068 * 1.068 || L->n < 2) {
+        if (!L || (ls2 = ls2s[x - x0]) <= 1.068 * 1.068 || L->n < 2) {
             int iu = ius[x - x0], iv = ivs[x - x0];
             kernel_at(a, in, u, v, iu, iv, u - iu, v - iv, interp, c);
         } else if (L->sigma1 > 0) { /* one level for all the shrunk pixels */
