@@ -59,7 +59,68 @@ def test_outputs_equal_to_inputs_refused():
                  part="refusing to overwrite the input")
     assert_error(run("rectify_hartley", a, b, m, m, os.path.join(d, "H.txt"),
                      os.path.join(d, "H.txt")), "rectify_hartley", part="named for two outputs")
+    # two new files that are one: by their folder's inode and their name
+    os.mkdir(os.path.join(d, "sub"))
+    before = snapshot(d)
+    for x, y in (("new.txt", os.path.join(".", "new.txt")),
+                 ("a2.txt", os.path.join("sub", "..", "a2.txt"))):
+        p = subprocess.run([os.path.join(BIN, "orsa_fundamental"), a, b, m, x, y],
+                           capture_output=True, text=True, cwd=d)
+        assert_error(p, "orsa_fundamental", part="named for two outputs")
     assert snapshot(d) == before
+
+
+def test_modes_kept_and_umask_honoured():
+    """A replaced file keeps its mode; a new one gets 0666 less the umask."""
+    d, a, b, m, I = setup()
+    F, inl = os.path.join(d, "F.txt"), os.path.join(d, "i.txt")
+    open(F, "w").write("old\n")
+    os.chmod(F, 0o640)
+
+    def umask027():
+        os.umask(0o027)
+    p = subprocess.run([os.path.join(BIN, "orsa_fundamental"), a, b, m, F, inl],
+                       capture_output=True, text=True, preexec_fn=umask027)
+    assert p.returncode == 0, p.stderr
+    assert stat.S_IMODE(os.stat(F).st_mode) == 0o640, oct(os.stat(F).st_mode)
+    assert stat.S_IMODE(os.stat(inl).st_mode) == 0o640, oct(os.stat(inl).st_mode)
+    assert open(F).read() != "old\n"
+    os.chmod(F, 0o600)
+    run("orsa_fundamental", a, b, m, F, inl, check=0)
+    assert stat.S_IMODE(os.stat(F).st_mode) == 0o600
+
+
+def test_sticky_folder_checked_before_any_work():
+    """In a sticky folder another user's file cannot be replaced (rename
+    fails): refused up front, before any output is written."""
+    if os.geteuid() != 0:
+        from testlib import Skip
+        raise Skip("needs root to run a tool as another user")
+    d, a, b, m, I = setup()
+    st = os.path.join(d, "st")
+    os.mkdir(st)
+    os.chmod(st, 0o1777)
+    os.chmod(d, 0o755)
+    up = os.path.dirname(d)  # the suite's folder (0700): passable for the test
+    mode = stat.S_IMODE(os.stat(up).st_mode)
+    os.chmod(up, mode | 0o711)
+    for n in (a, b, m):
+        os.chmod(n, 0o644)
+    F, inl = os.path.join(st, "F.txt"), os.path.join(st, "inl.txt")
+    open(inl, "w").write("root's\n")
+    os.chmod(inl, 0o666)  # writable by all, but in a sticky folder
+
+    def nobody():
+        os.setgid(65534)
+        os.setuid(65534)
+    try:
+        p = subprocess.run([os.path.join(BIN, "orsa_fundamental"), a, b, m, F, inl],
+                           capture_output=True, text=True, preexec_fn=nobody)
+    finally:
+        os.chmod(up, mode)
+    assert_error(p, "orsa_fundamental", part="sticky")
+    assert not os.path.exists(F) and open(inl).read() == "root's\n"
+    assert sorted(os.listdir(st)) == ["inl.txt"]
 
 
 def test_special_targets_refused():
@@ -184,6 +245,17 @@ def test_bad_data_refused():
     open(one, "w").write("1 0 1 0\n")
     assert_error(run("rectify_metrics", thin, thin, I, I, one), "rectify_metrics",
                  part="at least 2x2")
+    # text inputs: a device that never ends, a file over the size cap
+    for prog, args in (("fit_fundamental", ("/dev/zero", F + ".new")),
+                       ("warp_epipolar", (a, "/dev/zero", os.path.join(d, "w2.png")))):
+        assert_error(run(prog, *args), prog, part="not a regular file")
+    huge = os.path.join(d, "huge.txt")
+    with open(huge, "wb") as fh:
+        fh.truncate((256 << 20) + 10)  # sparse: no disk used
+    assert_error(run("fit_fundamental", huge, F + ".new"), "fit_fundamental",
+                 part="larger than 256 MB")
+    os.remove(huge)
+    assert not os.path.exists(F + ".new")
     # rectify_calibrated: matches outside the images
     cb = os.path.join(DEMO_DATA, "chessboard")
     far = os.path.join(d, "far.txt")
@@ -224,6 +296,21 @@ def test_hostile_images():
     p = subprocess.run([os.path.join(BIN, "warp_epipolar"), bomb, I, os.path.join(d, "o.png")],
                        capture_output=True, text=True, preexec_fn=limit)
     assert_error(p, "warp_epipolar", part="truncated")
+    # 100 zTXt chunks, each 8 KB inflating to just under libpng's 8 MB cap (a
+    # 0.8 MB file): skipped unread (they were inflated, 18 ms each); the
+    # image itself is read
+    import time
+    z = b"k\x00\x00" + zlib.compress(bytes((8 << 20) - 4096), 9)
+    bombs = os.path.join(d, "ztxt.png")
+    open(bombs, "wb").write(b"\x89PNG\r\n\x1a\n" +
+                            chunk(b"IHDR", struct.pack(">IIBBBBB", 4, 4, 8, 0, 0, 0, 0)) +
+                            b"".join(chunk(b"zTXt", z) for _ in range(100)) +
+                            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+    assert os.path.getsize(bombs) < 1 << 20
+    t = time.time()
+    run("warp_epipolar", bombs, I, os.path.join(d, "o.png"), check=0)
+    assert time.time() - t < 0.5, time.time() - t
+    os.remove(os.path.join(d, "o.png"))
     # a header declaring 6000x4000: sift_match refuses before decoding
     huge = os.path.join(d, "huge.png")
     write_png(huge, 2, 2, [0] * 4, declared=(6000, 4000))

@@ -30,3 +30,42 @@ def test_bad_input():
         assert not os.path.exists(out)
     assert_error(run("to_png", os.path.join(DEMO_DATA, "books", "left.png"),
                      "/nonexistent/o.png"), "to_png", 1, "cannot write")
+
+
+def test_header_too_large_refused_before_allocating():
+    """A small JPEG whose header declares 30000x30000 (900 Mpx): refused by
+    OpenCV's decoder from the header (our limit in its environment), not
+    after allocating gigabytes; one line, no output."""
+    import subprocess
+    from testlib import BIN, ROOT
+    src = os.path.join(ROOT, "tests", "data", "books", "left.jpg")
+    data = bytearray(open(src, "rb").read())
+    i, patched = 2, False
+    while i + 9 < len(data):  # the frame header: FF Cn, length, precision, height, width
+        if data[i] != 0xFF:
+            i += 1
+            continue
+        mk = data[i + 1]
+        if 0xC0 <= mk <= 0xCF and mk not in (0xC4, 0xC8, 0xCC):
+            data[i + 5:i + 9] = bytes([30000 >> 8, 30000 & 255, 30000 >> 8, 30000 & 255])
+            patched = True
+            break
+        i += 2 + (data[i + 2] << 8 | data[i + 3]) if mk not in (0xD8, 0x01) else 2
+    assert patched
+    d = tmpdir()
+    big, out = os.path.join(d, "big.jpg"), os.path.join(d, "o.png")
+    with open(big, "wb") as f:
+        f.write(data)
+    env = dict(os.environ)
+    env.pop("OPENCV_IO_MAX_IMAGE_PIXELS", None)
+    p = subprocess.Popen([os.path.join(BIN, "to_png"), big, out], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, env=env)
+    _, status, ru = os.wait4(p.pid, 0)
+    err = p.stderr.read().decode()
+    p.stdout.close()
+    p.stderr.close()
+    assert os.waitstatus_to_exitcode(status) == 1, err
+    assert err.startswith("to_png: ") and err.count("\n") == 1 and "100 Mpx" in err, err
+    assert ru.ru_maxrss < 300 * 1024, "peak %d MB" % (ru.ru_maxrss // 1024)
+    assert not os.path.exists(out)
+    os.remove(big)

@@ -1,7 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* to_png - convert an image of any format OpenCV reads (JPEG, TIFF, BMP, PNG,
  * ...) to PNG (8-bit grey or RGB), as the IPOL server does with uploads. */
+#define _POSIX_C_SOURCE 200809L /* setenv, execv */
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 #include "er_cli.h"
 #include "er_decode.h"
@@ -34,6 +38,25 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     return rc;
 }
 
+/* OpenCV's decoders refuse an image whose header declares more than
+ * $OPENCV_IO_MAX_IMAGE_PIXELS pixels before allocating it, but imgcodecs reads
+ * the variable once, when it is loaded, before main: to make our limit
+ * (ER_IMAGE_MAX_PIXELS) theirs, it is put into the environment and the
+ * program started again (once: the second start finds it there).  A smaller
+ * limit the user set is kept.  Should the new start fail, the program goes
+ * on: the size is still checked after decoding (er_decode.h). */
+static void limit_decoders(char **argv)
+{
+    char want[32];
+    const char *have = getenv("OPENCV_IO_MAX_IMAGE_PIXELS");
+    char *end;
+    snprintf(want, sizeof want, "%ld", (long)ER_IMAGE_MAX_PIXELS);
+    if (have && *have && strtod(have, &end) <= (double)ER_IMAGE_MAX_PIXELS && *end == 0)
+        return;
+    if (setenv("OPENCV_IO_MAX_IMAGE_PIXELS", want, 1) == 0)
+        execv("/proc/self/exe", argv);
+}
+
 int main(int argc, char **argv)
 {
     opts_t o;
@@ -52,5 +75,6 @@ int main(int argc, char **argv)
         "stdout: width=, height=, channels= (of out.png), source_size=W H (in.img's)\n",
         opts, (int)(sizeof opts / sizeof *opts), 2, 2, "io",
         "width height channels source_size"};
+    limit_decoders(argv);
     return er_cli_run(&cli, argc, argv, run, &o);
 }

@@ -31,11 +31,12 @@ extern "C" int er_decode_image(er_image **out, const char *path, er_error *err)
         // a temporary file while it decodes, so that the program prints one
         // line; a warning that the data are truncated or corrupt (libjpeg
         // then fills the rest with grey) makes the decoding fail.  The
-        // decoders refuse images above our limit before allocating them.
+        // decoders refuse images above $OPENCV_IO_MAX_IMAGE_PIXELS before
+        // allocating them: imgcodecs reads it when it is loaded, so the
+        // program sets it before (to_png starts again with it); the size is
+        // checked here again after decoding.
         cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-        char limit[32], said[512] = "";
-        std::snprintf(limit, sizeof limit, "%ld", (long)ER_IMAGE_MAX_PIXELS);
-        setenv("OPENCV_IO_MAX_IMAGE_PIXELS", limit, 1);
+        char said[512] = "";
         std::fflush(stderr);
         std::FILE *cap = std::tmpfile();
         int saved = dup(2);
@@ -70,9 +71,20 @@ extern "C" int er_decode_image(er_image **out, const char *path, er_error *err)
                 return er_fail(err, ER_ERR, "%s: corrupt or truncated image (decoder: %.200s)",
                                path, said);
         }
-        if (m.empty())
-            return er_fail(err, ER_ERR, "%s: cannot read this image (missing, or not "
-                           "a format OpenCV decodes)", path);
+        if (m.empty()) {
+            bool known = false;
+            try {
+                known = cv::haveImageReader(path);
+            } catch (...) {
+                known = false;
+            }
+            if (known) // a decoder took the signature, then gave up
+                return er_fail(err, ER_ERR, "%s: cannot decode this image: its header is "
+                               "damaged or declares more than %.0f Mpx", path,
+                               ER_IMAGE_MAX_PIXELS / 1e6);
+            return er_fail(err, ER_ERR, "%s: cannot read this image (not a format OpenCV "
+                           "decodes)", path);
+        }
         if (er_image_check_size(m.cols, m.rows, err) != ER_OK)
             return ER_ERR;
         const int cin = m.channels();

@@ -35,7 +35,7 @@ FILE *er_atomic_open(er_atomic *a, const char *path, er_error *err)
         return NULL;
     }
     er_cleanup_add(a->tmp);
-    fchmod(fd, 0644);
+    fchmod(fd, er_output_mode(path));
     a->f = fdopen(fd, "wb");
     if (!a->f) {
         er_fail(err, ER_ERR_IO, "cannot write %s: %s", path, strerror(errno));
@@ -88,12 +88,25 @@ char *er_read_file(const char *path, size_t *len, er_error *err)
     FILE *f = fopen(path, "rb");
     char *buf = NULL;
     size_t cap = 0, n = 0;
+    struct stat st;
     if (!f) {
         er_fail(err, ER_ERR_IO, "cannot open %s: %s", path, strerror(errno));
         return NULL;
     }
+    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
+        fclose(f);
+        er_fail(err, ER_ERR, "%s: not a regular file", path);
+        return NULL;
+    }
     for (;;) {
         size_t got;
+        if (st.st_size > ER_TEXT_MAX_BYTES || n > (size_t)ER_TEXT_MAX_BYTES) {
+            free(buf); /* (a file that grows while it is read, too) */
+            fclose(f);
+            er_fail(err, ER_ERR, "%s: larger than %ld MB, more than any text input of these "
+                    "programs", path, ER_TEXT_MAX_BYTES >> 20);
+            return NULL;
+        }
         if (n + 4096 + 1 > cap) {
             size_t ncap = cap ? 2 * cap : 8192;
             char *nb = realloc(buf, ncap);

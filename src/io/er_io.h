@@ -56,7 +56,13 @@ int er_matrix_parse(double *M, int rows, int cols, const char *text,
 int er_matrix_write(const char *path, const double *M, int rows, int cols,
                     er_error *err);
 
-/* Read a whole file into a new NUL-terminated string (caller frees). */
+/* The largest text input read (matches, matrices, lenses, points): a
+ * million matches take 60 MB; more is refused before it fills the memory. */
+#define ER_TEXT_MAX_BYTES (256L << 20)
+
+/* Read a whole file into a new NUL-terminated string (caller frees): a
+ * regular file (not a device or a pipe: /dev/zero never ends) of at most
+ * ER_TEXT_MAX_BYTES. */
 char *er_read_file(const char *path, size_t *len, er_error *err);
 
 /* Points, one per line "x y" (the format of matches, two numbers): a new

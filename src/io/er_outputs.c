@@ -66,23 +66,49 @@ void er_cleanup_remove(const char *path)
 
 /* ---- checks */
 
+/* The folder of path into dir (size bytes; "." without one); returns its
+ * last component. */
+static const char *split_dir(const char *path, char *dir, size_t size)
+{
+    const char *slash = strrchr(path, '/');
+    size_t n = slash ? (size_t)(slash - path) : 0;
+    if (!slash)
+        snprintf(dir, size, ".");
+    else if (n == 0)
+        snprintf(dir, size, "/");
+    else
+        snprintf(dir, size, "%.*s", (int)(n < size ? n : size - 1), path);
+    return slash ? slash + 1 : path;
+}
+
 /* Whether a and b name the same file: the same inode when both exist, else
- * the same directory and name. */
+ * the same folder (its inode: ./a, sub/../a and a are one) and name. */
 static int same_file(const char *a, const char *b)
 {
     struct stat sa, sb;
-    char *ra, *rb;
-    int same;
+    char da[4096], db[4096];
+    const char *na, *nb;
     if (strcmp(a, b) == 0)
         return 1;
     if (stat(a, &sa) == 0 && stat(b, &sb) == 0)
         return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-    ra = realpath(a, NULL);
-    rb = realpath(b, NULL);
-    same = ra && rb && strcmp(ra, rb) == 0;
-    free(ra);
-    free(rb);
-    return same;
+    na = split_dir(a, da, sizeof da);
+    nb = split_dir(b, db, sizeof db);
+    return strcmp(na, nb) == 0 && stat(da, &sa) == 0 && stat(db, &sb) == 0 &&
+           sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+/* Whether rename() may put a new file at path: its folder writable, and in
+ * a sticky folder (/tmp) an existing file ours or the folder ours. */
+static int replaceable(const char *path, const struct stat *st, int exists)
+{
+    char dir[4096];
+    struct stat sd;
+    split_dir(path, dir, sizeof dir);
+    if (stat(dir, &sd) != 0 || access(dir, W_OK | X_OK) != 0)
+        return 0;
+    return !exists || !(sd.st_mode & S_ISVTX) || geteuid() == 0 ||
+           st->st_uid == geteuid() || sd.st_uid == geteuid();
 }
 
 int er_outputs_check(const char *const *inputs, int ni, const char *const *outputs, int no,
@@ -112,6 +138,13 @@ int er_outputs_check(const char *const *inputs, int ni, const char *const *outpu
             if (!(st.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) || access(outputs[i], W_OK) != 0)
                 return er_fail(err, ER_ERR, "refusing to replace %s: the file is read-only",
                                outputs[i]);
+            if (!replaceable(outputs[i], &st, 1))
+                return er_fail(err, ER_ERR, "cannot replace %s: its folder does not allow it "
+                               "(not writable, or sticky and the file another user's)",
+                               outputs[i]);
+        } else if (!replaceable(outputs[i], &st, 0)) {
+            return er_fail(err, ER_ERR, "cannot write %s: its folder is not writable",
+                           outputs[i]);
         }
     }
     return ER_OK;
@@ -168,26 +201,83 @@ static void release(er_outputs *o, int k)
     o->tmp[k] = o->target[k] = NULL;
 }
 
+mode_t er_output_mode(const char *target)
+{
+    struct stat st;
+    mode_t mask;
+    if (stat(target, &st) == 0 && S_ISREG(st.st_mode))
+        return st.st_mode & 07777;
+    mask = umask(0); /* read it (no call only reads it) and put it back */
+    umask(mask);
+    return 0666 & ~mask;
+}
+
+/* All or nothing: every existing target is first kept under a second name
+ * (a hard link: no copy), then the renames; should one fail, the targets
+ * already replaced get their old files back and the new ones are removed.
+ * Each new file takes the mode of the file it replaces, or 0666 less the
+ * umask. */
 int er_outputs_commit(er_outputs *o, er_error *err)
 {
     sigset_t all, old;
-    int k, r = ER_OK;
+    char *keep[ER_OUTPUTS_MAX] = {NULL};
+    int k, done = 0, r = ER_OK, write[ER_OUTPUTS_MAX];
     sigfillset(&all);
     sigprocmask(SIG_BLOCK, &all, &old);
     for (k = 0; k < o->n; k++) {
         struct stat st;
-        if (!o->tmp[k])
+        write[k] = o->tmp[k] && stat(o->tmp[k], &st) == 0 &&
+                   !((unsigned long)st.st_ino == o->ino[k] &&
+                     (unsigned long)st.st_dev == o->dev[k]); /* else never written */
+        if (!write[k])
             continue;
-        if (stat(o->tmp[k], &st) != 0 || ((unsigned long)st.st_ino == o->ino[k] &&
-                                          (unsigned long)st.st_dev == o->dev[k])) {
-            unlink(o->tmp[k]);  /* never written: the target stays as it was */
-        } else if (r == ER_OK && rename(o->tmp[k], o->target[k]) != 0) {
-            r = er_fail(err, ER_ERR_IO, "cannot write %s: %s", o->target[k], strerror(errno));
-            unlink(o->tmp[k]);
-        } else if (r != ER_OK) {
-            unlink(o->tmp[k]);
+        chmod(o->tmp[k], er_output_mode(o->target[k]));
+        if (r == ER_OK && lstat(o->target[k], &st) == 0) {
+            size_t len = strlen(o->target[k]) + 16;
+            int fd;
+            keep[k] = malloc(len);
+            if (keep[k])
+                snprintf(keep[k], len, "%s.oldXXXXXX", o->target[k]);
+            if (!keep[k] || (fd = mkstemp(keep[k])) < 0) {
+                r = er_fail(err, ER_ERR_IO, "cannot write %s: %s", o->target[k],
+                            keep[k] ? strerror(errno) : "out of memory");
+                free(keep[k]);
+                keep[k] = NULL;
+                continue;
+            }
+            close(fd);
+            er_cleanup_add(keep[k]);
+            if (unlink(keep[k]) != 0 || link(o->target[k], keep[k]) != 0) {
+                r = er_fail(err, ER_ERR_IO, "cannot write %s: %s", o->target[k],
+                            strerror(errno));
+                er_cleanup_remove(keep[k]);
+                free(keep[k]);
+                keep[k] = NULL;
+            }
         }
-        release(o, k);
+    }
+    for (k = 0; r == ER_OK && k < o->n; k++) {
+        if (write[k] && rename(o->tmp[k], o->target[k]) != 0)
+            r = er_fail(err, ER_ERR_IO, "cannot write %s: %s", o->target[k], strerror(errno));
+        else
+            done = k + 1;
+    }
+    for (k = 0; k < o->n; k++) {
+        if (r != ER_OK && write[k] && k < done) { /* undo: the old file back, or none */
+            if (keep[k])
+                rename(keep[k], o->target[k]);
+            else
+                unlink(o->target[k]);
+        }
+        if (keep[k]) {
+            unlink(keep[k]); /* after a success; a no-op once renamed back */
+            er_cleanup_remove(keep[k]);
+            free(keep[k]);
+        }
+        if (o->tmp[k]) {
+            unlink(o->tmp[k]); /* not renamed: gone */
+            release(o, k);
+        }
     }
     o->n = 0;
     sigprocmask(SIG_SETMASK, &old, NULL);

@@ -21,6 +21,8 @@
 #ifndef ER_OUTPUTS_H
 #define ER_OUTPUTS_H
 
+#include <sys/types.h>
+
 #include "er_error.h"
 
 #ifdef __cplusplus
@@ -47,8 +49,15 @@ int er_outputs_check(const char *const *inputs, int ni, const char *const *outpu
 int er_outputs_begin(er_outputs *o, char **paths, int n, er_error *err);
 
 /* Rename every temporary that was written onto its target; remove those that
- * were not (a target is never replaced by an empty placeholder). */
+ * were not (a target is never replaced by an empty placeholder).  All or
+ * nothing: when a rename fails, the targets already replaced get their old
+ * files back (kept as hard links until the end) and new ones are removed.
+ * A replaced file keeps its mode; a new one has 0666 less the umask. */
 int er_outputs_commit(er_outputs *o, er_error *err);
+
+/* The mode a new file at target gets: the mode of the file there, or 0666
+ * less the umask. */
+mode_t er_output_mode(const char *target);
 
 /* Remove every temporary; the targets are untouched. */
 void er_outputs_abort(er_outputs *o);

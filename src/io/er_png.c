@@ -63,6 +63,11 @@ static int begin_read(FILE *f, png_structp *png, png_infop *info, png_ctx *ctx,
      * and the number of such chunks */
     png_set_chunk_malloc_max(*png, (png_alloc_size_t)ER_PNG_MAX_CHUNK);
     png_set_chunk_cache_max(*png, 1000);
+    {   /* text, profiles and palettes we never use are skipped unread: not
+         * decompressed (a thousand compressed 8 MB zTXt chunks took 54 s) */
+        static const png_byte skip[] = "iCCP\0iTXt\0tEXt\0zTXt\0sPLT\0eXIf\0";
+        png_set_keep_unknown_chunks(*png, PNG_HANDLE_CHUNK_NEVER, skip, 6);
+    }
     png_init_io(*png, f);
     png_set_sig_bytes(*png, 8);
     return ER_OK;
