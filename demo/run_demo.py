@@ -57,18 +57,24 @@ CHAINS_IN_PARALLEL = 2
 PARALLEL_MAX_PIXELS = 4000000
 # What the page shows is made at display size (ipol_description.json's
 # galleries, index.html): each rectified preview and original at most
-# PREVIEW_MAX_PIXELS, each composite at most COMPOSITE_MAX_PIXELS, resampled
-# once at that size (warp_epipolar --max-pixels) from display copies of the
-# inputs of at most SOURCE_MAX_PIXELS (to_png --max-pixels), not decoded
-# again from the full-size files.
-PREVIEW_MAX_PIXELS = 1000000
-COMPOSITE_MAX_PIXELS = 2000000
-SOURCE_MAX_PIXELS = 2000000
+# PREVIEW_MAX_PIXELS, each composite (two previews) at most
+# COMPOSITE_MAX_PIXELS, resampled once at that size (warp_epipolar
+# --max-pixels) from display copies of the inputs of at most
+# SOURCE_MAX_PIXELS (to_png --max-pixels), not decoded again from the
+# full-size files.  Sized so that a 24 Mpx run writes at most 60 MB with its
+# full-size pair (README.txt, LARGE IMAGES).
+PREVIEW_MAX_PIXELS = 500000
+COMPOSITE_MAX_PIXELS = 1000000
+SOURCE_MAX_PIXELS = 750000
 # The full-size rectified pair (rectified_0.png, rectified_1.png: the
 # product a user downloads) is written for every method when both inputs are
 # at most this size; above, for the recommended method alone (12 Mpx: 20 MB
 # per pair and 3 CPU s; README.txt, LARGE IMAGES): --full-size all for all.
 FULL_SIZE_ALL_MAX_PIXELS = 4000000
+# ... at zlib level 4 (the Up filter): the file a user keeps, written once;
+# on the 24 Mpx carcassonne pair 14.1 MB and 1.37 s per image against 16.9
+# MB and 0.84 s at level 1, the programs' default (level 6: 13.3 MB, 3.7 s)
+FULL_SIZE_COMPRESSION = 4
 METHOD_FILES = ("H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "rectified_1.png",
                 "preview_0.png", "preview_1.png",
                 "original_0.png", "original_1.png", "composite.png", "map0.txt", "map1.txt",
@@ -360,6 +366,7 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
                        size=size, max_pixels=PREVIEW_MAX_PIXELS, source_size=srcs[side][1],
                        lines=LINES, inliers=inl if have_inl else None, side=side,
                        original=f("original_%d.png" % side),
+                       original_max_pixels=PREVIEW_MAX_PIXELS,
                        plain=f("plain_%d.png" % side) if have_inl else None, lens=lens)
         psize.append([int(v) for v in kw["output_size"].split()])
     entry["_full"] = {"lens": lens, "same": psize[0] == size and not srcs[0][1] and
@@ -436,7 +443,8 @@ def write_full_size(t, prog, out, name, entry):
         k = prog.step("  polar: rectify_polar (full size)", t.rectify_polar,
                       os.path.join(out, "input_0.png"), os.path.join(out, "input_1.png"),
                       os.path.join(out, "F.txt"), inl, f("rectified_0.png"),
-                      f("rectified_1.png"), f("map0.txt"), f("map1.txt"), lines=LINES)
+                      f("rectified_1.png"), f("map0.txt"), f("map1.txt"), lines=LINES,
+                      compression=FULL_SIZE_COMPRESSION)
         entry["output_size"] = [int(v) for v in k["output_size0"].split()]
         entry["output_size1"] = [int(v) for v in k["output_size1"].split()]
         entry["on_display_copies"] = False
@@ -449,7 +457,8 @@ def write_full_size(t, prog, out, name, entry):
         prog.step("  %s: warp_epipolar %d (full size)" % (name, side), t.warp_epipolar,
                   os.path.join(out, "input_%d.png" % side), f("H%d.txt" % side),
                   f("rectified_%d.png" % side), size=entry["output_size"], lines=LINES,
-                  inliers=inl if os.path.exists(inl) else None, side=side, lens=plan["lens"])
+                  inliers=inl if os.path.exists(inl) else None, side=side, lens=plan["lens"],
+                  compression=FULL_SIZE_COMPRESSION)
     entry["full_size"] = True
 
 

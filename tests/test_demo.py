@@ -400,11 +400,13 @@ def test_display_sizes_and_full_size_pairs():
         assert w * h <= run_demo.SOURCE_MAX_PIXELS and w < 1836, (w, h)
         w, h = px("loop_zhang/preview_%d.png" % k)
         assert w * h <= run_demo.PREVIEW_MAX_PIXELS and w < m["output_size"][0], (w, h)
-        assert px("loop_zhang/original_%d.png" % k) == px("input_%d_preview.png" % k)
+        w, h = px("loop_zhang/original_%d.png" % k)
+        assert w * h <= run_demo.PREVIEW_MAX_PIXELS and w < 1836, (w, h)
         assert list(px("loop_zhang/rectified_%d.png" % k)) == m["output_size"]
         # the full-size image: the warp of the full input, byte for byte
         ref = os.path.join(d, "ref%d.png" % k)
         run("warp_epipolar", "--size", *m["output_size"], "--lines", run_demo.LINES,
+            "--compression", run_demo.FULL_SIZE_COMPRESSION,
             "--inliers", os.path.join(out, "inliers.txt"), "--side", k,
             os.path.join(out, "input_%d.png" % k), os.path.join(out, "loop_zhang",
                                                                 "H%d.txt" % k), ref, check=0)

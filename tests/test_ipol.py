@@ -14,7 +14,9 @@ import shutil
 import string
 import subprocess
 
-from testlib import BIN, DEMO_DATA, ROOT, shared, tmpdir
+from testlib import BIN, DEMO_DATA, ROOT, kv, run, shared, tmpdir
+
+import epirect  # noqa: E402 (on the path through testlib)
 
 DDL = json.load(open(os.path.join(ROOT, "ipol_description.json")))
 BOOKS = [os.path.join(DEMO_DATA, "books", n) for n in ("left.png", "right.png")]
@@ -248,3 +250,50 @@ def test_messages_name_the_inputs_as_the_user_knows_them():
     assert code == 0, err
     msg = info["message"]
     assert "camera file P0 (input_2.txt)" in msg, msg
+
+
+def test_replay_24_mpx_within_budget():
+    """A 24 Mpx upload through the replayed run: what the run writes (IPOL's
+    own input_k.png aside) at most 60 MB, every image a gallery shows at most
+    2 Mpx, the full-size pair of the recommended method downloadable.  The
+    pair: carcassonne (../shared) upsampled, else the books."""
+    from testlib import SHARED
+    carc = [os.path.join(SHARED, "ipol-orsa", "carcassonne%d.jpg" % k) for k in (1, 2)]
+    srcs = carc if all(os.path.exists(p) for p in carc) else [
+        os.path.join(DEMO_DATA, "books", n) for n in ("left.png", "right.png")]
+    d = tmpdir()
+    big = []
+    for k, src in enumerate(srcs):
+        png = os.path.join(d, "s%d.png" % k)
+        kk = kv(run("to_png", src, png, check=0).stdout)
+        w, h = int(kk["width"]), int(kk["height"])
+        s = (24e6 / (w * h)) ** 0.5
+        W, H = int(w * s), int(h * s)
+        up = os.path.join(d, "up.txt")
+        with open(up, "w") as f:
+            f.write("%.17g 0 %.17g\n0 %.17g %.17g\n0 0 1\n" % (W / w, 0.5 * W / w - 0.5, H / h,
+                                                            0.5 * H / h - 0.5))
+        big.append(os.path.join(d, "b%d.png" % k))
+        run("warp_epipolar", "--size", W, H, "--no-antialias", png, up, big[-1], check=0)
+    work, code, info, params, err = replay(big + [None, None])
+    check_success(work, code, info, params, err)
+    written = 0
+    for root, _, files in os.walk(work):
+        for n in files:
+            p = os.path.join(root, n)
+            if os.path.relpath(p, work) not in ("input_0.png", "input_1.png", "stdout.txt"):
+                written += os.path.getsize(p)
+    print("24 Mpx (%s): %.1f MB written" % (os.path.basename(srcs[0]), written / 1e6))
+    assert written <= 60e6, written
+    shown = [e["img"] for r in DDL["results"] if r["type"] == "gallery" and
+             ("visible" not in r or js_eval(r["visible"], info, params))
+             for e in r["contents"].values()]
+    assert len(shown) >= 20, shown
+    for f in shown:
+        w, h = epirect.png_size(os.path.join(work, f))
+        assert w * h <= 2.1e6, (f, w, h)
+    rec = info["recommended"]
+    assert rec != "none" and info[rec + "_full"] == "1", info
+    assert os.path.getsize(os.path.join(work, rec, "rectified_0.png")) > 1e6
+    shutil.rmtree(work)
+    shutil.rmtree(d)

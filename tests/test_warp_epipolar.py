@@ -333,6 +333,23 @@ def test_reduced_output_and_reduced_source():
                 if abs(x - 60) > 8 or abs(y - 40) > 8)
     assert worst <= 1, worst
     assert b[3 * (40 * W + 60) + 1] > 200 and b[3 * (40 * W + 60)] < 80  # the cross
+    # --original-max-pixels: the original reduced as to_png reduces it, its
+    # crosses and lines drawn at that size where they belong
+    orig, ref2 = os.path.join(d, "orig.png"), os.path.join(d, "ref2.png")
+    run(PROG, "--original", orig, "--original-max-pixels", W * H // 4, src, Hm,
+        os.path.join(d, "o.png"), check=0)
+    run("to_png", "--max-pixels", W * H // 4, src, ref2, check=0)
+    w, h, c, a = read_png(orig)
+    _, _, _, b = read_png(ref2)
+    assert (w, h) == (48, 36) and all(a[3 * i] == b[i] for i in range(w * h))
+    run(PROG, "--original", orig, "--original-max-pixels", W * H // 4, "--inliers", pts,
+        "--lines", 1, src, Hm, os.path.join(d, "o.png"), check=0)
+    w, h, c, a = read_png(orig)
+    # the cross of (60, 40): (30.25, 20.25) in the reduced original
+    assert a[3 * (20 * w + 30) + 1] > 200 and a[3 * (20 * w + 30)] < 80
+    # the line: output row 36 (H / 2), input row 35.75, reduced row 17.6
+    col = [a[3 * (18 * w + x):3 * (18 * w + x) + 3] for x in range(2, 20)]
+    assert sum(1 for p in col if p[0] < 80 and p[1] > 170 and p[2] > 170) >= 10, col
     # refused: a copy larger than the size it claims, and a lens with a copy
     assert_error(run(PROG, "--source-size", "20", "20", copy, Hm, viacopy), PROG, 1,
                  "smaller than")
@@ -341,5 +358,6 @@ def test_reduced_output_and_reduced_source():
         f.write("division 0 48 36 60\ndivision 0 48 36 60\n")
     assert_error(run(PROG, "--source-size", str(W), str(H), "--lens", lens, copy, Hm,
                      viacopy), PROG, 1, "--lens")
-    for n in ("small.png", "copy.png", "full.png", "ref.png", "viacopy.png", "byhand.png"):
+    for n in ("small.png", "copy.png", "full.png", "ref.png", "viacopy.png", "byhand.png",
+              "orig.png", "ref2.png", "o.png"):
         os.remove(os.path.join(d, n))

@@ -26,7 +26,7 @@
 
 typedef struct {
     int size[2], source_size[2], lines, side, noaa, supersample, level, threads, timing;
-    double fill, plain_max_pixels, max_pixels;
+    double fill, plain_max_pixels, max_pixels, original_max_pixels;
     const char *interp, *mask, *matches, *inliers, *original, *plain, *lens;
 } opts_t;
 
@@ -46,6 +46,7 @@ typedef struct {
     er_match *m, *inl;
     int nm, ni, W, Hh, nsamples;
     double H[9], Hi[9], seconds;
+    double Ro[9];   /* input pixels -> --original's pixels (a reduction) */
     long valid;
     er_warp_levels levels;
     er_interp interp;
@@ -145,12 +146,22 @@ static int stage_warp(warp_run *r, er_error *err)
     int y, levels = !o->noaa && !o->supersample && !r->have_lens;
     double t0;
     if (o->original) { /* the original, for its overlays, before preparing */
-        r->orig = er_canvas_new(r->in->w, r->in->h, err);
+        int w, h;
+        er_image *red = NULL;
+        const er_image *src = r->in;
+        double S[9];
+        er_reduce_size(r->in->w, r->in->h, o->original_max_pixels > 0 ? o->original_max_pixels
+                       : 1e18, &w, &h);
+        er_reduce_matrix(S, r->in->w, r->in->h, w, h);
+        er_mat3_inverse(r->Ro, S);
+        if ((w != r->in->w || h != r->in->h) && !(src = red = er_reduce(r->in, w, h, err)))
+            return ER_ERR;
+        r->orig = er_canvas_new(w, h, err);
+        for (y = 0; r->orig && y < h; y++)
+            er_canvas_set_row(r->orig, y, src->data + (size_t)y * w * src->c, src->c);
+        er_image_delete(red);
         if (!r->orig)
             return ER_ERR;
-        for (y = 0; y < r->in->h; y++)
-            er_canvas_set_row(r->orig, y, r->in->data + (size_t)y * r->in->w * r->in->c,
-                              r->in->c);
     }
     t0 = now();
     /* the prefiltered levels (before the input is prepared: they are made
@@ -235,6 +246,8 @@ static void lens_curve(warp_run *r, double yk, const unsigned char *col)
             v = (r->Hi[3] * x + r->Hi[4] * yk + r->Hi[5]) / w;
             ok = er_lens_distort(&qx, &qy, &r->L, u, v);
         }
+        if (ok)
+            er_homog_apply(&qx, &qy, r->Ro, qx, qy); /* to --original's pixels */
         if (ok && have)
             er_canvas_line(r->orig, px, py, qx, qy, col);
         if (ok) {
@@ -280,8 +293,15 @@ static void stage_overlays(warp_run *r)
         const double *H = r->H;
         if (r->cv)
             er_canvas_line(r->cv, -1, yk, r->W, yk, col);
-        if (r->orig && !r->have_lens)
-            er_canvas_hline(r->orig, H[3] - yk * H[6], H[4] - yk * H[7], H[5] - yk * H[8], col);
+        if (r->orig && !r->have_lens) { /* l = H^T (0, 1, -yk), then Ro^-T l */
+            const double l[3] = {H[3] - yk * H[6], H[4] - yk * H[7], H[5] - yk * H[8]};
+            double S[9], lr[3];
+            er_mat3_inverse(S, r->Ro);
+            lr[0] = S[0] * l[0] + S[3] * l[1] + S[6] * l[2];
+            lr[1] = S[1] * l[0] + S[4] * l[1] + S[7] * l[2];
+            lr[2] = S[2] * l[0] + S[5] * l[1] + S[8] * l[2];
+            er_canvas_hline(r->orig, lr[0], lr[1], lr[2], col);
+        }
         else if (r->orig)
             lens_curve(r, yk, col);
     }
@@ -293,7 +313,7 @@ static void stage_overlays(warp_run *r)
         else
             er_canvas_matches(r->cv, r->H, pts, npts, inl, ni, o->side, cross_size(r->cv));
         if (r->orig)
-            er_canvas_matches(r->orig, NULL, pts, npts, inl, ni, o->side,
+            er_canvas_matches(r->orig, r->Ro, pts, npts, inl, ni, o->side,
                               cross_size(r->orig));
     }
 }
@@ -387,6 +407,9 @@ int main(int argc, char **argv)
         ER_OPT_INLIERS(&o.inliers),
         {"side", ER_OPT_INT, &o.side, "0", 0, 1, NULL, "0|1",
          "which point of each match this image shows (x0 y0 or x1 y1)", 0},
+        {"original-max-pixels", ER_OPT_DOUBLE, &o.original_max_pixels, "0", 0, 1e9, NULL, "P",
+         "--original reduced to at most P pixels (Gaussian prefilter, er_reduce.h), its "
+         "lines and crosses drawn at that size (0 = the input's size)", 0},
         {"original", ER_OPT_STRING, &o.original, NULL, 0, 0, NULL, "FILE",
          "also write the original image with the lines mapped back and the crosses", 'o'},
         ER_OPT_COMPRESSION(&o.level),

@@ -244,10 +244,12 @@ static int write_rows(const char *path, int w, int h, int c, int depth, int leve
     png_init_io(png, f);
     if (level >= 0 && level <= 9)
         png_set_compression_level(png, level);
-    /* at fast levels, one cheap filter (Sub) instead of libpng's adaptive
-     * choice among five per row: 2-3 times faster, files a few % larger */
+    /* at fast levels, one cheap filter instead of libpng's adaptive choice
+     * among five per row (7 times slower for 20% smaller files at level 6):
+     * Up, 10-13% smaller than Sub and as fast at level 1 on photos from
+     * 0.3 to 24 Mpx (12 Mpx: 0.44 s, 10.1 MB against 11.5 MB) */
     if (level >= 0 && level <= 3)
-        png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+        png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
     png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, depth,
                  c == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
