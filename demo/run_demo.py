@@ -37,6 +37,7 @@ import json
 import math
 import os
 import shutil
+import signal
 import sys
 import time
 
@@ -219,10 +220,32 @@ def clean_previous_run(out, keep):
         else:
             raise DemoFailure("The output folder %s already holds %s, which the demo did not "
                               "write: give an empty or new folder." % (out, n))
+    for k in (0, 1):  # an earlier run killed while it copied the inputs
+        p = os.path.join(out, ".input_%d.tmp.png" % k)
+        if os.path.isfile(p) and not os.path.islink(p):
+            os.remove(p)
     for m in ALL_METHODS:
         d = os.path.join(out, m)
         if os.path.isdir(d) and not os.path.islink(d) and not os.listdir(d):
             os.rmdir(d)
+
+
+LOCK = ".run_demo.lock"
+
+
+def lock_folder(out):
+    """An exclusive lock on out (a lock file, never through a link): a second
+    demo writing into the same folder would mix the two runs' results."""
+    import fcntl
+    fd = os.open(os.path.join(out, LOCK), os.O_RDWR | os.O_CREAT |
+                 getattr(os, "O_NOFOLLOW", 0), 0o666)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
+        raise DemoFailure("The output folder %s is busy: another run of the demo is writing "
+                          "there." % out)
+    return fd
 
 
 def write_manifest(out, since):
@@ -258,19 +281,36 @@ def methods_to_run(method, cameras):
     return [method]
 
 
-def copy_input(t, prog, src, dst, k):
-    """src as a PNG at dst (converted by to_png when it is not a PNG)."""
-    if not os.path.isfile(src):
-        raise DemoFailure("The input image %s does not exist or is not a file." % src)
-    with open(src, "rb") as fh:
-        is_png = fh.read(8) == b"\x89PNG\r\n\x1a\n"
-    if is_png:
-        if not (os.path.exists(dst) and os.path.samefile(src, dst)):
-            shutil.copyfile(src, dst)
-        print("%-32s ok (PNG%s)" % ("input %d" % k, "" if os.path.samefile(src, dst)
-                                    else ", copied"))
-    else:
-        prog.step("to_png %d" % k, t.to_png, src, dst)
+def copy_inputs(t, prog, srcs, out):
+    """Each src as a PNG at out/input_k.png (converted by to_png when it is
+    not a PNG; used in place when it is that file).  Both are read before
+    either is written: given the demo's own copies swapped (input_1.png as
+    image 0), neither overwrites the other before it is read."""
+    staged = []
+    for k, src in enumerate(srcs):
+        dst = os.path.join(out, "input_%d.png" % k)
+        if not os.path.isfile(src):
+            raise DemoFailure("The input image %s does not exist or is not a file." % src)
+        if os.path.exists(dst) and os.path.samefile(src, dst):
+            print("%-32s ok (PNG)" % ("input %d" % k))
+            continue
+        tmp = os.path.join(out, ".input_%d.tmp.png" % k)
+        with open(src, "rb") as fh:
+            is_png = fh.read(8) == b"\x89PNG\r\n\x1a\n"
+        try:
+            if is_png:
+                shutil.copyfile(src, tmp, follow_symlinks=True)
+                print("%-32s ok (PNG, copied)" % ("input %d" % k))
+            else:
+                prog.step("to_png %d" % k, t.to_png, src, tmp)
+        except BaseException:
+            for p in staged + [(tmp, None)]:
+                if os.path.lexists(p[0]):
+                    os.remove(p[0])
+            raise
+        staged.append((tmp, dst))
+    for tmp, dst in staged:
+        os.replace(tmp, dst)
 
 
 def rectify_polar(t, prog, out, entry):
@@ -604,6 +644,24 @@ def write_text(path, text):
         fh.write(text)
 
 
+def stop_on_signals(t):
+    """SIGTERM, SIGINT, SIGHUP: the running executables are ended (and no
+    other started) before the demo exits with 128 + the signal's number."""
+    def handler(signum, frame):
+        t.stop(signum)
+        raise Stopped(signum)
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        signal.signal(sig, handler)
+
+
+class Stopped(BaseException):
+    """A signal stopped the run (BaseException: no handler of errors takes it)."""
+
+    def __init__(self, signum):
+        BaseException.__init__(self, "stopped by signal %d" % signum)
+        self.signum = signum
+
+
 def run(a, out):
     """The chain; raises DemoFailure, epirect.ToolError or OSError when it cannot run."""
     t = epirect.Tools(a.bin)
@@ -612,8 +670,8 @@ def run(a, out):
     cameras = camera_files(a)
     methods = methods_to_run(a.method, cameras)
     summary = {"methods": {}}
-    for k, src in enumerate((a.im0, a.im1)):
-        copy_input(t, prog, src, f("input_%d.png" % k), k)
+    stop_on_signals(t)
+    copy_inputs(t, prog, (a.im0, a.im1), out)
     for k in (0, 1):
         w, h = epirect.png_size(f("input_%d.png" % k))
         summary["image%d" % k] = {"w": w, "h": h}
@@ -762,6 +820,7 @@ def main(argv=None):
     since = time.time() - 1  # the manifest's clock (file times may be coarse)
     try:
         os.makedirs(out, exist_ok=True)
+        lock = lock_folder(out)  # held until the process ends
         clean_previous_run(out, [a.im0, a.im1] + list(a.cameras or []) +
                            list(a.cameras_if_present or []))
     except OSError as e:
@@ -773,11 +832,15 @@ def main(argv=None):
         return 0 if a.ipol else 1
     try:
         return run_and_record(a, out, since)
+    except Stopped as e:  # its executables are ended: nothing runs after the demo
+        print("run_demo: stopped by %s" % signal.Signals(e.signum).name, file=sys.stderr)
+        return 128 + e.signum
     finally:
         try:
             write_manifest(out, since)
         except OSError:
             pass
+        os.close(lock)
 
 
 def run_and_record(a, out, since):

@@ -428,3 +428,58 @@ def test_display_sizes_and_full_size_pairs():
     A.full_size = "all"
     assert run_demo.full_size_methods(A, big_s) == ["hartley", "loop_zhang"]
     shutil.rmtree(d)
+
+
+def test_swapped_copies_lock_and_signals():
+    """The demo's own copies given swapped are both read before either is
+    written; a second demo into a folder in use says it is busy and touches
+    nothing; SIGTERM ends the running executable before the demo exits."""
+    import fcntl
+    import signal
+    import time
+    d = tmpdir()
+    sw = os.path.join(d, "sw")
+    p = demo(LEFT, RIGHT, "--out", sw, "--method", "hartley")
+    assert p.returncode == 0, p.stderr
+    a, b = (open(os.path.join(sw, "input_%d.png" % k), "rb").read() for k in (0, 1))
+    p = demo(os.path.join(sw, "input_1.png"), os.path.join(sw, "input_0.png"), "--out", sw,
+             "--method", "hartley")
+    assert p.returncode == 0, p.stderr
+    assert open(os.path.join(sw, "input_0.png"), "rb").read() == b
+    assert open(os.path.join(sw, "input_1.png"), "rb").read() == a
+    assert not [n for n in os.listdir(sw) if n.startswith(".input_")]
+    # busy: the lock held by another run (here, this process)
+    before = {n: os.path.getmtime(os.path.join(sw, n)) for n in os.listdir(sw)}
+    fd = os.open(os.path.join(sw, ".run_demo.lock"), os.O_RDWR)
+    fcntl.flock(fd, fcntl.LOCK_EX)
+    try:
+        p = demo(LEFT, RIGHT, "--out", sw)
+    finally:
+        os.close(fd)
+    assert p.returncode == 1 and "busy" in p.stderr, (p.returncode, p.stderr)
+    assert {n: os.path.getmtime(os.path.join(sw, n)) for n in os.listdir(sw)} == before
+    # SIGTERM while an executable runs: it is ended, the demo exits 143
+    out = os.path.join(d, "term")
+    q = subprocess.Popen([sys.executable, DEMO, LEFT, RIGHT, "--out", out], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    t0 = time.time()
+    while time.time() - t0 < 20:  # until the first executable has started
+        if os.path.exists(os.path.join(out, "input_0.png")):
+            break
+        time.sleep(0.02)
+    time.sleep(0.2)
+    q.send_signal(signal.SIGTERM)
+    _, err = q.communicate(timeout=60)
+    assert q.returncode == 128 + signal.SIGTERM, (q.returncode, err)
+    assert "stopped by SIGTERM" in err, err
+    time.sleep(0.1)
+    alive = []
+    for pid in os.listdir("/proc"):
+        try:
+            cmd = open("/proc/%s/cmdline" % pid, "rb").read().decode(errors="replace")
+        except OSError:
+            continue
+        if out in cmd:
+            alive.append(cmd)
+    assert not alive, alive
+    shutil.rmtree(d)

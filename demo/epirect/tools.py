@@ -18,6 +18,7 @@ error line when it fails.  Standard library only.
 import os
 import signal
 import subprocess
+import threading
 
 from .formats import parse_kv
 
@@ -57,6 +58,21 @@ class Tools:
     def __init__(self, bin_dir=None):
         self.bin_dir = bin_dir or default_bin_dir()
         self._decl = {}
+        self._running = set()     # the processes under way (threads may run several)
+        self._lock = threading.RLock()  # re-entrant: stop() runs in a signal handler
+        self._stopped = None      # the signal that stopped this set of tools
+
+    def stop(self, signum):
+        """End every process under way (SIGTERM) and refuse to start others:
+        for a signal handler, so that no child outlives the caller."""
+        with self._lock:
+            self._stopped = signum
+            procs = list(self._running)
+        for p in procs:
+            try:
+                p.terminate()
+            except OSError:
+                pass
 
     def _exe(self, program):
         exe = os.path.join(self.bin_dir, program)
@@ -80,10 +96,21 @@ class Tools:
 
     def run(self, program, *args):
         """Run bin/program with args; returns its key=value output."""
-        p = subprocess.run([self._exe(program)] + [str(a) for a in args], capture_output=True,
-                           text=True)
+        exe = self._exe(program)
+        with self._lock:
+            if self._stopped is not None:
+                raise ToolError(program, -self._stopped, "%s: not started, the run was "
+                                "stopped by a signal" % program)
+            p = subprocess.Popen([exe] + [str(a) for a in args], stdout=subprocess.PIPE,
+                                 stderr=subprocess.PIPE, text=True)
+            self._running.add(p)
+        try:
+            out, errs = p.communicate()
+        finally:
+            with self._lock:
+                self._running.discard(p)
         if p.returncode != 0:
-            lines = p.stderr.strip().splitlines()
+            lines = errs.strip().splitlines()
             if p.returncode < 0:
                 try:
                     sig = signal.Signals(-p.returncode).name
@@ -93,7 +120,7 @@ class Tools:
                     program, sig, (" (" + lines[-1] + ")") if lines else ""))
             raise ToolError(program, p.returncode, lines[0] if lines else
                             "%s failed with status %d" % (program, p.returncode))
-        return parse_kv(p.stdout)
+        return parse_kv(out)
 
     def call(self, program, *files, **options):
         """Run program with options (keyword names with '_' for '-'; None or
