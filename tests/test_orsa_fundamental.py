@@ -179,6 +179,17 @@ def test_books_default_pair():
     e0 = [float(v) for v in k["epipole0"].split()]
     e1 = [float(v) for v in k["epipole1"].split()]
     assert e0[0] > 612 and e1[0] < 0, k
+    # the demo's answer does not depend on the seed: with its settings (the
+    # lens search), at least 95% of seeds keep epipole 1 outside image 1, so
+    # that the homography methods run (measured: 198 of seeds 1-200)
+    outside = 0
+    for seed in range(1, 41):
+        k = kv(run(PROG, "--seed", seed, "--distortion", "auto", "--lens",
+                   os.path.join(d, "lens.txt"), l, r, m, F, inl,
+                   check=0).stdout)
+        x, y = (float(v) for v in k["epipole1"].split())
+        outside += not (-0.5 <= x <= 611.5 and -0.5 <= y <= 458.5)
+    assert outside >= 38, outside
 
 
 def test_gt_warped_seeds_svd_converges():
