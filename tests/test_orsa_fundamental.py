@@ -128,6 +128,15 @@ def test_failures():
     good = synthetic_pair()
     txt = lambda m: "".join("%.6f %.6f %.6f %.6f\n" % tuple(x) for x in m)
     fails(txt(good[:7]), "at least 8")
+    # more matches than ORSA takes (random ones: 100,000 took 100 s): refused
+    # at once, whatever they are
+    import time
+    rng = random.Random(3)
+    t = time.time()
+    fails("".join("%d %d %d %d\n" % (rng.randrange(640), rng.randrange(480), rng.randrange(640),
+                                      rng.randrange(480)) for _ in range(100000)),
+          "more than 20000")
+    assert time.time() - t < 5
     fails(txt(good[:6] + good[:6]), "distinct")
     fails(txt(good[:20]) + "1 2 nan 4\n", "m.txt:21")
     fails(txt(good[:20]) + "1 2 3\n", "m.txt:21")

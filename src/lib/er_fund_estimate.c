@@ -549,6 +549,13 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
     er_lens L0, L1;
     er_match *u;
     int r, bad = er_matches_check(m, n, w0, h0, w1, h1);
+    if (n > ER_FUND_MAX_MATCHES) {
+        memset(res, 0, sizeof *res);
+        memset(inlier, 0, (size_t)n);
+        return er_fail(err, ER_ERR, "%d matches: more than %d, the most ORSA takes (its cost "
+                       "grows with their number); keep fewer (sift_match --ratio 0.6 or "
+                       "--max-pixels)", n, ER_FUND_MAX_MATCHES);
+    }
     if (bad >= 0) {
         memset(res, 0, sizeof *res);
         if (n > 0)

@@ -57,6 +57,12 @@ typedef enum {
  * along the baseline: the distortion's vertical shifts nearly cancel). */
 #define ER_LENS_MIN_GAIN 20.0
 
+/* The most matches er_fund_estimate takes: ORSA's cost grows with their
+ * number times its iterations (20,000 random matches: 8 s; 100,000: 100 s),
+ * and a SIFT pair at the demo's 3 Mpx and ratio 0.8 gives a few thousand.
+ * More is refused with that explanation. */
+#define ER_FUND_MAX_MATCHES 20000
+
 typedef struct {
     int iterations;          /* ORSA samples at most, 10000 suggested */
     int exhaustive;          /* 1: the exhaustive schedule of er_orsa.h; 0
