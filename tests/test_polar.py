@@ -341,6 +341,11 @@ def test_refusals():
             os.path.join(d, "o1.png"))
     assert_error(p, "rectify_polar", part="at infinity")
     assert not os.path.exists(os.path.join(d, "o0.png"))
+    # a rank-1 matrix is not a fundamental matrix (it was "does not fit")
+    open(F, "w").write("1 0 0\n0 0 0\n0 0 0\n")
+    p = run("rectify_polar", im, im, F, inl, os.path.join(d, "o0.png"),
+            os.path.join(d, "o1.png"))
+    assert_error(p, "rectify_polar", part="not a fundamental matrix (rank 1")
 
 
 def test_polar_disparity_and_flow():

@@ -41,19 +41,11 @@ static int run(char **pos, const char *frame, double margin, const char *lens,
     in.m = m;
     in.report = report;
     er_mat3_normalize(in.F); /* any scale: 1e300 F is F */
-    if (!(er_mat3_norm(in.F) > 0) || !er_rect_input_set_F(&in, in.F)) {
+    if (er_rect_cli_check_F(in.F, pos[2], err) != ER_OK)
+        goto done;
+    if (!er_rect_input_set_F(&in, in.F)) {
         er_fail(err, ER_ERR, "%s: not a fundamental matrix", pos[2]);
         goto done;
-    }
-    {
-        double U[9], s[3], V[9];
-        er_svd3(U, s, V, in.F);
-        if (fabs(s[2]) > 1e-6 * s[0] || !(s[1] > 1e-9 * s[0])) {
-            er_fail(err, ER_ERR, "%s: not a fundamental matrix (rank %d, singular values "
-                    "%.3g %.3g %.3g)", pos[2], fabs(s[2]) > 1e-6 * s[0] ? 3 : 1,
-                    s[0], s[1], fabs(s[2]));
-            goto done;
-        }
     }
     bad = er_matches_check(m, in.n, in.w0, in.h0, in.w1, in.h1);
     if (bad >= 0) {
@@ -129,6 +121,19 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     const opts_t *o = ctx;
     (void)npos;
     return run(pos, o->frame, o->margin, o->lens, o->method, o->exact, err);
+}
+
+int er_rect_cli_check_F(const double *F, const char *name, er_error *err)
+{
+    double U[9], s[3], V[9];
+    if (!(er_mat3_norm(F) > 0))
+        return er_fail(err, ER_ERR, "%s: not a fundamental matrix (zero)", name);
+    er_svd3(U, s, V, F);
+    if (fabs(s[2]) > 1e-6 * s[0] || !(s[1] > 1e-9 * s[0]))
+        return er_fail(err, ER_ERR, "%s: not a fundamental matrix (rank %d, singular values "
+                       "%.3g %.3g %.3g)", name, fabs(s[2]) > 1e-6 * s[0] ? 3 : 1, s[0], s[1],
+                       fabs(s[2]));
+    return ER_OK;
 }
 
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,

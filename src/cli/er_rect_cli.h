@@ -14,6 +14,10 @@
  * condition F ~ H1^T [i]_x H0 is then checked); 0 for a method that fits
  * the inliers (quasi-Euclidean), whose condition residual is only printed.
  * Returns the exit status. */
+/* ER_OK when F (normalised) is a fundamental matrix: rank 2, its second
+ * singular value not negligible; else the message names the file. */
+int er_rect_cli_check_F(const double *F, const char *name, er_error *err);
+
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
                      er_rectifier method, int exact, const char *keys);
 

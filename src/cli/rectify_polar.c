@@ -425,7 +425,10 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         if (er_png_read(&im[k], pos[k], err) != ER_OK)
             goto done;
     if (er_matrix_read(F, 3, 3, pos[2], err) != ER_OK ||
-        er_matches_read(&m, NULL, &n, pos[3], err) != ER_OK ||
+        er_matches_read(&m, NULL, &n, pos[3], err) != ER_OK)
+        goto done;
+    er_mat3_normalize(F);
+    if (er_rect_cli_check_F(F, pos[2], err) != ER_OK ||
         to_copies(F, m, n, im, o, &scale0, err) != ER_OK)
         goto done;
     if ((k = er_matches_check(m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h)) >= 0) {

@@ -421,7 +421,7 @@ static double row_max_scale(const double *Hi, int W, int y)
     double smax = 0;
     int i;
     for (i = 0; i <= 32; i++) {
-        double ls = local_scale(Hi, (W - 1) * i / 32.0, y);
+        double ls = local_scale(Hi, (W - 1) * (double)i / 32.0, y);
         smax = isfinite(ls) ? fmax(smax, ls) : HUGE_VAL;
     }
     return smax;
@@ -786,7 +786,7 @@ void er_warp_scale_range(const double *Hi, int W, int H, double *smin, double *s
     *smax = 0;
     for (j = 0; j <= 32; j++)
         for (i = 0; i <= 32; i++) {
-            double ls = local_scale(Hi, (W - 1) * i / 32.0, (H - 1) * j / 32.0);
+            double ls = local_scale(Hi, (W - 1) * (double)i / 32.0, (H - 1) * (double)j / 32.0);
             *smax = isfinite(ls) ? fmax(*smax, ls) : HUGE_VAL;
             *smin = isfinite(ls) ? fmin(*smin, ls) : *smin;
         }
