@@ -3,9 +3,10 @@
 """The demo: chain the executables on a pair, as the IPOL run command does.
 
     python3 demo/run_demo.py [options] im0 im1 --out DIR
-        [--method all|hartley|loop_zhang|gluckman|quasi_euclidean|calibrated]
+        [--method all|hartley|loop_zhang|gluckman|quasi_euclidean|polar|calibrated]
         [--cameras P0.txt P1.txt | --cameras-if-present P0.txt P1.txt]
         [--ratio R] [--precision P] [--frame full|valid|input]
+        [--distortion estimate|none] [--full-size auto|all]
         [--match-max-pixels N] [--bin DIR] [--ipol]
 
 Steps: to_png (JPEG, TIFF, BMP inputs; PNG are copied as they are) ->

@@ -14,7 +14,8 @@
 #   libpng: libpng-dev
 #   OpenCV: libopencv-features2d-dev (SIFT), libopencv-calib3d-dev (StereoSGBM,
 #           the disparity program), libopencv-imgcodecs-dev (JPEG, TIFF,
-#           BMP input); not libopencv-dev, which pulls in Qt and VTK
+#           BMP input); not libopencv-dev, which also pulls in VTK (Debian's
+#           features2d pulls in Qt 5 itself, through highgui)
 #   Ceres:  libceres-dev (non-linear least squares)
 #   Python: python3 (demo, wrapper and test runner; standard library only)
 set -eu
