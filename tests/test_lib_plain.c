@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* test_lib_plain - a plain C program linked with the algorithm library alone
  * (build/liber.a -lm -pthread: no libpng, OpenCV, Ceres or glog; see the
- * Makefile): synthetic matches -> normalized 8-point F -> Loop-Zhang ->
- * orientation and framing -> equal rows; metrics; a warp. */
+ * Makefile): synthetic matches -> normalized 8-point F -> Loop-Zhang,
+ * checked, oriented and framed in one call (er_rectify_pair) -> equal rows;
+ * metrics; a refusal; a warp. */
 #include <math.h>
+#include <string.h>
 
 #include "check.h"
 #include "er_fundamental.h"
@@ -11,6 +13,7 @@
 #include "er_loop_zhang.h"
 #include "er_metrics.h"
 #include "er_rectify.h"
+#include "er_rectify_pair.h"
 #include "er_warp.h"
 #include "synth.h"
 
@@ -20,8 +23,8 @@ int main(void)
     er_match m[60];
     er_rng r;
     er_rect_input in;
-    er_frame_options fo = {ER_FRAME_VALID, 4, 0};
-    er_frame_result fr;
+    er_pair_params pp;
+    er_pair pr;
     er_error err;
     er_metrics mt;
     double ang[3] = {0.05, -0.1, 0.03}, t[3] = {1, 0.1, 0.05}, H0[9], H1[9], worst = 0;
@@ -40,17 +43,29 @@ int main(void)
     in.w0 = in.w1 = 640;
     in.h0 = in.h1 = 480;
     in.report = NULL;
-    check(er_rectify_loop_zhang(H0, H1, &in, &err) == ER_OK, "%s", err.msg);
-    check(er_rect_orient(H0, H1, &in, &err) == ER_OK, "%s", err.msg);
-    check(er_rect_frame(H0, H1, &fr, &in, &fo, &err) == ER_OK, "%s", err.msg);
+    er_pair_params_default(&pp);
+    check(er_rectify_pair(&pr, er_rectify_loop_zhang, &in, &pp, &err) == ER_OK, "%s", err.msg);
+    check(pr.condition < 1e-9 && pr.warning[0] == 0, "condition %g, warning '%s'",
+          pr.condition, pr.warning);
+    memcpy(H0, pr.H0, sizeof H0);
+    memcpy(H1, pr.H1, sizeof H1);
     for (i = 0; i < 60; i++) {
         double u0, v0, u1, v1;
         er_homog_apply(&u0, &v0, H0, m[i].x0, m[i].y0);
         er_homog_apply(&u1, &v1, H1, m[i].x1, m[i].y1);
         worst = fmax(worst, fabs(v0 - v1));
     }
-    check(worst < 1e-6 && fr.inliers_outside == 0, "rows differ by %g, %d outside", worst,
-          fr.inliers_outside);
+    check(worst < 1e-6 && pr.frame.inliers_outside == 0, "rows differ by %g, %d outside", worst,
+          pr.frame.inliers_outside);
+    {   /* the same call refuses an epipole inside image 0, and says so */
+        er_rect_input bad = in;
+        double e[3] = {300, 200, 1}, F[9], ex[9];
+        er_mat3_cross(ex, e); /* F = [e1]x ... with e0 = e: F e = 0 */
+        memcpy(F, ex, sizeof F);
+        check(er_rect_input_set_F(&bad, F), "rank-2 F");
+        check(er_rectify_pair(&pr, er_rectify_loop_zhang, &bad, &pp, &err) != ER_OK &&
+              (strstr(err.msg, "epipole") || strstr(err.msg, "fit")), "refusal: %s", err.msg);
+    }
     check(er_metrics_compute(&mt, H0, 640, 480) && fabs(mt.orthogonality_deg - 90) < 1e-3,
           "Loop-Zhang orthogonality %g", mt.orthogonality_deg);
     {

@@ -8,11 +8,11 @@
 #include <string.h>
 
 #include "er_cli.h"
-#include "er_metrics.h"
 #include "er_fundamental.h"
 #include "er_io.h"
 #include "er_linalg.h"
 #include "er_png.h"
+#include "er_rectify_pair.h"
 
 static void print_epipole(const char *name, const double *e)
 {
@@ -27,12 +27,12 @@ static int run(char **pos, const char *frame, double margin, const char *lens,
     er_rect_input in;
     er_lens L[2];
     er_match *m = NULL;
-    double H0[9], H1[9], cond;
+    er_pair_params pp;
+    er_pair pr;
     int r = ER_ERR, bad;
     char report[ER_REPORT_SIZE] = "";
-    er_frame_options fo;
-    er_frame_result fr;
     memset(&in, 0, sizeof in);
+    er_pair_params_default(&pp);
     if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
         er_png_read_size(&in.w1, &in.h1, pos[1], err) != ER_OK ||
         er_matrix_read(in.F, 3, 3, pos[2], err) != ER_OK ||
@@ -58,51 +58,27 @@ static int run(char **pos, const char *frame, double margin, const char *lens,
         er_lens_undistort_matches(m, in.n, L);
         in.lens = L;
     }
-    if (er_rect_check_inliers(in.F, m, in.n, err) != ER_OK) {
+    pp.margin = margin;
+    pp.exact = exact;
+    pp.frame.mode = er_rect_cli_frame(frame);
+    if (er_rect_check_inliers(in.F, m, in.n, err) != ER_OK) { /* named by their file */
         char msg[sizeof err->msg];
         memcpy(msg, err->msg, sizeof msg);
         er_fail(err, ER_ERR, "%.200s: %.300s", pos[3], msg);
         goto done;
     }
-    if (er_rect_check_epipoles(&in, margin, err) != ER_OK ||
-        method(H0, H1, &in, err) != ER_OK)
+    if (er_rectify_pair(&pr, method, &in, &pp, err) != ER_OK)
         goto done;
-    cond = er_rect_condition(in.F, H0, H1);
-    if (exact && !(cond < 1e-6)) {
-        er_fail(err, ER_ERR, "internal error: the homographies do not rectify F "
-                "(residual %.3g)", cond);
+    if (er_matrix_write(pos[4], pr.H0, 3, 3, err) != ER_OK ||
+        er_matrix_write(pos[5], pr.H1, 3, 3, err) != ER_OK)
         goto done;
-    }
-    fo.mode = er_rect_cli_frame(frame);
-    fo.max_area_ratio = 4.0;
-    fo.common_offset = 0;
-    if (er_rect_orient(H0, H1, &in, err) != ER_OK ||
-        er_rect_frame(H0, H1, &fr, &in, &fo, err) != ER_OK)
-        goto done;
-    er_mat3_normalize(H0);
-    er_mat3_normalize(H1);
-    if (er_matrix_write(pos[4], H0, 3, 3, err) != ER_OK)
-        goto done;
-    if (er_matrix_write(pos[5], H1, 3, 3, err) != ER_OK)
-        goto done;
-    er_rect_cli_print(&fr, H0, H1, m, in.n);
-    printf("condition_residual=%.3g\n", cond);
+    er_rect_cli_print(&pr.frame, pr.H0, pr.H1, m, in.n);
+    printf("condition_residual=%.3g\n", pr.condition);
     print_epipole("epipole0", in.e0);
     print_epipole("epipole1", in.e1);
     fputs(report, stdout);
-    {
-        /* the check of the result: strong distortions are said, not hidden */
-        er_metrics mt;
-        char w[2][256];
-        int k, nw = 0;
-        for (k = 0; k < 2; k++) {
-            w[k][0] = 0;
-            if (er_metrics_compute(&mt, k ? H1 : H0, k ? in.w1 : in.w0, k ? in.h1 : in.h0))
-                nw += er_metrics_distortion(w[k], sizeof w[k], &mt, k) > 0;
-        }
-        if (nw)
-            printf("warning=%s%s%s\n", w[0], w[0][0] && w[1][0] ? "; " : "", w[1]);
-    }
+    if (pr.warning[0]) /* the check of the result: strong distortions are said */
+        printf("warning=%s\n", pr.warning);
     r = ER_OK;
 done:
     free(m);

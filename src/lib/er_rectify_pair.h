@@ -1,0 +1,56 @@
+/* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
+/* er_rectify_pair.h - the rectification of a pair in one call: from F, the
+ * inliers and the image sizes (er_rect_input) to the two framed homographies
+ * of a method (er_rectifier: er_rectify_hartley, er_rectify_loop_zhang,
+ * er_rectify_gluckman, er_rectify_quasi_euclidean, or any other), with the
+ * checks every rectifier program makes:
+ *   1. the inliers fit F (er_rect_check_inliers);
+ *   2. no epipole inside an image or within margin diagonals of it
+ *      (er_rect_check_epipoles);
+ *   3. the method; when it is exact, its homographies must rectify F
+ *      (F ~ H1^T [i]_x H0, er_rect_condition < 1e-6), else an internal error;
+ *   4. the orientation of the originals kept (er_rect_orient), the framing
+ *      (er_rect_frame), both homographies at unit norm;
+ *   5. the strong distortions of either image said (er_metrics_distortion).
+ *
+ *     er_pair_params p;
+ *     er_pair pr;
+ *     er_pair_params_default(&p);
+ *     if (er_rectify_pair(&pr, er_rectify_loop_zhang, &in, &p, &err) == ER_OK)
+ *         ... pr.H0, pr.H1, pr.frame.W x pr.frame.H ...
+ */
+#ifndef ER_RECTIFY_PAIR_H
+#define ER_RECTIFY_PAIR_H
+
+#include "er_error.h"
+#include "er_rectify.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    double margin;          /* epipoles refused within margin diagonals (0.02) */
+    int exact;              /* the method rectifies F exactly: checked (1) */
+    er_frame_options frame; /* the framing (valid, area ratio 4, offset free) */
+} er_pair_params;
+
+void er_pair_params_default(er_pair_params *p);
+
+typedef struct {
+    double H0[9], H1[9];    /* original pixels -> rectified pixels, unit norm */
+    er_frame_result frame;  /* the canvas and its figures */
+    double condition;       /* er_rect_condition(F, H0, H1) */
+    char warning[600];      /* the distortions beyond the limits, or "" */
+} er_pair;
+
+/* The rectification of in by method under p (steps above).  On failure err
+ * says which step refused and why; *out is then undefined. */
+int er_rectify_pair(er_pair *out, er_rectifier method, const er_rect_input *in,
+                    const er_pair_params *p, er_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
