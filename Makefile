@@ -195,13 +195,14 @@ sanitize: | test-deps
 	    $(PYTHON) tests/run_tests.py
 
 # libFuzzer harnesses (tests/fuzz/, clang) over the PNG reader, the text
-# readers and the option parser, each for FUZZ_SECONDS from its seed corpus.
+# readers, the option parser, the warp (any homography and size) and the
+# rectifiers and the F pipeline (any F and matches), each for FUZZ_SECONDS
+# from its seed corpus; the coverage reached is printed.
 FUZZ_SECONDS ?= 20
 FUZZ_CC ?= clang-14
-FUZZ_LIB_SRC = src/lib/er_error.c src/lib/er_image.c src/lib/er_match.c src/lib/er_lens.c \
-               src/lib/er_linalg.c src/io/er_io.c \
-               src/io/er_png.c src/io/er_outputs.c src/cli/er_cli.c
-FUZZERS = fuzz_png fuzz_text fuzz_cli
+FUZZ_LIB_SRC = $(wildcard src/lib/*.c) src/io/er_io.c src/io/er_png.c src/io/er_outputs.c \
+               src/cli/er_cli.c
+FUZZERS = fuzz_png fuzz_text fuzz_cli fuzz_warp fuzz_rect
 HAVE_FUZZ_DEPS := $(shell test -f /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a && command -v $(FUZZ_CC) >/dev/null && echo yes)
 fuzz-deps:
 ifneq ($(HAVE_FUZZ_DEPS),yes)
@@ -217,12 +218,14 @@ fuzz: $(FUZZERS:%=build/fuzz/%)
 	        build/fuzz/corpus_$$f tests/fuzz/corpus_$$f > build/fuzz/$$f.log 2>&1; then \
 	        tail -40 build/fuzz/$$f.log; echo "fuzz: $$f FAILED"; exit 1; fi; \
 	    grep -E "stat::(number_of_executed_units|new_units_added)" build/fuzz/$$f.log; \
+	    echo "fuzz: $$f coverage: $$(grep -Eo 'cov: [0-9]+ ft: [0-9]+' build/fuzz/$$f.log | \
+	        tail -1 | sed 's/cov: \([0-9]*\) ft: \([0-9]*\)/\1 edges, \2 features/')"; \
 	done
 
 build/fuzz/%: tests/fuzz/%.c tests/fuzz/fuzz_common.h $(FUZZ_LIB_SRC) src/*/*.h | fuzz-deps
 	@mkdir -p build/fuzz
 	$(FUZZ_CC) -g -O1 -fsanitize=fuzzer,address,undefined $(PNG_CFLAGS) $(INC_ALL) $< \
-	    $(FUZZ_LIB_SRC) $(PNG_LIBS) -o $@
+	    $(FUZZ_LIB_SRC) $(PNG_LIBS) -lz -pthread -o $@
 
 clean:
 	rm -rf build bin

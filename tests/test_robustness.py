@@ -337,3 +337,33 @@ def test_stdout_write_error_fails_the_run():
     assert p.returncode == 1, p.stderr
     assert p.stderr.startswith("orsa_fundamental: cannot write the standard output"), p.stderr
     assert not os.path.exists(F) and not os.path.exists(inl)
+
+
+def test_crafted_files_finish_or_refuse():
+    """Every seed of the fuzzers (PNG of every kind, matrices, matches) given
+    to the programs that read it: each finishes within 30 s and 2 GB - a
+    result or one error line, exit 0 or 1, never a crash."""
+    import glob
+    from testlib import ROOT
+    d = tmpdir()
+    I = os.path.join(d, "I.txt")
+    open(I, "w").write("1 0 0\n0 1 0\n0 0 1\n")
+
+    def limit():
+        if "ASAN_OPTIONS" not in os.environ:
+            resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
+    runs = 0
+    for f in sorted(glob.glob(os.path.join(ROOT, "tests", "fuzz", "corpus_fuzz_*", "*"))):
+        cmds = [["warp_epipolar", f, I, os.path.join(d, "o.png")],
+                ["sift_match", f, f, os.path.join(d, "m.txt")],
+                ["fit_fundamental", f, os.path.join(d, "F.txt")],
+                ["rectify_metrics", LEFT, RIGHT, f, f, f]]
+        for c in cmds:
+            p = subprocess.run([os.path.join(BIN, c[0])] + c[1:], capture_output=True,
+                               text=True, timeout=30, preexec_fn=limit)
+            assert p.returncode in (0, 1), (c, p.returncode, p.stderr[-300:])
+            if p.returncode == 1:
+                assert p.stderr.startswith(c[0] + ": ") and p.stderr.count("\n") == 1, \
+                    (c, p.stderr)
+            runs += 1
+    assert runs >= 60, runs
