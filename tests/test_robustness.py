@@ -367,3 +367,26 @@ def test_crafted_files_finish_or_refuse():
                     (c, p.stderr)
             runs += 1
     assert runs >= 60, runs
+
+
+def test_long_names_and_stale_temporaries():
+    """An output name of 240 characters is written (its temporaries stay
+    within NAME_MAX); temporaries a SIGKILLed run left beside a target are
+    removed by the next run writing it - only ours by their exact pattern,
+    only those untouched for a minute."""
+    d, a, b, m, I = setup()
+    long_name = os.path.join(d, "F" * 236 + ".txt")
+    inl = os.path.join(d, "i.txt")
+    run("orsa_fundamental", a, b, m, long_name, inl, check=0)
+    assert os.path.getsize(long_name) > 0
+    F = os.path.join(d, "F.txt")
+    stale = [F + ".tmpAb12Cd", F + ".tmpAb12Cd.tmpZZ9x8y", F + ".oldQ1w2E3"]
+    kept = [F + ".tmpFRESH1", F + ".tmp_notours", os.path.join(d, "G.txt.tmpAb12Cd")]
+    for p in stale + kept:
+        open(p, "w").write("left\n")
+    old = time.time() - 3600
+    for p in stale + kept[1:]:
+        os.utime(p, (old, old))
+    run("orsa_fundamental", a, b, m, F, inl, check=0)
+    assert not any(os.path.exists(p) for p in stale), [p for p in stale if os.path.exists(p)]
+    assert all(os.path.exists(p) for p in kept)

@@ -26,7 +26,7 @@ FILE *er_atomic_open(er_atomic *a, const char *path, er_error *err)
         return NULL;
     }
     memcpy(a->path, path, len + 1);
-    sprintf(a->tmp, "%s.tmpXXXXXX", path);
+    er_temp_name(a->tmp, len + 16, path);
     fd = mkstemp(a->tmp);
     if (fd < 0) {
         er_fail(err, ER_ERR_IO, "cannot write %s: %s", path, strerror(errno));

@@ -3,12 +3,15 @@
 #define _XOPEN_SOURCE 700
 #include "er_outputs.h"
 
+#include <ctype.h>
+#include <dirent.h>
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 /* ---- the signal-time registry: fixed storage, async-signal-safe reads */
@@ -150,6 +153,64 @@ int er_outputs_check(const char *const *inputs, int ni, const char *const *outpu
     return ER_OK;
 }
 
+/* ---- temporary names */
+
+void er_temp_name(char *buf, size_t size, const char *path)
+{
+    char dir[4096];
+    const char *base = split_dir(path, dir, sizeof dir);
+    if (strlen(base) <= ER_TEMP_BASE_MAX)
+        snprintf(buf, size, "%s.tmpXXXXXX", path);
+    else /* a long name: the folder's, short (NAME_MAX is 255) */
+        snprintf(buf, size, "%s/.er_tmpXXXXXX", dir);
+}
+
+/* Whether name is base + ".tmp" or ".old" + 6 letters or digits (mkstemp's),
+ * once or twice (a writer's temporary of a temporary). */
+static int own_temp(const char *name, const char *base)
+{
+    size_t n = strlen(base);
+    int k, round;
+    if (strncmp(name, base, n) != 0)
+        return 0;
+    name += n;
+    for (round = 0; round < 2 && *name; round++) {
+        if (strncmp(name, ".tmp", 4) != 0 && strncmp(name, ".old", 4) != 0)
+            return 0;
+        for (k = 4; k < 10; k++)
+            if (!isalnum((unsigned char)name[k]))
+                return 0;
+        name += 10;
+    }
+    return round > 0 && *name == 0;
+}
+
+/* The temporaries a killed run (SIGKILL: no handler) left beside target:
+ * ours by their exact pattern, regular files of this user, untouched for a
+ * minute (a run still writing them is not robbed). */
+static void remove_stale(const char *target)
+{
+    char dir[4096], path[8192];
+    const char *base = split_dir(target, dir, sizeof dir);
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    const time_t now = time(NULL);
+    if (!d || !*base)
+        goto done;
+    while ((e = readdir(d)) != NULL) {
+        struct stat st;
+        if (!own_temp(e->d_name, base))
+            continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        if (lstat(path, &st) == 0 && S_ISREG(st.st_mode) && st.st_uid == geteuid() &&
+            st.st_mtime < now - 60)
+            unlink(path);
+    }
+done:
+    if (d)
+        closedir(d);
+}
+
 /* ---- the set */
 
 int er_outputs_begin(er_outputs *o, char **paths, int n, er_error *err)
@@ -174,7 +235,8 @@ int er_outputs_begin(er_outputs *o, char **paths, int n, er_error *err)
             return er_fail(err, ER_ERR_ALLOC, "out of memory");
         }
         memcpy(o->target[k], paths[k], len + 1);
-        sprintf(o->tmp[k], "%s.tmpXXXXXX", paths[k]);
+        remove_stale(paths[k]);
+        er_temp_name(o->tmp[k], len + 16, paths[k]);
         fd = mkstemp(o->tmp[k]);
         if (fd < 0) {
             int e = errno;
@@ -236,8 +298,10 @@ int er_outputs_commit(er_outputs *o, er_error *err)
             size_t len = strlen(o->target[k]) + 16;
             int fd;
             keep[k] = malloc(len);
-            if (keep[k])
-                snprintf(keep[k], len, "%s.oldXXXXXX", o->target[k]);
+            if (keep[k]) {
+                er_temp_name(keep[k], len, o->target[k]);
+                memcpy(keep[k] + strlen(keep[k]) - 9, "old", 3); /* .tmp -> .old: kept */
+            }
             if (!keep[k] || (fd = mkstemp(keep[k])) < 0) {
                 r = er_fail(err, ER_ERR_IO, "cannot write %s: %s", o->target[k],
                             keep[k] ? strerror(errno) : "out of memory");

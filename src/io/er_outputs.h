@@ -55,6 +55,15 @@ int er_outputs_begin(er_outputs *o, char **paths, int n, er_error *err);
  * A replaced file keeps its mode; a new one has 0666 less the umask. */
 int er_outputs_commit(er_outputs *o, er_error *err);
 
+/* The name of a temporary file for path into buf (size >= strlen(path) +
+ * 16), a mkstemp pattern beside it: path + ".tmpXXXXXX", or, when its last
+ * component is longer than ER_TEMP_BASE_MAX (a temporary of a temporary must
+ * stay within NAME_MAX, 255), the folder's ".er_tmpXXXXXX".  A run killed
+ * by SIGKILL leaves them behind: the next run writing the same target
+ * removes those of the first kind older than a minute. */
+#define ER_TEMP_BASE_MAX 200
+void er_temp_name(char *buf, size_t size, const char *path);
+
 /* The mode a new file at target gets: the mode of the file there, or 0666
  * less the umask. */
 mode_t er_output_mode(const char *target);
