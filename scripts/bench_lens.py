@@ -23,6 +23,8 @@ import tempfile
 
 import numpy as np
 
+from benchlib import apply_h
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
 DATA = os.path.join(os.path.dirname(ROOT), "shared", "data")
@@ -43,11 +45,6 @@ def undistort(L, p):
     lam, cx, cy, r0 = L
     d = (p - [cx, cy]) / r0
     return [cx, cy] + (p - [cx, cy]) / (1 + lam * np.sum(d * d, 1))[:, None]
-
-
-def apply_h(H, p):
-    q = np.c_[p, np.ones(len(p))] @ H.T
-    return q[:, :2] / q[:, 2:]
 
 
 def stats(e):

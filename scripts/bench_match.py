@@ -20,8 +20,8 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
-sys.path.insert(0, os.path.join(ROOT, "tests"))
-from testlib import write_png  # noqa: E402
+sys.path.insert(0, os.path.join(ROOT, "demo"))
+from epirect import write_png  # noqa: E402
 
 
 def main():

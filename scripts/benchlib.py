@@ -5,11 +5,9 @@ synthetic two-view matches, small image and matrix files."""
 import math
 import os
 import shutil
-import struct
 import subprocess
 import sys
 import tempfile
-import zlib
 
 import numpy as np
 
@@ -82,14 +80,7 @@ def epi_rms(F, g):
 
 
 def blank_png(path, w, h):
-    raw = b"".join(b"\x00" + bytes(w) for _ in range(h))
-
-    def chunk(t, data):
-        return struct.pack(">I", len(data)) + t + data + struct.pack(
-            ">I", zlib.crc32(t + data) & 0xffffffff)
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0))
-                + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+    epirect.write_png(path, w, h, bytes(w * h))
 
 
 def save_matrix(path, M):

@@ -25,8 +25,7 @@ import epirect  # noqa: E402
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data")
 DEMO = os.path.join(ROOT, "demo", "data")
 T = epirect.Tools()
-TITLES = {"hartley": "Hartley", "loop_zhang": "Loop-Zhang", "gluckman": "Gluckman-Nayar",
-          "quasi_euclidean": "quasi-Euclidean"}
+from epirect.page import TITLES  # noqa: E402 (one spelling: the page's)
 
 
 class Report:

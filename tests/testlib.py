@@ -13,7 +13,8 @@ BIN = os.environ.get("ER_BIN") or os.path.join(ROOT, "bin")
 BUILD = os.environ.get("ER_BUILD") or os.path.join(ROOT, "build")
 DEMO_DATA = os.path.join(ROOT, "demo", "data")
 sys.path.insert(0, os.path.join(ROOT, "demo"))
-from epirect import parse_kv as kv, read_matches, read_matrix  # noqa: E402,F401
+import epirect  # noqa: E402
+from epirect import apply_h, parse_kv as kv, read_matches, read_matrix  # noqa: E402,F401
 SHARED = os.environ.get("ER_SHARED_DATA",
                         os.path.join(os.path.dirname(ROOT), "shared", "data"))
 
@@ -87,41 +88,14 @@ def assert_error(p, prog, code=1, part=None):
 
 
 def write_png(path, w, h, pixels, grey=True, declared=None):
-    """Write an 8-bit PNG from a flat list of samples (pure Python).
+    """Write an 8-bit PNG from a flat list of samples (epirect.write_png).
     declared=(W, H) writes another size into the header (for bad-file tests)."""
-    c = 1 if grey else 3
-    raw = b"".join(b"\x00" + bytes(pixels[y * w * c:(y + 1) * w * c])
-                   for y in range(h))
-    W, H = declared or (w, h)
-
-    def chunk(t, data):
-        return (struct.pack(">I", len(data)) + t + data +
-                struct.pack(">I", zlib.crc32(t + data) & 0xffffffff))
-    ihdr = struct.pack(">IIBBBBB", W, H, 8, 0 if grey else 2, 0, 0, 0)
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) +
-                chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
-
-
-def apply_h(H, x, y):
-    z = H[2][0] * x + H[2][1] * y + H[2][2]
-    return ((H[0][0] * x + H[0][1] * y + H[0][2]) / z,
-            (H[1][0] * x + H[1][1] * y + H[1][2]) / z)
+    epirect.write_png(path, w, h, pixels, 1 if grey else 3, 8, declared)
 
 
 def write_png16(path, w, h, values):
     """Write a 16-bit grey PNG from a flat list of values in [0, 65535]."""
-    raw = b"".join(b"\x00" + b"".join(struct.pack(">H", int(v))
-                                      for v in values[y * w:(y + 1) * w])
-                   for y in range(h))
-
-    def chunk(t, data):
-        return (struct.pack(">I", len(data)) + t + data +
-                struct.pack(">I", zlib.crc32(t + data) & 0xffffffff))
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" +
-                chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16, 0, 0, 0, 0)) +
-                chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+    epirect.write_png(path, w, h, values, 1, 16)
 
 
 def read_png(path):

@@ -2,7 +2,8 @@
 """epirect - the Python wrapper of the project's executables (standard library only).
 
     epirect.tools    Tools: one method per executable, ToolError
-    epirect.formats  the text formats: key=value output, matrices, matches, PNG size
+    epirect.formats  the formats: key=value output, matrices, matches, PNG size;
+                     a PNG writer and apply_h for the tests and scripts
     epirect.page     the demo's results page (from page.html)
 
     import epirect
@@ -10,5 +11,6 @@
     k = t.sift_match("a.png", "b.png", "m.txt", ratio=0.8)
     F = epirect.read_matrix("F.txt")
 """
-from .formats import floats, parse_kv, png_size, read_matches, read_matrix  # noqa: F401
+from .formats import (apply_h, floats, parse_kv, png_chunk, png_size, read_matches,  # noqa: F401
+                      read_matrix, write_png)
 from .tools import METHODS, ROOT, Tools, ToolError, default_bin_dir  # noqa: F401

@@ -1,6 +1,9 @@
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
-"""epirect.formats - the project's text formats read from Python (README.txt,
-FILE FORMATS): key=value output, matrices, matches, the PNG header."""
+"""epirect.formats - the project's formats from Python (README.txt, FILE
+FORMATS): key=value output, matrices, matches, the PNG header; a small PNG
+writer and the homography of a point, for the tests and the scripts."""
+import struct
+import zlib
 
 
 def parse_kv(text):
@@ -51,3 +54,31 @@ def png_size(path):
     if head[:8] != b"\x89PNG\r\n\x1a\n":
         raise ValueError("%s: not a PNG file" % path)
     return (int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big"))
+
+
+def png_chunk(kind, data):
+    """One PNG chunk: length, type, data, CRC."""
+    return (struct.pack(">I", len(data)) + kind + data +
+            struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff))
+
+
+def write_png(path, w, h, samples, channels=1, depth=8, declared=None):
+    """A grey (channels 1) or RGB (3) PNG of 8 or 16 bits from a flat
+    sequence of samples, row by row (pure Python).  declared=(W, H) writes
+    another size into the header (bad-file tests)."""
+    fmt = ">H" if depth == 16 else ">B"
+    row = w * channels
+    raw = b"".join(b"\x00" + b"".join(struct.pack(fmt, int(v)) for v in
+                                      samples[y * row:(y + 1) * row]) for y in range(h))
+    W, H = declared or (w, h)
+    ihdr = struct.pack(">IIBBBBB", W, H, depth, 0 if channels == 1 else 2, 0, 0, 0)
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + png_chunk(b"IHDR", ihdr) +
+                png_chunk(b"IDAT", zlib.compress(raw)) + png_chunk(b"IEND", b""))
+
+
+def apply_h(H, x, y):
+    """The point (x, y) through the homography H (3 rows of 3)."""
+    z = H[2][0] * x + H[2][1] * y + H[2][2]
+    return ((H[0][0] * x + H[0][1] * y + H[0][2]) / z,
+            (H[1][0] * x + H[1][1] * y + H[1][2]) / z)

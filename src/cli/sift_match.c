@@ -73,7 +73,8 @@ static int refine_matches(er_match *m, int *n, const er_features *f0, const er_f
         goto done;
     }
     er_subpixel_params_default(&p);
-    memcpy(before, m, (size_t)*n * sizeof *m);
+    if (*n > 0) /* (m is NULL without matches: memcpy must not see it) */
+        memcpy(before, m, (size_t)*n * sizeof *m);
     if (er_subpixel_frames(k0, k1, m, *n, f0, f1, err) != ER_OK)
         goto done;
     if ((nk = er_subpixel_refine(m, kept, *n, k0, k1, g0, g1, &p, err)) < 0)
