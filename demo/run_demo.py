@@ -398,8 +398,7 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
                        f("H1.txt"), inl, lens=lens)
     # the page's images at display size; the full-size pair comes later
     # (write_full_size), for the methods that need it
-    full_input = lens is not None  # the lens model is the full image's
-    srcs = [((i0, i1)[k], None) if full_input else display_source(out, k) for k in (0, 1)]
+    srcs = [display_source(out, k) for k in (0, 1)]  # a lens is taken to their pixels
     psize = []
     for side in (0, 1):
         kw = prog.step("  %s: warp_epipolar %d" % (name, side), t.warp_epipolar,

@@ -353,11 +353,19 @@ def test_reduced_output_and_reduced_source():
     # refused: a copy larger than the size it claims, and a lens with a copy
     assert_error(run(PROG, "--source-size", "20", "20", copy, Hm, viacopy), PROG, 1,
                  "smaller than")
-    lens = os.path.join(d, "lens.txt")
+    # a lens with a copy: the full image's lens taken to the copy's pixels
+    # (x' = x / 2 - 1/4: centre and radius scaled) and H S, written by hand,
+    # give the same image
+    lens, lens_c = os.path.join(d, "lens.txt"), os.path.join(d, "lens_c.txt")
     with open(lens, "w") as f:
-        f.write("division 0 48 36 60\ndivision 0 48 36 60\n")
-    assert_error(run(PROG, "--source-size", str(W), str(H), "--lens", lens, copy, Hm,
-                     viacopy), PROG, 1, "--lens")
+        f.write("division -0.2 47.5 35.5 60\ndivision -0.2 47.5 35.5 60\n")
+    with open(lens_c, "w") as f:
+        f.write("division -0.2 23.5 17.5 30\ndivision -0.2 23.5 17.5 30\n")
+    run(PROG, "--source-size", str(W), str(H), "--lens", lens, copy, Hm, viacopy, check=0)
+    run(PROG, "--size", str(W), str(H), "--lens", lens_c, copy, TR, byhand, check=0)
+    _, _, _, a = read_png(viacopy)
+    _, _, _, b = read_png(byhand)
+    assert max(abs(x - y) for x, y in zip(a, b)) <= 1
     for n in ("small.png", "copy.png", "full.png", "ref.png", "viacopy.png", "byhand.png",
-              "orig.png", "ref2.png", "o.png"):
+              "orig.png", "ref2.png", "o.png", "lens.txt", "lens_c.txt"):
         os.remove(os.path.join(d, n))

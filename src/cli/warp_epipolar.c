@@ -85,6 +85,8 @@ static int stage_scales(warp_run *r, er_error *err)
         memcpy(r->H, T, sizeof T);
         map_matches(r->m, r->nm, o->side, Si);
         map_matches(r->inl, r->ni, o->side, Si);
+        if (r->have_lens) /* the full image's lens in the copy's pixels */
+            er_lens_scale(&r->L, Si[0], Si[4], Si[2], Si[5]);
     }
     if (o->max_pixels > 0) {
         er_reduce_size(r->W, r->Hh, o->max_pixels, &w, &h);
@@ -108,9 +110,6 @@ static int stage_read(warp_run *r, er_error *err)
     er_mat3_normalize(r->H); /* any scale: 1e300 H is H */
     if (!er_mat3_inverse(r->Hi, r->H))
         return er_fail(err, ER_ERR, "%s: the homography is singular", r->pos[1]);
-    if (o->source_size[0] > 0 && o->lens)
-        return er_fail(err, ER_ERR_USAGE, "--source-size does not go with --lens (the lens is "
-                       "that of the full image)");
     if ((o->matches && er_matches_read(&r->m, NULL, &r->nm, o->matches, err) != ER_OK) ||
         (o->inliers && er_matches_read(&r->inl, NULL, &r->ni, o->inliers, err) != ER_OK) ||
         er_png_read(&r->in, r->pos[0], err) != ER_OK)
@@ -380,8 +379,8 @@ int main(int argc, char **argv)
          "size through S^-1 H, S the reduction (pixel centres, er_reduce.h); lines and "
          "crosses drawn at that size (0 = the full output)", 0},
         {"source-size", ER_OPT_INT2, o.source_size, "0 0", 0, 1e6, NULL, "W H",
-         "im.png is a reduced copy (to_png --max-pixels) of a W x H image: H.txt, --matches "
-         "and --inliers are in the full image's pixels, --size is the full output's "
+         "im.png is a reduced copy (to_png --max-pixels) of a W x H image: H.txt, --matches, "
+         "--inliers and --lens are the full image's, --size is the full output's "
          "(0 0 = im.png is the image itself)", 0},
         {"plain-max-pixels", ER_OPT_DOUBLE, &o.plain_max_pixels, "0", 0, 1e9, NULL, "P",
          "--plain at most P pixels: a larger output is written grey and reduced (Gaussian "

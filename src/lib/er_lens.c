@@ -17,6 +17,20 @@ void er_lens_init(er_lens *L, int w, int h, double lambda)
     L->r0 = 0.5 * hypot(w, h);
 }
 
+void er_lens_scale(er_lens *L, double sx, double sy, double tx, double ty)
+{
+    if (L->kind == ER_LENS_DIVISION) {
+        L->cx = sx * L->cx + tx;
+        L->cy = sy * L->cy + ty;
+        L->r0 *= sqrt(sx * sy);
+    } else {
+        L->fx *= sx;
+        L->fy *= sy;
+        L->ocx = sx * L->ocx + tx;
+        L->ocy = sy * L->ocy + ty;
+    }
+}
+
 /* OpenCV's model on normalised coordinates: (x', y') -> (x'', y''). */
 static void cv_forward(double *xd, double *yd, const er_lens *L, double x, double y)
 {

@@ -65,6 +65,13 @@ int er_lens_opencv(er_lens *L, const double *K, const double *coeffs, int n, er_
  * radius as above. */
 void er_lens_init(er_lens *L, int w, int h, double lambda);
 
+/* The same lens in the pixels of a scaled copy of its image, x' = sx x + tx,
+ * y' = sy y + ty (a reduction, er_reduce.h): exact for OpenCV's model (its
+ * K scales); for the division model exact when sx = sy, its radius scaled
+ * by sqrt(sx sy) otherwise (the reductions of the project differ by less
+ * than 1e-3 between the axes). */
+void er_lens_scale(er_lens *L, double sx, double sy, double tx, double ty);
+
 /* u = undistort(x) (eq. 3). */
 void er_lens_undistort(double *u, double *v, const er_lens *L, double x, double y);
 
