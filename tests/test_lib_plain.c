@@ -72,8 +72,8 @@ int main(void)
         er_image *im = er_image_new(64, 48, 1, &err);
         unsigned char out[32 * 24];
         double Hi[9] = {2, 0, 0.5, 0, 2, 0.5, 0, 0, 1};
-        check(im && er_warp_to_bytes(out, 1, NULL, 32, 24, im, Hi, ER_INTERP_BICUBIC, 0, 1, 1,
-                                     NULL) == 32 * 24, "warp");
+        check(im && er_warp_to_bytes(&(er_warp_target){out, 1, NULL, 32, 24, 0, 1},
+                                     im, Hi, ER_INTERP_BICUBIC, 1, NULL) == 32 * 24, "warp");
         er_image_delete(im);
     }
     return check_report("test_lib_plain");

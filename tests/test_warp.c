@@ -69,7 +69,7 @@ static void test_wide(void)
             for (i = 0; i < (size_t)w * h * c; i++)
                 im->data[i] = ref->data[i] = (float)((i * 40503u) % 251);
             er_warp_prepare(im, it, 2, &err);
-            er_warp_to_bytes(out, c, mask, w, h, im, Hinv, it, 9, 1, 2, NULL);
+            er_warp_to_bytes(&(er_warp_target){out, c, mask, w, h, 9, 2}, im, Hinv, it, 1, NULL);
             for (y = 0; y < h; y++)
                 for (x = 0; x < w; x++) {
                     int in = x - 3 >= 0 && y + 2 < h;
@@ -88,7 +88,8 @@ static void test_wide(void)
                 int samples = 0, wrong = 0;
                 check(er_warp_levels_build(&L, ref, it, 2.5, 2.5, 2, &err) == ER_OK, "levels");
                 er_warp_prepare(ref, it, 2, &err);
-                valid = er_warp_levels_to_bytes(out, c, mask, w, h, &L, S, it, 9, 2, &samples);
+                valid = er_warp_levels_to_bytes(&(er_warp_target){out, c, mask, w, h, 9, 2},
+                                                &L, S, it, &samples);
                 for (y = 0; y < h; y++)
                     for (x = 0; x < w; x++) {
                         int in = 2.5 * x <= w - 0.5 && 2.5 * y <= h - 0.5;
@@ -124,7 +125,8 @@ static void test_level_choice(void)
     check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 1.3, 1.31, 1, &err) == ER_OK &&
               L.n == 2 && fabs(L.sigma1 - 0.5 * (want + 0.8 * sqrt(1.31 * 1.31 - 1))) < 1e-12,
           "one level: n %d, sigma %g", L.n, L.sigma1);
-    er_warp_levels_to_bytes(out, 1, NULL, 40, 30, &L, S, ER_INTERP_BICUBIC, 0, 1, &samples);
+    er_warp_levels_to_bytes(&(er_warp_target){out, 1, NULL, 40, 30, 0, 1},
+                            &L, S, ER_INTERP_BICUBIC, &samples);
     check(samples == 1, "one sample per pixel with one level: %d", samples);
     er_warp_levels_free(&L);
     check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 1.3, 1.6, 1, &err) == ER_OK &&
@@ -136,14 +138,16 @@ static void test_level_choice(void)
           "a strong uniform shrink: one level at the resolution of octave 1");
     S[0] = S[4] = 2.5;
     samples = 0;
-    er_warp_levels_to_bytes(out, 1, NULL, 25, 19, &L, S, ER_INTERP_BICUBIC, 0, 1, &samples);
+    er_warp_levels_to_bytes(&(er_warp_target){out, 1, NULL, 25, 19, 0, 1},
+                            &L, S, ER_INTERP_BICUBIC, &samples);
     check(samples == 1, "one sample per pixel: %d", samples);
     er_warp_levels_free(&L);
     check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 1.3, 2.5, 1, &err) == ER_OK &&
               L.sigma1 == 0 && L.n == 4, "a wide range of scales: the pyramid (n %d)", L.n);
     S[0] = 1.3;
     samples = 0;
-    er_warp_levels_to_bytes(out, 1, NULL, 40, 19, &L, S, ER_INTERP_BICUBIC, 0, 1, &samples);
+    er_warp_levels_to_bytes(&(er_warp_target){out, 1, NULL, 40, 19, 0, 1},
+                            &L, S, ER_INTERP_BICUBIC, &samples);
     check(samples == 2, "two samples per pixel: %d", samples);
     er_warp_levels_free(&L);
     check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 0.5, 1.05, 1, &err) == ER_OK &&
@@ -171,8 +175,8 @@ static void test_horizon(void)
     er_warp_scale_range(Hi, w, h, &smin, &smax);
     check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, smin, smax, 2, &err) == ER_OK,
           "levels: %s", err.msg);
-    valid = er_warp_levels_to_bytes(out, 3, mask, w, h, &L, Hi, ER_INTERP_BICUBIC, 7, 2,
-                                    &samples);
+    valid = er_warp_levels_to_bytes(&(er_warp_target){out, 3, mask, w, h, 7, 2},
+                                    &L, Hi, ER_INTERP_BICUBIC, &samples);
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
             double z = Hi[6] * x + Hi[8], u = Hi[0] * x / z, v = Hi[4] * y / z;
@@ -203,7 +207,8 @@ int main(void)
         for (x = 0; x < W * H; x++)
             ref->data[x] = im->data[x];
         check(er_warp_prepare(im, it[k], 2, &err) == ER_OK, "%s", err.msg);
-        valid = er_warp_to_bytes(out, 1, mask, W, H, im, Hinv, it[k], 7, 1, 2, NULL);
+        valid = er_warp_to_bytes(&(er_warp_target){out, 1, mask, W, H, 7, 2},
+                                 im, Hinv, it[k], 1, NULL);
         for (y = 0; y < H; y++)
             for (x = 0; x < W; x++) {
                 int in = x - 3 >= 0 && y + 2 < H;
@@ -225,7 +230,7 @@ int main(void)
         er_warp_prepare(ref, it[k], 1, &err);
         {
             double Hs[9] = {1, 0, 0.5, 0, 1, 0.25, 0, 0, 1};
-            er_warp_to_bytes(out, 1, NULL, W, H, ref, Hs, it[k], 0, 1, 1, NULL);
+            er_warp_to_bytes(&(er_warp_target){out, 1, NULL, W, H, 0, 1}, ref, Hs, it[k], 1, NULL);
             for (y = 4; y < H - 4; y++)
                 for (x = 4; x < W - 4; x++) {
                     int d = abs(out[x + W * y] - (int)lround(smooth(x + 0.5, y + 0.25)));
@@ -246,7 +251,8 @@ int main(void)
             for (x = 0; x < 3 * W; x++)
                 im->data[x + 3 * W * y] = x % 2 ? 255.0f : 0.0f;
         for (aa = 0; aa < 2; aa++) {
-            er_warp_to_bytes(out, 1, NULL, W, H, im, Hinv, ER_INTERP_BILINEAR, 0, aa, 1, NULL);
+            er_warp_to_bytes(&(er_warp_target){out, 1, NULL, W, H, 0, 1},
+                             im, Hinv, ER_INTERP_BILINEAR, aa, NULL);
             for (x = 4; x < W - 4; x++) {
                 mn[aa] = out[x + W * 20] < mn[aa] ? out[x + W * 20] : mn[aa];
                 mx[aa] = out[x + W * 20] > mx[aa] ? out[x + W * 20] : mx[aa];

@@ -144,6 +144,7 @@ static int stage_warp(warp_run *r, er_error *err)
     const opts_t *o = r->o;
     int y, levels = !o->noaa && !o->supersample && !r->have_lens;
     double t0;
+    er_warp_target t;
     if (o->original) { /* the original, for its overlays, before preparing */
         int w, h;
         er_image *red = NULL;
@@ -182,16 +183,16 @@ static int stage_warp(warp_run *r, er_error *err)
         r->grey = malloc((size_t)r->W * r->Hh);
     if ((o->mask && !r->mask) || (!r->cv && !r->grey))
         return er_fail(err, ER_ERR_ALLOC, "out of memory for a %dx%d output", r->W, r->Hh);
-    r->valid = r->have_lens
-        ? er_warp_lens_to_bytes(r->cv ? r->cv->rgb : r->grey, r->cv ? 3 : 1, r->mask, r->W,
-                                r->Hh, r->in, r->Hi, &r->L, r->interp, (float)o->fill)
-        : levels
-        ? er_warp_levels_to_bytes(r->cv ? r->cv->rgb : r->grey, r->cv ? 3 : 1, r->mask, r->W,
-                                  r->Hh, &r->levels, r->Hi, r->interp, (float)o->fill,
-                                  o->threads, &r->nsamples)
-        : er_warp_to_bytes(r->cv ? r->cv->rgb : r->grey, r->cv ? 3 : 1, r->mask, r->W, r->Hh,
-                           r->in, r->Hi, r->interp, (float)o->fill, !o->noaa, o->threads,
-                           &r->nsamples);
+    t.out = r->cv ? r->cv->rgb : r->grey;
+    t.c_out = r->cv ? 3 : 1;
+    t.mask = r->mask;
+    t.W = r->W;
+    t.H = r->Hh;
+    t.fill = (float)o->fill;
+    t.nthreads = o->threads;
+    r->valid = r->have_lens ? er_warp_lens_to_bytes(&t, r->in, r->Hi, &r->L, r->interp)
+               : levels ? er_warp_levels_to_bytes(&t, &r->levels, r->Hi, r->interp, &r->nsamples)
+                        : er_warp_to_bytes(&t, r->in, r->Hi, r->interp, !o->noaa, &r->nsamples);
     r->seconds = now() - t0;
     if (r->valid < 0)
         return er_fail(err, ER_ERR_ALLOC, "out of memory");

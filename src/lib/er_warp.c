@@ -762,21 +762,18 @@ static long to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, 
     return valid;
 }
 
-long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
-                      int H, const er_image *in, const double *Hi,
-                      er_interp interp, float fill, int antialias, int nthreads,
-                      int *max_samples)
+long er_warp_to_bytes(const er_warp_target *t, const er_image *in, const double *Hi,
+                      er_interp interp, int antialias, int *max_samples)
 {
-    return to_bytes(out, c_out, mask, W, H, in, NULL, Hi, interp, fill, antialias, nthreads,
-                    max_samples);
+    return to_bytes(t->out, t->c_out, t->mask, t->W, t->H, in, NULL, Hi, interp, t->fill,
+                    antialias, t->nthreads, max_samples);
 }
 
-long er_warp_levels_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
-                             const er_warp_levels *levels, const double *Hi, er_interp interp,
-                             float fill, int nthreads, int *max_samples)
+long er_warp_levels_to_bytes(const er_warp_target *t, const er_warp_levels *levels,
+                             const double *Hi, er_interp interp, int *max_samples)
 {
-    return to_bytes(out, c_out, mask, W, H, levels->level[0], levels, Hi, interp, fill, 1,
-                    nthreads, max_samples);
+    return to_bytes(t->out, t->c_out, t->mask, t->W, t->H, levels->level[0], levels, Hi, interp,
+                    t->fill, 1, t->nthreads, max_samples);
 }
 
 void er_warp_scale_range(const double *Hi, int W, int H, double *smin, double *smax)

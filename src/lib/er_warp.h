@@ -76,10 +76,22 @@ double er_warp_max_scale(const double *Hinv, int W, int H);
 /* The smallest and largest local scales over the same grid. */
 void er_warp_scale_range(const double *Hinv, int W, int H, double *smin, double *smax);
 
+/* Where a resampling writes: W x H pixels of c_out 8-bit samples (c_out = 3
+ * with a grey input replicates it), rounded and clamped, 'fill' where the
+ * pixel maps outside the input; mask (may be NULL) gets 255 where it maps
+ * inside, else 0; rows shared among nthreads POSIX threads. */
+typedef struct {
+    unsigned char *out;
+    int c_out;
+    unsigned char *mask;
+    int W, H;
+    float fill;
+    int nthreads;
+} er_warp_target;
+
 /* er_warp_to_bytes with the levels' anti-aliasing. */
-long er_warp_levels_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
-                             const er_warp_levels *levels, const double *Hinv, er_interp interp,
-                             float fill, int nthreads, int *max_samples);
+long er_warp_levels_to_bytes(const er_warp_target *t, const er_warp_levels *levels,
+                             const double *Hinv, er_interp interp, int *max_samples);
 
 /* The interpolation of a name: "bilinear", "bicubic", anything else spline
  * (the option tables of the executables list the three). */
@@ -99,14 +111,11 @@ int er_warp_row(float *row, unsigned char *mask, int W, int y,
                 const er_image *prepared, const double *Hinv, er_interp interp,
                 float fill, int antialias, int *max_samples);
 
-/* Warp the whole output: W x H pixels of c_out 8-bit samples (c_out = 3
- * with a grey input replicates it), rounded and clamped; mask as in
- * er_warp_row (may be NULL).  Rows are shared among nthreads POSIX threads.
- * Returns the number of valid pixels, or -1 when out of memory. */
-long er_warp_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W,
-                      int H, const er_image *prepared, const double *Hinv,
-                      er_interp interp, float fill, int antialias, int nthreads,
-                      int *max_samples);
+/* Warp the whole output into t (above); antialias and *max_samples as in
+ * er_warp_row.  Returns the number of valid pixels, or -1 when out of
+ * memory. */
+long er_warp_to_bytes(const er_warp_target *t, const er_image *prepared, const double *Hinv,
+                      er_interp interp, int antialias, int *max_samples);
 
 /* W output samples along a straight line of a prepared input (1 or 3
  * channels): sample j is the value at u = A[0] j + A[1], v = A[2] j + A[3],
@@ -126,12 +135,11 @@ int er_warp_sample(float *out, const er_image *prepared, double u, double v, er_
 
 /* The resampling of an image recorded through a lens L (er_lens.h): the
  * output pixel q takes the value of the input at distort(H^-1 q), H mapping
- * undistorted input pixels to output pixels; bytes as er_warp_to_bytes
- * (c_out = 3 with a grey input replicates it; 'fill' outside), without
+ * undistorted input pixels to output pixels; into t as er_warp_to_bytes
+ * (one thread), without
  * anti-aliasing (the rectifications of real lenses shrink little).  Returns
  * the number of pixels inside the input, -1 for another channel count. */
-long er_warp_lens_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
-                           const er_image *prepared, const double *Hi, const er_lens *L,
-                           er_interp interp, float fill);
+long er_warp_lens_to_bytes(const er_warp_target *t, const er_image *prepared, const double *Hi,
+                           const er_lens *L, er_interp interp);
 
 #endif

@@ -6,10 +6,12 @@
 #include <math.h>
 #include <string.h>
 
-long er_warp_lens_to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, int H,
-                           const er_image *prepared, const double *Hi, const er_lens *L,
-                           er_interp interp, float fill)
+long er_warp_lens_to_bytes(const er_warp_target *t, const er_image *prepared, const double *Hi,
+                           const er_lens *L, er_interp interp)
 {
+    unsigned char *out = t->out, *mask = t->mask;
+    const int c_out = t->c_out, W = t->W, H = t->H;
+    const float fill = t->fill;
     const int c = prepared->c;
     long valid = 0;
     int x, y, k;

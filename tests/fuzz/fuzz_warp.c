@@ -40,14 +40,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memset(&L, 0, sizeof L);
     er_warp_scale_range(Hi, W, H, &smin, &smax);
     if (er_warp_levels_build(&L, im, interp, smin, smax, 1, &err) == ER_OK) {
-        v = er_warp_levels_to_bytes(out, 3, mask, W, H, &L, Hi, interp, 0, 1, &ns);
+        v = er_warp_levels_to_bytes(&(er_warp_target){out, 3, mask, W, H, 0, 1},
+                                    &L, Hi, interp, &ns);
         if (v > (long)W * H)
             abort();
     }
     er_warp_levels_free(&L);
     if (er_warp_prepare(im, interp, 1, &err) == ER_OK) {
         for (k = 0; k < 2; k++) { /* none, then the supersampling */
-            v = er_warp_to_bytes(out, c, mask, W, H, im, Hi, interp, 0, k, 1, &ns);
+            v = er_warp_to_bytes(&(er_warp_target){out, c, mask, W, H, 0, 1},
+                                 im, Hi, interp, k, &ns);
             if (v > (long)W * H)
                 abort();
         }
