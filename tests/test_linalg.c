@@ -179,8 +179,40 @@ static void test_7point(void)
           miss);
 }
 
+static double parabola(double x, void *ctx)
+{
+    const double c = *(const double *)ctx;
+    return (x - c) * (x - c);
+}
+
+static double periodic(double x, void *ctx)
+{
+    (void)ctx;
+    return -cos(2 * (x - 0.4)); /* period pi: its minimum at 0.4 (mod pi) */
+}
+
+/* er_minimize_1d: the grid, then golden section; a periodic function on an
+ * open grid; x0 kept when it is the best; NaN never wins. */
+static void test_minimize_1d(void)
+{
+    double c = 0.3, fx;
+    const er_minimize_search s = {-1, -1, 1, 20, 0, 60};
+    const er_minimize_search sp = {0, 0, 3.141592653589793, 36, 1, 60};
+    const er_minimize_search s0 = {0.3, -1, 1, 3, 0, 0};
+    double x = er_minimize_1d(parabola, &c, &s, &fx);
+    check(fabs(x - 0.3) < 1e-7 && fx < 1e-13, "parabola: x %.9g f %.3g", x, fx);
+    x = er_minimize_1d(periodic, NULL, &sp, &fx);
+    check(fabs(x - 0.4) < 1e-7, "periodic: x %.9g", x);
+    x = er_minimize_1d(parabola, &c, &s0, &fx);
+    check(x == 0.3, "x0 the best of a coarse grid is kept: %.9g", x);
+    c = NAN;
+    x = er_minimize_1d(parabola, &c, &s, &fx);
+    check(!isfinite(fx), "all NaN: no finite value found (%g)", fx);
+}
+
 int main(void)
 {
+    test_minimize_1d();
     test_svd();
     test_svd_many_tall();
     test_cubic();

@@ -67,7 +67,8 @@ static double scene(double outlier_ratio, int ninl, unsigned seed, int ransac, i
     p.iterations = iterations;
     if (ransac)
         p.ransac_threshold = 2.5;
-    check(er_fund_estimate(&res, inl, m, n, (int)w, (int)h, (int)w, (int)h, &p, &err) == ER_OK,
+    check(er_fund_estimate(&res, inl, &(er_fund_data){m, n, (int)w, (int)h, (int)w, (int)h},
+                           &p, &err) == ER_OK,
           "estimate (outliers %.0f%%): %s", 100 * outlier_ratio, err.msg);
     for (i = 0; i < n; i++) {
         kept_in += truth[i] && inl[i];
@@ -163,7 +164,8 @@ int main(void)
             m[i].y1 = er_rng_uniform(&rng) * 479;
         }
         er_fund_params_default(&p);
-        check(er_fund_estimate(&res, inl, m, 100, 640, 480, 640, 480, &p, &err) != ER_OK &&
+        check(er_fund_estimate(&res, inl, &(er_fund_data){m, 100, 640, 480, 640, 480}, &p,
+                               &err) != ER_OK &&
               strstr(err.msg, "no meaningful"), "random matches: %s", err.msg);
     }
     return check_report("test_orsa");

@@ -97,8 +97,11 @@ static int run(char **pos, const er_fund_params *p, const char *lens, const char
         er_fail(err, ER_ERR_ALLOC, "out of memory");
         goto done;
     }
-    if (er_fund_estimate(&res, inl, m, n, w0, h0, w1, h1, p, err) != ER_OK)
-        goto done;
+    {
+        const er_fund_data data = {m, n, w0, h0, w1, h1};
+        if (er_fund_estimate(&res, inl, &data, p, err) != ER_OK)
+            goto done;
+    }
     if (er_matrix_write(pos[3], res.F, 3, 3, err) != ER_OK)
         goto done;
     if (write_kept_lines(pos[4], pos[2], lines, inl, n, err) != ER_OK)

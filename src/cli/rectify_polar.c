@@ -438,9 +438,12 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     er_mat3_normalize(F);
     if (n > 0 && er_rect_check_inliers(F, m, n, err) != ER_OK)
         goto done;
-    if (er_polar_build(&p, F, m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h, o->max_rows,
-                       err) != ER_OK)
-        goto done;
+    {
+        const er_polar_input pin = {F, m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h,
+                                    o->max_rows};
+        if (er_polar_build(&p, &pin, err) != ER_OK)
+            goto done;
+    }
     sizes[0] = im[0]->w;
     sizes[1] = im[0]->h;
     sizes[2] = im[1]->w;

@@ -538,10 +538,11 @@ static double lens_nfa(double lambda, void *ctx)
     return best;
 }
 
-int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
-                     const er_match *m, int n, int w0, int h0, int w1, int h1,
+int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_data *d,
                      const er_fund_params *p, er_error *err)
 {
+    const er_match *m = d->m;
+    const int n = d->n, w0 = d->w0, h0 = d->h0, w1 = d->w1, h1 = d->h1;
     lens_search ls;
     unsigned char *loose;
     double lambda, nfa0, nfa1, nfa_each, lam[2];
@@ -598,8 +599,11 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
     }
     ls.which = -1;
     nfa0 = lens_nfa(0, &ls);
-    lambda = er_minimize_1d(lens_nfa, &ls, 0, -ER_LENS_LAMBDA_MAX, ER_LENS_LAMBDA_MAX,
-                            ER_LENS_GRID, 0, 30, &nfa1);
+    {
+        const er_minimize_search grid = {0, -ER_LENS_LAMBDA_MAX, ER_LENS_LAMBDA_MAX,
+                                         ER_LENS_GRID, 0, 30};
+        lambda = er_minimize_1d(lens_nfa, &ls, &grid, &nfa1);
+    }
     lam[0] = lam[1] = lambda;
     tests_shared = ls.evaluations;
     nfa_each = nfa1;
@@ -613,12 +617,13 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
         double v = nfa1;
         for (sweep = 0; sweep < ER_LENS_SWEEPS; sweep++)
             for (k = 0; k < 2; k++) {
+                const er_minimize_search around = {lam[k], lam[k] - ER_LENS_EACH_SPAN,
+                                                   lam[k] + ER_LENS_EACH_SPAN, 12, 0, 20};
                 double vk;
                 ls.which = k;
                 ls.fixed[0] = lam[0];
                 ls.fixed[1] = lam[1];
-                lam[k] = er_minimize_1d(lens_nfa, &ls, lam[k], lam[k] - ER_LENS_EACH_SPAN,
-                                        lam[k] + ER_LENS_EACH_SPAN, 12, 0, 20, &vk);
+                lam[k] = er_minimize_1d(lens_nfa, &ls, &around, &vk);
                 if (vk < v)
                     v = vk;
             }

@@ -127,8 +127,13 @@ typedef struct {
  * epipole falls on the point would fit them all exactly).
  * Errors (ER_ERR, message in err): fewer than 8 distinct matches, matches on
  * a line, no meaningful model, degenerate configuration. */
-int er_fund_estimate(er_fund_result *res, unsigned char *inlier,
-                     const er_match *m, int n, int w0, int h0, int w1, int h1,
+typedef struct {
+    const er_match *m;      /* the matches, x0 in image 0, x1 in image 1 */
+    int n;
+    int w0, h0, w1, h1;     /* the images' sizes */
+} er_fund_data;
+
+int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_data *d,
                      const er_fund_params *p, er_error *err);
 
 #endif

@@ -159,8 +159,10 @@ int er_rectify_gluckman(double *H0, double *H1, const er_rect_input *in, er_erro
     }
     /* h8: scan a bracket around f5/2, then golden section */
     S = 4 * (fabs(p.f6) + fabs(p.f8)) / fmin(in->h0, in->h1) + fabs(p.f5);
-    h8 = er_minimize_1d(gn_eps_fn, &p, 0.5 * p.f5, 0.5 * p.f5 - S, 0.5 * p.f5 + S, 800, 0, 80,
-                        &best);
+    {
+        const er_minimize_search s = {0.5 * p.f5, 0.5 * p.f5 - S, 0.5 * p.f5 + S, 800, 0, 80};
+        h8 = er_minimize_1d(gn_eps_fn, &p, &s, &best);
+    }
     if (!isfinite(best))
         return er_fail(err, ER_ERR, "Gluckman-Nayar: no h8 keeps the images finite");
     gn_eps(&p, h8, &q);

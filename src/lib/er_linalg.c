@@ -371,9 +371,10 @@ int er_solve(double *A, double *b, int n)
     return 1;
 }
 
-double er_minimize_1d(er_fn1 f, void *ctx, double x0, double lo, double hi, int n, int open,
-                      int iters, double *fx)
+double er_minimize_1d(er_fn1 f, void *ctx, const er_minimize_search *s, double *fx)
 {
+    const double x0 = s->x0, lo = s->lo, hi = s->hi;
+    const int n = s->n, open = s->open, iters = s->iters;
     const double g = 0.6180339887498949, step = (hi - lo) / n;
     double best = f(x0, ctx), x = x0, a, b;
     int k;

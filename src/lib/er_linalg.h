@@ -56,13 +56,19 @@ int er_cubic_roots(double *roots, double a, double b, double c, double d);
 /* A function of one variable, with its context. */
 typedef double (*er_fn1)(double x, void *ctx);
 
-/* The minimum of f on [lo, hi], for the 1-D problems of the rectifiers: the
- * best of x0 and the n + 1 points lo + k (hi - lo) / n (k < n only when
- * 'open', for a periodic f), refined by 'iters' golden-section steps in the
- * bracket of one step around it.  Returns x; *fx (may be NULL) its value.
- * Non-finite values never win. */
-double er_minimize_1d(er_fn1 f, void *ctx, double x0, double lo, double hi, int n, int open,
-                      int iters, double *fx);
+/* The search of er_minimize_1d: the start x0, the interval [lo, hi], a grid
+ * of n steps (n + 1 points; n points when 'open', for a periodic f), then
+ * 'iters' golden-section steps. */
+typedef struct {
+    double x0, lo, hi;
+    int n, open, iters;
+} er_minimize_search;
+
+/* The minimum of f on [lo, hi], for the 1-D problems of the rectifiers and
+ * of the lens: the best of x0 and the points lo + k (hi - lo) / n, refined
+ * by golden section in the bracket of one step around it.  Returns x; *fx
+ * (may be NULL) its value.  Non-finite values never win. */
+double er_minimize_1d(er_fn1 f, void *ctx, const er_minimize_search *s, double *fx);
 
 /* Solve the n x n linear system A x = b (row-major A, destroyed; b replaced
  * by x) by Gaussian elimination with partial pivoting; 0 when singular. */

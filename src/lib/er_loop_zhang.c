@@ -140,7 +140,10 @@ int er_rectify_loop_zhang(double *H0, double *H1, const er_rect_input *in, er_er
         best = objective(f, th);
     }
     /* exact minimisation over the angle (period pi) */
-    th = er_minimize_1d(objective_fn, f, th, 0, ER_PI, 3600, 1, 60, &best);
+    {   /* a periodic grid of 3600 angles, then 60 golden-section steps */
+        const er_minimize_search s = {th, 0, ER_PI, 3600, 1, 60};
+        th = er_minimize_1d(objective_fn, f, &s, &best);
+    }
     if (!isfinite(objective(f, th)))
         return er_fail(err, ER_ERR, "Loop-Zhang: no valid projective transform");
     z[0] = cos(th);

@@ -176,9 +176,12 @@ static int grow(er_polar *p, int *cap)
     return 1;
 }
 
-int er_polar_build(er_polar *p, const double *F, const er_match *m, int n, int w0, int h0,
-                   int w1, int h1, int max_rows, er_error *err)
+int er_polar_build(er_polar *p, const er_polar_input *in, er_error *err)
 {
+    const double *F = in->F;
+    const er_match *m = in->m;
+    const int n = in->n, w0 = in->w0, h0 = in->h0, w1 = in->w1, h1 = in->h1;
+    const int max_rows = in->max_rows;
     double E0[3], E1[3], a, b, th, th1_prev = 0, width[2] = {0, 0}, far[2];
     int cap = 0, k, first = 1;
     memset(p, 0, sizeof *p);

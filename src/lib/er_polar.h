@@ -50,11 +50,20 @@ typedef struct {
     int full;          /* the rows go all around e0 (row 0 follows the last) */
 } er_polar;
 
-/* Build the rows of the polar rectification of a w0 x h0, w1 x h1 pair with
- * x1^T F x0 = 0 (inliers m orient the half-lines; n may be 0).  max_rows
- * bounds the output height.  Owned by the caller: er_polar_free. */
-int er_polar_build(er_polar *p, const double *F, const er_match *m, int n, int w0, int h0,
-                   int w1, int h1, int max_rows, er_error *err);
+/* The problem: a w0 x h0, w1 x h1 pair with x1^T F x0 = 0, inliers m (they
+ * orient the half-lines; n may be 0), max_rows bounding the output height
+ * (rectify_polar: 40000). */
+typedef struct {
+    const double *F;
+    const er_match *m;
+    int n;
+    int w0, h0, w1, h1;
+    int max_rows;
+} er_polar_input;
+
+/* Build the rows of the polar rectification of in.  Owned by the caller:
+ * er_polar_free. */
+int er_polar_build(er_polar *p, const er_polar_input *in, er_error *err);
 void er_polar_free(er_polar *p);
 
 /* The point of image k at output row i, column j: e_k + (r0_k(i) +

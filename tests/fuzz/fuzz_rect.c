@@ -59,6 +59,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fp.seed = 1;
     fp.iterations = 2000;
     fp.distortion = n % 2 ? ER_DISTORTION_AUTO : ER_DISTORTION_NONE; /* the lens search too */
-    er_fund_estimate(&fr, inl, m, n, 64, 48, 64, 48, &fp, &err);
+    er_fund_estimate(&fr, inl, &(er_fund_data){m, n, 64, 48, 64, 48}, &fp, &err);
     return 0;
 }
