@@ -63,6 +63,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     er_disparity range;
     er_sgbm_params sp;
     double H0[9], H1[9], s;
+    er_disparity_geometry geo;
     er_lens L[2];
     float *disp = NULL, *uv = NULL;
     uint16_t *code = NULL;
@@ -122,9 +123,13 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         goto done;
     for (i = 0; i < (long)w * h; i++) /* in rectified pixels */
         disp[i] = (float)(disp[i] / s);
-    if (o->size0[0] > 0 && o->size1[0] > 0 &&
-        er_disparity_mask(disp, w, h, 1 / s, H0, H1, o->lens ? L : NULL, o->size0, o->size1,
-                          err) < 0)
+    geo.H0 = H0;
+    geo.H1 = H1;
+    geo.lens = o->lens ? L : NULL;
+    geo.s = 1 / s;
+    memcpy(geo.size0, o->size0, sizeof geo.size0);
+    memcpy(geo.size1, o->size1, sizeof geo.size1);
+    if (o->size0[0] > 0 && o->size1[0] > 0 && er_disparity_mask(disp, w, h, &geo, err) < 0)
         goto done;
     for (i = 0; i < (long)w * h; i++)
         code[i] = er_disparity_code(disp[i]);
@@ -154,8 +159,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
             er_fail(err, ER_ERR_ALLOC, "out of memory for the flow");
             goto done;
         }
-        nf = er_disparity_flow(uv, o->size0[0], o->size0[1], disp, w, h, 1 / s, H0, H1,
-                               o->lens ? L : NULL, err);
+        nf = er_disparity_flow(uv, disp, w, h, &geo, err);
         if (nf < 0 || write_flow(o->flow, uv, o->size0[0], o->size0[1], o->level, err))
             goto done;
         printf("flow_fraction=%.4f\n", (double)nf / ((double)o->size0[0] * o->size0[1]));

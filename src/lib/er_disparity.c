@@ -129,10 +129,12 @@ double er_disparity_sample(const float *d, int W, int H, double u, double v)
     return sw > 0.5 ? s / sw : NAN; /* at least half the weight valid */
 }
 
-long er_disparity_flow(float *uv, int w0, int h0, const float *disp, int W, int H, double s,
-                       const double *H0, const double *H1, const er_lens *lens,
-                       er_error *err)
+long er_disparity_flow(float *uv, const float *disp, int W, int H,
+                       const er_disparity_geometry *g, er_error *err)
 {
+    const int w0 = g->size0[0], h0 = g->size0[1];
+    const double s = g->s, *H0 = g->H0, *H1 = g->H1;
+    const er_lens *lens = g->lens;
     double H1i[9];
     long n = 0;
     int x, y;
@@ -170,10 +172,12 @@ static int inside(const double *Hi, double u, double v, const er_lens *L, const 
            x >= -0.5 && y >= -0.5 && x <= size[0] - 0.5 && y <= size[1] - 0.5;
 }
 
-long er_disparity_mask(float *disp, int W, int H, double s, const double *H0,
-                       const double *H1, const er_lens *lens, const int *size0,
-                       const int *size1, er_error *err)
+long er_disparity_mask(float *disp, int W, int H, const er_disparity_geometry *g,
+                       er_error *err)
 {
+    const double s = g->s, *H0 = g->H0, *H1 = g->H1;
+    const er_lens *lens = g->lens;
+    const int *size0 = g->size0, *size1 = g->size1;
     double H0i[9], H1i[9];
     long n = 0;
     int x, y;

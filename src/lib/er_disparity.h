@@ -65,27 +65,34 @@ double er_disparity_sample(const float *d, int W, int H, double u, double v);
  * 511 px, which the code cannot hold, is invalid); returns the valid count. */
 long er_disparity_flow_code(uint16_t *px, const float *uv, long n);
 
-/* Invalidate (NAN) the disparities of a W x H map (computed on a copy
- * reduced by s, in rectified pixels, as above) whose pixel of rectified
- * image 0 or whose match in rectified image 1 falls outside its original
- * image (w0 x h0, w1 x h1) through H0^-1, H1^-1: what the matcher found in
- * the black borders.  Returns the number invalidated, or ER_ERR (a singular
- * homography). */
-long er_disparity_mask(float *disp, int W, int H, double s, const double *H0,
-                       const double *H1, const er_lens *lens, const int *size0,
-                       const int *size1, er_error *err);
+/* How a disparity map relates to the original pair: the rectifying
+ * homographies H0, H1; lens NULL (pinhole) or the lenses of both images
+ * (er_lens.h: H0, H1 then map undistorted pixels, and the original pixels
+ * are undistorted before H0 and distorted after H1^-1); s, the reduction
+ * of the copy the map was computed on (rectified pixel q of the map at
+ * (q + 0.5) / s - 0.5; 1: the rectified pair itself); the original sizes
+ * w0 x h0 (size0) and w1 x h1 (size1). */
+typedef struct {
+    const double *H0, *H1;
+    const er_lens *lens;
+    double s;
+    int size0[2], size1[2];
+} er_disparity_geometry;
 
-/* The flow of the w0 x h0 pixels of original image 0 (uv: 2 floats per
- * pixel, NAN when unknown) from the disparity of rectified image 0 (W x H,
- * in rectified pixels; sampled at (q0 + 0.5) / s - 0.5 when it was computed
- * on a copy reduced by s, s = 1 otherwise) and the rectifying homographies.
- * lens: NULL (pinhole) or the lenses of both images (er_lens.h): H0, H1
- * then map undistorted pixels, and the original pixels are undistorted
- * before H0 and distorted after H1^-1 (the same for the mask above).
- * Returns the number of pixels with a flow, or ER_ERR (H1 singular). */
-long er_disparity_flow(float *uv, int w0, int h0, const float *disp, int W, int H, double s,
-                       const double *H0, const double *H1, const er_lens *lens,
+/* Invalidate (NAN) the disparities of a W x H map (in rectified pixels, as
+ * above) whose pixel of rectified image 0 or whose match in rectified image
+ * 1 falls outside its original image through H0^-1, H1^-1: what the
+ * matcher found in the black borders.  Returns the number invalidated, or
+ * ER_ERR (a singular homography). */
+long er_disparity_mask(float *disp, int W, int H, const er_disparity_geometry *g,
                        er_error *err);
+
+/* The flow of the size0 pixels of original image 0 (uv: 2 floats per
+ * pixel, NAN when unknown) from the W x H disparity of rectified image 0
+ * (in rectified pixels) and the geometry g.  Returns the number of pixels
+ * with a flow, or ER_ERR (H1 singular). */
+long er_disparity_flow(float *uv, const float *disp, int W, int H,
+                       const er_disparity_geometry *g, er_error *err);
 
 #ifdef __cplusplus
 }

@@ -321,13 +321,6 @@ static int row_impl(float *row, unsigned char *mask, int W, int y, const er_imag
                     const er_warp_levels *L, const double *Hi, er_interp interp, float fill,
                     int antialias, int *max_samples);
 
-int er_warp_row(float *row, unsigned char *mask, int W, int y, const er_image *in,
-                const double *Hi, er_interp interp, float fill, int antialias,
-                int *max_samples)
-{
-    return row_impl(row, mask, W, y, in, NULL, Hi, interp, fill, antialias, max_samples);
-}
-
 static int row_impl(float *row, unsigned char *mask, int W, int y, const er_image *in,
                     const er_warp_levels *L, const double *Hi, er_interp interp, float fill,
                     int antialias, int *max_samples)
@@ -548,7 +541,7 @@ ER_SPECIALISE void kernel_pair(float *a, float *b, const er_image *in0, const er
 /* Output pixels x0 .. x1 - 1 of row y (x1 - x0 <= ER_TILE), straight to
  * bytes (o and mask point at pixel x0), for a constant interpolation and
  * channel count (c = 1 or 3), one division per pixel.  Without levels: the
- * samples of er_warp_row with n = 1 (no anti-aliasing); with them: those
+ * samples of row_impl with n = 1 (no anti-aliasing); with them: those
  * of the levels' anti-aliasing (sample_levels, the local scale pixel by
  * pixel).  Returns the number of pixels inside the input. */
 ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, int x0, int x1,

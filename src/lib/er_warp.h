@@ -43,7 +43,7 @@ typedef enum { ER_INTERP_BILINEAR, ER_INTERP_BICUBIC, ER_INTERP_SPLINE } er_inte
  * at x = 2^o x').  An output pixel of local scale s > 1.068
  * takes the level t = 2 log2(s), blended linearly between its two
  * neighbours: two samples per pixel whatever the shrink, where the n x n
- * supersampling of er_warp_row takes up to 256.  Memory: about 2.7 times
+ * supersampling takes up to 256.  Memory: about 2.7 times
  * the input.  A nearly uniform zoom-out takes one level instead (sigma1,
  * er_warp_levels_build): one sample per pixel.  Level 0 is the caller's
  * input (prepared by the caller after the levels are built). */
@@ -102,18 +102,9 @@ er_interp er_interp_named(const char *name);
  * shared among them, then blocks of columns). */
 int er_warp_prepare(er_image *in, er_interp interp, int nthreads, er_error *err);
 
-/* Compute output row y (W pixels, in->c channels) into row[W * c]; mask
- * (may be NULL) gets 255 where the pixel maps inside the input, else 0.
- * Hinv is the inverse of H; antialias: see above; *max_samples (may be
- * NULL) is raised to the largest n used.  Returns the number of valid
- * pixels. */
-int er_warp_row(float *row, unsigned char *mask, int W, int y,
-                const er_image *prepared, const double *Hinv, er_interp interp,
-                float fill, int antialias, int *max_samples);
-
-/* Warp the whole output into t (above); antialias and *max_samples as in
- * er_warp_row.  Returns the number of valid pixels, or -1 when out of
- * memory. */
+/* Warp the whole output into t (above).  Hinv is the inverse of H;
+ * antialias: see above; *max_samples (may be NULL) is raised to the largest
+ * n used.  Returns the number of valid pixels, or -1 when out of memory. */
 long er_warp_to_bytes(const er_warp_target *t, const er_image *prepared, const double *Hinv,
                       er_interp interp, int antialias, int *max_samples);
 
