@@ -75,10 +75,14 @@ static int refine_matches(er_match *m, int *n, const er_features *f0, const er_f
     er_subpixel_params_default(&p);
     if (*n > 0) /* (m is NULL without matches: memcpy must not see it) */
         memcpy(before, m, (size_t)*n * sizeof *m);
-    if (er_subpixel_frames(k0, k1, m, *n, f0, f1, err) != ER_OK)
-        goto done;
-    if ((nk = er_subpixel_refine(m, kept, *n, k0, k1, g0, g1, &p, err)) < 0)
-        goto done;
+    {
+        const er_features *const f[2] = {f0, f1};
+        const er_subpixel_views v = {g0, g1, k0, k1};
+        if (er_subpixel_frames(k0, k1, m, *n, f, err) != ER_OK)
+            goto done;
+        if ((nk = er_subpixel_refine(m, kept, *n, &v, &p, err)) < 0)
+            goto done;
+    }
     {
         /* the median move, in the matched images' pixels */
         double *d = malloc((size_t)(*n ? *n : 1) * sizeof *d);

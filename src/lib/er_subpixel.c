@@ -52,8 +52,9 @@ static long desc_dist2(const unsigned char *a, const unsigned char *b)
 }
 
 int er_subpixel_frames(er_keypoint *k0, er_keypoint *k1, const er_match *m, int n,
-                       const er_features *f0, const er_features *f1, er_error *err)
+                       const er_features *const f[2], er_error *err)
 {
+    const er_features *f0 = f[0], *f1 = f[1];
     int i;
     for (i = 0; i < n; i++) {
         int a0 = first_at(f0, m[i].x0, m[i].y0), b0 = first_at(f1, m[i].x1, m[i].y1);
@@ -305,10 +306,11 @@ static void *run_job(void *arg)
     return NULL;
 }
 
-int er_subpixel_refine(er_match *m, unsigned char *kept, int n, const er_keypoint *k0,
-                       const er_keypoint *k1, const er_image *g0, const er_image *g1,
+int er_subpixel_refine(er_match *m, unsigned char *kept, int n, const er_subpixel_views *v,
                        const er_subpixel_params *p, er_error *err)
 {
+    const er_keypoint *k0 = v->k0, *k1 = v->k1;
+    const er_image *g0 = v->g0, *g1 = v->g1;
     job_t jobs[ER_MAX_THREADS];
     int nt, k, total = 0;
     /* check parameters */

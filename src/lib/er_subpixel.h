@@ -51,19 +51,24 @@ typedef struct {
 /* Suggested values (above). */
 void er_subpixel_params_default(er_subpixel_params *p);
 
-/* The keypoints of each match: k0[i], k1[i] those of f0, f1 at the
+/* The keypoints of each match: k0[i], k1[i] those of f[0], f[1] at the
  * coordinates of m[i] (the matcher copies them); among keypoints sharing a
  * position (one per orientation) the pair of closest descriptors.  ER_ERR
  * when a match has no keypoint at its coordinates. */
 int er_subpixel_frames(er_keypoint *k0, er_keypoint *k1, const er_match *m, int n,
-                       const er_features *f0, const er_features *f1, er_error *err);
+                       const er_features *const f[2], er_error *err);
 
-/* Refine x1 of the n matches m (in place) on the grey images g0, g1
- * (1 channel), from the frames k0, k1 (er_subpixel_frames); kept[i] = 1 for a
+/* What the refinement looks at: the grey images g0, g1 (1 channel) and the
+ * keypoints' frames k0, k1 of the matches (er_subpixel_frames). */
+typedef struct {
+    const er_image *g0, *g1;
+    const er_keypoint *k0, *k1;
+} er_subpixel_views;
+
+/* Refine x1 of the n matches m (in place) in the views v; kept[i] = 1 for a
  * refined match, 0 for a rejected one (its coordinates unchanged).  Returns
  * the number kept, or a negative code (err set) on bad arguments or memory. */
-int er_subpixel_refine(er_match *m, unsigned char *kept, int n, const er_keypoint *k0,
-                       const er_keypoint *k1, const er_image *g0, const er_image *g1,
+int er_subpixel_refine(er_match *m, unsigned char *kept, int n, const er_subpixel_views *v,
                        const er_subpixel_params *p, er_error *err);
 
 #ifdef __cplusplus
