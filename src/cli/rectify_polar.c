@@ -435,7 +435,6 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[3], k + 1);
         goto done;
     }
-    er_mat3_normalize(F);
     if (n > 0 && er_rect_check_inliers(F, m, n, err) != ER_OK)
         goto done;
     {

@@ -287,6 +287,9 @@ static void stage_overlays(warp_run *r)
     const opts_t *o = r->o;
     er_match *pts = r->m ? r->m : r->inl;
     int k, npts = r->m ? r->nm : r->ni;
+    double S[9] = {0}; /* --original's pixels -> the input's: lines map by S^T */
+    if (r->orig)
+        er_mat3_inverse(S, r->Ro);
     for (k = 0; k < o->lines; k++) {
         double yk = (k + 0.5) * r->Hh / o->lines;
         const unsigned char *col = ER_LINE_COLOURS[k % ER_NLINE_COLOURS];
@@ -295,8 +298,7 @@ static void stage_overlays(warp_run *r)
             er_canvas_line(r->cv, -1, yk, r->W, yk, col);
         if (r->orig && !r->have_lens) { /* l = H^T (0, 1, -yk), then Ro^-T l */
             const double l[3] = {H[3] - yk * H[6], H[4] - yk * H[7], H[5] - yk * H[8]};
-            double S[9], lr[3];
-            er_mat3_inverse(S, r->Ro);
+            double lr[3];
             lr[0] = S[0] * l[0] + S[3] * l[1] + S[6] * l[2];
             lr[1] = S[1] * l[0] + S[4] * l[1] + S[7] * l[2];
             lr[2] = S[2] * l[0] + S[5] * l[1] + S[8] * l[2];
