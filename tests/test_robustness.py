@@ -113,9 +113,18 @@ def test_sticky_folder_checked_before_any_work():
     def nobody():
         os.setgid(65534)
         os.setuid(65534)
+    # the executable copied beside the data: the build folder may be out of
+    # another user's reach (a clone in a 0700 folder)
+    import shutil
+    exe = os.path.join(d, "orsa_fundamental")
+    shutil.copy(os.path.join(BIN, "orsa_fundamental"), exe)
+    os.chmod(exe, 0o755)
     try:
-        p = subprocess.run([os.path.join(BIN, "orsa_fundamental"), a, b, m, F, inl],
-                           capture_output=True, text=True, preexec_fn=nobody)
+        p = subprocess.run([exe, a, b, m, F, inl], capture_output=True, text=True,
+                           preexec_fn=nobody)
+    except PermissionError:
+        from testlib import Skip
+        raise Skip("the temporary folder is out of another user's reach")
     finally:
         os.chmod(up, mode)
     assert_error(p, "orsa_fundamental", part="sticky")
