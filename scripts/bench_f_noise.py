@@ -10,25 +10,31 @@ log10 NFA, the predicted rows error (orsa_fundamental's rows_uncertainty_px)
 and the dense rows error after the rectifier (RMS, 95th percentile, max of
 y0' - y1' over the true matches), then per variant the median and worst RMS
 over the seeds and the CPU time of sift_match + orsa_fundamental (median).
+The truth is also corrected (scripts/truthlib.py: the source pairs'
+vertical misalignment, measured photometrically) and the RMS against it
+printed: "corrected", the figure to compare with the prediction.
 Variants: SIFT's keypoints or the sub-pixel matches (sift_match --subpixel),
-the 8-point refit of the inliers or the robust fit (orsa_fundamental --robust).
+the 8-point refit of the inliers or the robust fit (orsa_fundamental --fit).
 """
 import argparse
 import os
 import sys
 import tempfile
 
+import json
+
 import numpy as np
 
+import truthlib
 from benchlib import apply_h, gt_pairs, timed
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
 SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-warped")
-VARIANTS = [("keypoints, 8-point", ["--subpixel", "none"], []),
-            ("keypoints, robust", ["--subpixel", "none"], ["--robust"]),
-            ("sub-pixel, 8-point (default)", ["--subpixel", "affine"], []),
-            ("sub-pixel, robust", ["--subpixel", "affine"], ["--robust"])]
+VARIANTS = [("keypoints, 8-point", ["--subpixel", "none"], ["--fit", "8point"]),
+            ("keypoints, robust", ["--subpixel", "none"], ["--fit", "robust"]),
+            ("sub-pixel, 8-point", ["--subpixel", "affine"], ["--fit", "8point"]),
+            ("sub-pixel, robust (default)", ["--subpixel", "affine"], ["--fit", "robust"])]
 
 
 def rows_errors(H0, H1, g):
@@ -49,25 +55,33 @@ def main():
     with tempfile.TemporaryDirectory() as d:
         f = lambda n: os.path.join(d, n)  # noqa: E731
         for name, im0, im1, g in gt_pairs(SHARED):
-            print("== %s (%d dense true matches), rectifier %s" % (name, len(g), a.method))
+            T = json.load(open(os.path.join(os.path.dirname(im0), "truth.json")))
+            c = truthlib.source_field(im0, im1, g.tolist(), T["G1"], max_points=len(g))
+            gc = np.array(truthlib.corrected(g.tolist(), T["G1"], c, T["w"], T["h"]))
+            print("== %s (%d dense true matches), rectifier %s; the source pair's vertical "
+                  "misalignment c0 %.3f cx %.3f cy %.3f px" % (name, len(g), a.method, *c))
             for label, sopt, fopt in VARIANTS:
                 ks, tsift = timed(os.path.join(BIN, "sift_match"), *sopt, im0, im1, f("m.txt"))
-                rms, cpu = [], []
+                rms, rmsc, cpu = [], [], []
                 for seed in seeds:
                     k, tf = timed(os.path.join(BIN, "orsa_fundamental"), "--seed", seed, *fopt,
                                   im0, im1, f("m.txt"), f("F.txt"), f("i.txt"))
                     timed(os.path.join(BIN, "rectify_" + a.method), im0, im1, f("F.txt"),
                           f("i.txt"), f("H0.txt"), f("H1.txt"))
-                    e = rows_errors(np.loadtxt(f("H0.txt")), np.loadtxt(f("H1.txt")), g)
+                    H0, H1 = np.loadtxt(f("H0.txt")), np.loadtxt(f("H1.txt"))
+                    e = rows_errors(H0, H1, g)
+                    ec = rows_errors(H0, H1, gc)[0]
                     rms.append(e[0])
+                    rmsc.append(ec)
                     cpu.append(tsift + tf)
                     print("  %-29s seed %3d  matches %4s inliers %4s  log10 NFA %7s  predicted "
-                          "%.4f  dense rows RMS %.4f p95 %.4f max %.4f px"
+                          "%.4f  dense rows RMS %.4f p95 %.4f max %.4f px, corrected %.4f"
                           % (label, seed, ks["matches"], k["inliers"], k["log10_nfa"],
-                             float(k["rows_uncertainty_px"]), *e))
-                print("  %-29s median %.4f worst %.4f px (worst/median %.2f), sift + F CPU "
-                      "%.2f s (median)" % (label, np.median(rms), max(rms),
-                                           max(rms) / np.median(rms), np.median(cpu)))
+                             float(k["rows_uncertainty_px"]), *e, ec))
+                print("  %-29s median %.4f worst %.4f px (worst/median %.2f), corrected median "
+                      "%.4f worst %.4f, sift + F CPU %.2f s (median)"
+                      % (label, np.median(rms), max(rms), max(rms) / np.median(rms),
+                         np.median(rmsc), max(rmsc), np.median(cpu)))
     return 0
 
 

@@ -50,7 +50,7 @@ def main():
         tc, tm = [], []
         for _ in range(a.runs):
             t0 = time.perf_counter()
-            p = subprocess.run([EXE, "--exhaustive", "--iterations", "10000", i0, i1, mp,
+            p = subprocess.run([EXE, "--schedule", "exhaustive", "--iterations", "10000", i0, i1, mp,
                                 os.path.join(d, "F.txt"), os.path.join(d, "i.txt")],
                                capture_output=True, text=True)
             tc.append(time.perf_counter() - t0)

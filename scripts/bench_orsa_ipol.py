@@ -10,8 +10,9 @@ dense epipolar RMS of each program's F over the ground-truth matches.
 
 The reference is built from its published code (github.com/pmoulon/
 IPOL_AC_RANSAC: cmake src && make demo_orsa_fundamental); it is not part of
-this repository.  Our two schedules are timed: the default (the reference's
-own, er_orsa.h) and --exhaustive.
+this repository.  Our three schedules are timed (er_orsa.h): the default
+(continued: the reference's own, then escapes), --schedule ipol (the
+reference's own) and --schedule exhaustive.
 """
 import argparse
 import math
@@ -87,7 +88,8 @@ def main():
             F, inl = os.path.join(d, "F.txt"), os.path.join(d, "inl.txt")
             rows = []
             for label, opt in (("orsa_fundamental", []),
-                               ("orsa_fundamental --exh.", ["--exhaustive"])):
+                               ("orsa_fundamental ipol", ["--schedule", "ipol"]),
+                               ("orsa_fundamental exh.", ["--schedule", "exhaustive"])):
                 sec, out = timed([os.path.join(BIN, "orsa_fundamental")] + opt + pngs +
                                  [m, F, inl], a.runs)
                 k = epirect.parse_kv(out)

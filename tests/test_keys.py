@@ -23,6 +23,9 @@ def declared(prog):
     return keys
 
 
+SIZE = object()  # placeholder: the rectifier's output size
+
+
 def test_every_printed_key_is_declared():
     d = tmpdir()
     f = lambda n: os.path.join(d, n)  # noqa: E731
@@ -39,8 +42,9 @@ def test_every_printed_key_is_declared():
         ("rectify_quasi_euclidean", L, R, f("F.txt"), f("i.txt"), f("Q0.txt"), f("Q1.txt")),
         ("rectify_loop_zhang", L, R, f("F.txt"), f("i.txt"), f("H0.txt"), f("H1.txt")),
         ("rectify_metrics", L, R, f("H0.txt"), f("H1.txt"), f("i.txt")),
-        ("warp_epipolar", "--timing", "--plain", f("p0.png"), L, f("H0.txt"), f("w0.png")),
-        ("warp_epipolar", R, f("H1.txt"), f("w1.png")),
+        ("warp_epipolar", "--timing", "--plain", f("p0.png"), "--size", SIZE, L, f("H0.txt"),
+         f("w0.png")),
+        ("warp_epipolar", "--size", SIZE, R, f("H1.txt"), f("w1.png")),
         ("compose_pair", f("w0.png"), f("w1.png"), f("c.png")),
         ("rectify_polar", "--disparity", f("pd.png"), "--disparity-flow", f("pf.png"),
          "--composite", f("pc.png"), L, R, f("F.txt"), f("i.txt"), f("o0.png"), f("o1.png")),
@@ -53,10 +57,15 @@ def test_every_printed_key_is_declared():
         ("fit_fundamental", f("i.txt"), f("F3.txt")),
         ("to_png", L, f("t.png")),
     ]
-    seen = {}
+    seen, size = {}, None
     for args in runs:
+        # SIZE: the output size of the last rectifier (Loop-Zhang's framing)
+        args = sum(([a] if a is not SIZE else size.split() for a in args), [])
         p = run(*args, check=0)
-        seen.setdefault(args[0], set()).update(kv(p.stdout))
+        k = kv(p.stdout)
+        if args[0].startswith("rectify_") and "output_size" in k:
+            size = k["output_size"]
+        seen.setdefault(args[0], set()).update(k)
     progs = set(n for n in os.listdir(os.path.join(ROOT, "bin")))
     assert progs <= set(seen), "programs not exercised: %s" % sorted(progs - set(seen))
     for prog, keys in seen.items():

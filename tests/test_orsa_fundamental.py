@@ -223,9 +223,8 @@ def test_final_local_optimisation_never_worse():
     """The run ends on the best model its inliers reach: over seeds 1-8 on a
     real pair (chess-raw 06, committed), log10_nfa (after the final local
     optimisation) <= sampled_log10_nfa (when the sampling ended), strictly
-    lower for some seed, and the median over the seeds no worse than
-    --exhaustive's minus two orders of magnitude (measured: -418.2 against
-    -419.4; on carcassonne -636.3 against -637.6)."""
+    lower for some seed, and the median over the seeds no worse than the
+    exhaustive schedule's minus two orders of magnitude."""
     d = tmpdir()
     (im0, im1), allm, _ = committed_pair_matches(d)
     n = len(open(allm).read().splitlines())
@@ -237,10 +236,82 @@ def test_final_local_optimisation_never_worse():
         assert a <= b, (seed, a, b)
         improved += a < b
         after.append(a)
-        k = kv(run(PROG, "--exhaustive", "--seed", seed, im0, im1, allm, F, inl, check=0).stdout)
+        k = kv(run(PROG, "--schedule", "exhaustive", "--seed", seed, im0, im1, allm, F, inl,
+                   check=0).stdout)
         exh.append(float(k["log10_nfa"]))
         assert int(k["inliers"]) >= 0.4 * n, k
     assert improved >= 1, after
     after.sort()
     exh.sort()
     assert after[4] <= exh[4] + 2, (after, exh)
+
+
+def test_uncertainty_against_the_corrected_truth():
+    """rows_uncertainty_px (the first-order covariance of F, er_fund_robust.h)
+    within a factor 2 of the dense rows error after Loop-Zhang, on both
+    gt-warped pairs, seeds 1-4, the demo's settings.  The truth is corrected
+    first: its source pairs are vertically misaligned (scripts/truthlib.py
+    measures the affine field photometrically; measured c0 = -0.084 / -0.057
+    px), an error of the truth larger than F's own on cones, which the
+    uncorrected error would attribute to F (cones / moto: raw 0.074-0.078 /
+    0.048-0.051 px, corrected 0.023-0.027 / 0.047-0.057; predicted
+    0.022-0.027 / 0.035-0.039)."""
+    import json
+    import sys
+    from testlib import ROOT
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import truthlib
+
+    def rows_rms(H0, H1, g):
+        return math.sqrt(sum((apply_h(H0, a, b)[1] - apply_h(H1, c, e)[1]) ** 2
+                             for a, b, c, e in g) / len(g))
+    d = tmpdir()
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    for pair in ("cones_dev", "moto_dev"):
+        T = json.load(open(shared("gt-warped", pair, "truth.json")))
+        gt = read_matches(shared("gt-warped", pair, "gt_matches.txt"))
+        im0, im1 = shared("gt-warped", pair, "im0.png"), shared("gt-warped", pair, "im1.png")
+        c = truthlib.source_field(im0, im1, gt, T["G1"], max_points=len(gt))
+        assert abs(c[0]) > 0.03, (pair, c)  # the truth's own error, the reason to correct
+        gc = truthlib.corrected(gt, T["G1"], c, T["w"], T["h"])
+        run("sift_match", im0, im1, f("m.txt"))
+        for seed in (1, 2, 3, 4):
+            k = kv(run(PROG, "--distortion", "auto", "--lens", f("l.txt"), "--seed", seed, im0, im1,
+                       f("m.txt"), f("F.txt"), f("i.txt")).stdout)
+            run("rectify_loop_zhang", im0, im1, f("F.txt"), f("i.txt"), f("H0.txt"), f("H1.txt"))
+            H0, H1 = read_matrix(f("H0.txt")), read_matrix(f("H1.txt"))
+            raw, e = rows_rms(H0, H1, gt), rows_rms(H0, H1, gc)
+            u = float(k["rows_uncertainty_px"])
+            assert 0.5 < u / e < 2, (pair, seed, "predicted", u, "measured", e, "raw", raw)
+
+
+def test_continued_schedule_escapes_a_wrong_basin():
+    """The published schedule samples only among the inliers of its first
+    meaningful model: on chess-raw 01 (committed; ratio 0.8) seeds 1, 3 and
+    42 end on a chessboard-plane basin (log10 NFA -251 to -263, epipole
+    inside image 0) where the other seeds and the exhaustive schedule reach
+    -332 to -345 (epipoles far outside, the rig being nearly rectified).
+    The continued schedule (the default) escapes it: every seed within 15
+    orders of the exhaustive run, epipole 0 outside image 0, at most 4000
+    samples."""
+    d = tmpdir()
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    png = []
+    for side in ("left", "right"):
+        png.append(f(side + ".png"))
+        run("to_png", shared("chess-raw", side + "01.jpg"), png[-1])
+    run("sift_match", "--ratio", 0.8, *png, f("m.txt"))
+    nfa = lambda k: float(k["log10_nfa"])  # noqa: E731
+    exh = nfa(kv(run(PROG, "--schedule", "exhaustive", *png, f("m.txt"), f("F.txt"),
+                     f("i.txt")).stdout))
+    trapped = 0
+    for seed in (1, 3, 42):
+        k = kv(run(PROG, "--schedule", "ipol", "--seed", seed, *png, f("m.txt"), f("F.txt"),
+                   f("i.txt")).stdout)
+        trapped += nfa(k) > exh + 50
+        k = kv(run(PROG, "--seed", seed, *png, f("m.txt"), f("F.txt"), f("i.txt")).stdout)
+        assert nfa(k) <= exh + 15, (seed, k["log10_nfa"], exh)
+        assert int(k["iterations"]) <= 4000, k["iterations"]
+        x, y = (float(v) for v in k["epipole0"].split())
+        assert not (0 <= x <= 640 and 0 <= y <= 480), (seed, x, y)
+    assert trapped >= 1, "the published schedule no longer shows the trap: update the test"

@@ -50,6 +50,30 @@ def test_synthetic_homography():
     assert abs(mx) < 0.15 and abs(my) < 0.15, (mx, my)
 
 
+def test_keypoints_about_pixel_centres():
+    """SIFT's keypoints (--subpixel none) where the features are: OpenCV
+    before 4.8 doubles the image by resize(INTER_LINEAR), whose pixel u
+    samples u/2 - 1/4, and reports u/2, so every keypoint of both images
+    lies 0.25 px right of and below its feature.  Under a translation the
+    shift cancels; under a scale change A it leaves x1 - H x0 = (I - A) d,
+    a rows bias that F absorbs (0.03-0.04 px of dense error on gt-warped).
+    The common shift d, solved from the median residual under scales 1.3 and
+    0.8 (measured: 0.245 px before the correction, under 0.01 after)."""
+    d = tmpdir()
+    for angle, scale in ((30, 1.3), (-50, 0.8)):
+        H = similarity(angle, scale, 306, 229.5, 1.7, -0.6)
+        warped = os.path.join(d, "warped.png")
+        run("tool_warp", LEFT, warped, 612, 459, *[v for r in H for v in r], check=0)
+        out = os.path.join(d, "m.txt")
+        run("sift_match", "--ratio", "0.8", "--subpixel", "none", LEFT, warped, out, check=0)
+        _, ex, ey = agreement(read_matches(out), H, 1.5)
+        # (I - A) d = e, A = H's linear part
+        a, b, c, e = 1 - H[0][0], -H[0][1], -H[1][0], 1 - H[1][1]
+        det = a * e - b * c
+        dx, dy = (e * ex - b * ey) / det, (a * ey - c * ex) / det
+        assert abs(dx) < 0.08 and abs(dy) < 0.08, (angle, scale, dx, dy)
+
+
 def median_error(m, H):
     """Median distance of x1 to H x0 over the matches (those within 3 px)."""
     e = sorted(math.hypot(u - x1, v - y1) for (u, v), x1, y1 in
@@ -61,7 +85,9 @@ def median_error(m, H):
 def test_subpixel_refinement_closer_to_truth():
     """--subpixel affine (the default) brings x1 closer to the true
     correspondence than SIFT's keypoint: rotations of both signs (the frame
-    of OpenCV's angles) and a scale change, measured against the homography."""
+    of OpenCV's angles) and a scale change, measured against the homography
+    (medians: 0.151 px against 0.051 at 30 degrees, scale 1.3; 0.113 against
+    0.052 at -50 degrees, scale 0.8)."""
     d = tmpdir()
     for angle, scale in ((30, 1.3), (-50, 0.8)):
         H = similarity(angle, scale, 306, 229.5, 1.7, -0.6)
@@ -79,7 +105,7 @@ def test_subpixel_refinement_closer_to_truth():
                 assert int(k["rejected"]) <= 0.1 * (int(k["refined"]) + int(k["rejected"])), k
         (e0, n0), (e1, n1) = err["none"], err["affine"]
         assert n1 >= 0.9 * n0, (angle, err)
-        assert e1 < 0.08 and e1 < e0 / 3, (angle, err)
+        assert e1 < 0.08 and e1 < e0 / 2, (angle, err)
 
 
 def test_default_pair():

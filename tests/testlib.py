@@ -1,11 +1,9 @@
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Helpers shared by the Python tests (standard library only)."""
 import os
-import struct
 import sys
 import subprocess
 import tempfile
-import zlib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # ER_BIN / ER_BUILD: another build of the executables and C tests (make sanitize)
@@ -14,7 +12,7 @@ BUILD = os.environ.get("ER_BUILD") or os.path.join(ROOT, "build")
 DEMO_DATA = os.path.join(ROOT, "demo", "data")
 sys.path.insert(0, os.path.join(ROOT, "demo"))
 import epirect  # noqa: E402
-from epirect import apply_h, parse_kv as kv, read_matches, read_matrix  # noqa: E402,F401
+from epirect import apply_h, parse_kv as kv, read_matches, read_matrix, read_png  # noqa: E402,F401
 SHARED = os.environ.get("ER_SHARED_DATA",
                         os.path.join(os.path.dirname(ROOT), "shared", "data"))
 
@@ -96,55 +94,6 @@ def write_png(path, w, h, pixels, grey=True, declared=None):
 def write_png16(path, w, h, values):
     """Write a 16-bit grey PNG from a flat list of values in [0, 65535]."""
     epirect.write_png(path, w, h, values, 1, 16)
-
-
-def read_png(path):
-    """Decode an 8- or 16-bit grey or RGB non-interlaced PNG (what the
-    project writes): returns (w, h, c, samples), a bytearray for 8 bits, a
-    list of ints for 16."""
-    with open(path, "rb") as f:
-        data = f.read()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
-    pos, idat = 8, b""
-    while pos < len(data):
-        n = struct.unpack(">I", data[pos:pos + 4])[0]
-        t = data[pos + 4:pos + 8]
-        body = data[pos + 8:pos + 8 + n]
-        if t == b"IHDR":
-            w, h, depth, ctype, _, _, il = struct.unpack(">IIBBBBB", body)
-            assert depth in (8, 16) and ctype in (0, 2) and il == 0
-        elif t == b"IDAT":
-            idat += body
-        pos += 12 + n
-    c = 1 if ctype == 0 else 3
-    bpp = c * depth // 8
-    raw = zlib.decompress(idat)
-    stride = w * bpp
-    out = bytearray(h * stride)
-    prev = bytearray(stride)
-    for y in range(h):
-        ft = raw[y * (stride + 1)]
-        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - bpp] if i >= bpp else 0
-            b = prev[i]
-            cc = prev[i - bpp] if i >= bpp else 0
-            if ft == 1:
-                line[i] = (line[i] + a) & 255
-            elif ft == 2:
-                line[i] = (line[i] + b) & 255
-            elif ft == 3:
-                line[i] = (line[i] + (a + b) // 2) & 255
-            elif ft == 4:
-                p = a + b - cc
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - cc)
-                pr = a if pa <= pb and pa <= pc else (b if pb <= pc else cc)
-                line[i] = (line[i] + pr) & 255
-        out[y * stride:(y + 1) * stride] = line
-        prev = line
-    if depth == 16:
-        return w, h, c, [out[2 * i] << 8 | out[2 * i + 1] for i in range(len(out) // 2)]
-    return w, h, c, out
 
 
 def write_matrix(path, M):

@@ -3,7 +3,7 @@
 
     epirect.tools    Tools: one method per executable, ToolError
     epirect.formats  the formats: key=value output, matrices, matches, PNG size;
-                     a PNG writer and apply_h for the tests and scripts
+                     a PNG reader and writer and apply_h for the tests and scripts
     epirect.page     the demo's results page (from page.html)
 
     import epirect
@@ -12,5 +12,5 @@
     F = epirect.read_matrix("F.txt")
 """
 from .formats import (apply_h, floats, parse_kv, png_chunk, png_size, read_matches,  # noqa: F401
-                      read_matrix, write_png)
+                      read_matrix, read_png, write_png)
 from .tools import METHODS, ROOT, Tools, ToolError, default_bin_dir  # noqa: F401

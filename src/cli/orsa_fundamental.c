@@ -153,8 +153,8 @@ done:
 
 typedef struct {
     double precision, ransac;
-    int iterations, seed, refine, allowdeg, exhaustive, robust;
-    const char *distortion, *lens, *undistorted;
+    int iterations, seed, refine, allowdeg;
+    const char *distortion, *lens, *undistorted, *fit, *schedule;
 } opts_t;
 
 static int body(char **pos, int npos, void *ctx, er_error *err)
@@ -166,11 +166,13 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     p.precision = o->precision;
     p.ransac_threshold = o->ransac;
     p.iterations = o->iterations;
-    p.exhaustive = o->exhaustive;
+    p.schedule = strcmp(o->schedule, "ipol") == 0         ? ER_ORSA_IPOL
+                 : strcmp(o->schedule, "exhaustive") == 0 ? ER_ORSA_EXHAUSTIVE
+                                                          : ER_ORSA_CONTINUED;
     p.seed = o->seed ? (unsigned)o->seed : (unsigned)time(NULL);
     p.refine = o->refine ? er_fund_refine_sampson : NULL;
     p.check_degenerate = !o->allowdeg;
-    p.robust = o->robust;
+    p.robust = strcmp(o->fit, "robust") == 0;
     p.distortion = strcmp(o->distortion, "auto") == 0     ? ER_DISTORTION_AUTO
                    : strcmp(o->distortion, "shared") == 0 ? ER_DISTORTION_SHARED
                    : strcmp(o->distortion, "each") == 0   ? ER_DISTORTION_EACH
@@ -190,20 +192,23 @@ int main(int argc, char **argv)
          "cap on the inlier threshold, pixels (0 = automatic, the ORSA way)", 0},
         {"ransac", ER_OPT_DOUBLE, &o.ransac, "0", 0, 1e6, NULL, "T",
          "plain RANSAC with fixed threshold T pixels instead of ORSA (0 = off)", 0},
-        {"exhaustive", ER_OPT_FLAG, &o.exhaustive, NULL, 0, 0, NULL, NULL,
-         "draw 90% of the samples over all the matches, then 10% among the best inliers "
-         "(default: the published IPOL schedule, which moves to the inliers of the first "
-         "meaningful model and stops after the 10% reserve)", 0},
+        {"schedule", ER_OPT_CHOICE, &o.schedule, "continued", 0, 0,
+         "continued|ipol|exhaustive", NULL,
+         "how the samples are spent: ipol, the published IPOL schedule (10% held in reserve; "
+         "sampling moves to the inliers of the first meaningful model and stops after the "
+         "reserve); continued, the same, then escapes (a reserve over all the matches; when "
+         "one beats the best model, a reserve among its inliers and another escape); "
+         "exhaustive, 90% of the samples over all the matches, then the reserve", 0},
         {"iterations", ER_OPT_INT, &o.iterations, "10000", 1, 1e8, NULL, "N",
          "number of random samples", 0},
         {"seed", ER_OPT_INT, &o.seed, "42", 0, 2147483647, NULL, "S",
          "random seed (0 = from the clock)", 0},
         {"refine", ER_OPT_FLAG, &o.refine, NULL, 0, 0, NULL, NULL,
          "refine F by the Sampson error (Ceres) after the 8-point refit", 0},
-        {"robust", ER_OPT_FLAG, &o.robust, NULL, 0, 0, NULL, NULL,
-         "the final F is the robust fit over every distinct match (Cauchy loss on the "
-         "Sampson residual, Levenberg-Marquardt on a rank-2 F) instead of the 8-point refit "
-         "of ORSA's inliers", 0},
+        {"fit", ER_OPT_CHOICE, &o.fit, "robust", 0, 0, "robust|8point", NULL,
+         "the final F: robust, the fit over every distinct match (Cauchy loss on the Sampson "
+         "residual, Levenberg-Marquardt on a rank-2 F, from the 8-point refit); 8point, the "
+         "normalized 8-point refit of ORSA's inliers (the published pipeline)", 0},
         {"distortion", ER_OPT_CHOICE, &o.distortion, "none", 0, 0, "none|shared|each|auto",
          NULL, "radial lens distortion estimated with F (division model, centre at the image "
          "centre): none; shared (one lambda for both images); each (one per image); auto (the "

@@ -20,6 +20,19 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/flann.hpp>
 
+// OpenCV's SIFT doubles the image first (octave -1).  Before 4.8 it does so
+// by resize(INTER_LINEAR), whose output pixel u samples the input at
+// u/2 - 1/4, and reports u/2: every keypoint 0.25 px right of and below the
+// point it describes (measured: 0.245 px, tests/test_sift_match.py).  From
+// 4.8 on, enable_precise_upscale doubles about pixel centres.
+#if CV_VERSION_MAJOR > 4 || (CV_VERSION_MAJOR == 4 && CV_VERSION_MINOR >= 8)
+#define ER_SIFT_CREATE(n) cv::SIFT::create((n), 3, 0.04, 10, 1.6, true)
+#define ER_SIFT_UPSCALE_SHIFT 0.0f
+#else
+#define ER_SIFT_CREATE(n) cv::SIFT::create((n))
+#define ER_SIFT_UPSCALE_SHIFT 0.25f
+#endif
+
 extern "C" int er_sift_detect(er_features **out, const er_image *grey,
                               int max_features, er_error *err)
 {
@@ -38,7 +51,7 @@ extern "C" int er_sift_detect(er_features **out, const er_image *grey,
                 d[x] = (unsigned char)(!(v > 0.f) ? 0 : v >= 255.f ? 255 : (int)v);
             }
         }
-        cv::Ptr<cv::SIFT> sift = cv::SIFT::create(max_features);
+        cv::Ptr<cv::SIFT> sift = ER_SIFT_CREATE(max_features);
         std::vector<cv::KeyPoint> kps;
         cv::Mat desc;
         sift->detectAndCompute(im, cv::noArray(), kps, desc);
@@ -69,8 +82,8 @@ extern "C" int er_sift_detect(er_features **out, const er_image *grey,
         }
         for (int i = 0; i < n; i++) {
             const cv::KeyPoint &p = kps[order[i]];
-            f->kp[i].x = p.pt.x;
-            f->kp[i].y = p.pt.y;
+            f->kp[i].x = p.pt.x - ER_SIFT_UPSCALE_SHIFT; // about pixel centres
+            f->kp[i].y = p.pt.y - ER_SIFT_UPSCALE_SHIFT;
             f->kp[i].scale = p.size;
             f->kp[i].angle = p.angle;
             const float *s = desc.ptr<float>(order[i]);

@@ -17,7 +17,7 @@
 void er_fund_params_default(er_fund_params *p)
 {
     p->iterations = 10000;
-    p->exhaustive = 0;
+    p->schedule = ER_ORSA_CONTINUED;
     p->precision = 0;
     p->ransac_threshold = 0;
     p->seed = 42;
@@ -25,8 +25,9 @@ void er_fund_params_default(er_fund_params *p)
     p->check_degenerate = 1;
     p->degenerate_fraction = 0.9;
     p->distortion = ER_DISTORTION_NONE;
-    p->robust = 0; /* measured on gt-warped: the 8-point refit of the refined
-                      matches' inliers is as good or better (README.txt) */
+    p->robust = 1; /* measured on gt-warped against its corrected truth
+                      (scripts/truthlib.py): 0.025 / 0.033 px against 0.027 /
+                      0.049 for the 8-point refit, the same for every seed */
 }
 
 /* ---- the F problem for ORSA: 7-point samples, max of the two distances */
@@ -243,7 +244,7 @@ static int stage_orsa(fund_work *w, er_fund_result *res, unsigned char *inlier, 
     fp.n = w->nd;
     orsa_problem(&pb, &fp, w0, h0, w1, h1);
     op.iterations = p->iterations;
-    op.schedule = p->exhaustive ? ER_ORSA_EXHAUSTIVE : ER_ORSA_IPOL;
+    op.schedule = p->schedule;
     op.precision = p->precision;
     op.ransac_threshold = p->ransac_threshold;
     op.rng = &w->rng;
@@ -273,7 +274,52 @@ static int stage_orsa(fund_work *w, er_fund_result *res, unsigned char *inlier, 
     return ER_OK;
 }
 
-/* Refit on all inliers: normalized 8-point, then the optional refinement. */
+/* The robust fit (p->robust) or only the uncertainty of F (iterations 0)
+ * over the distinct matches within ER_FUND_ROBUST_GATE times ORSA's
+ * threshold of the starting F: the Cauchy loss keeps an influence r / (1 +
+ * (r/c)^2) at any distance, and the gross outliers far from every line,
+ * 60% of the matches in tests/test_orsa.c, would add up; the matches just
+ * beyond the threshold, which a hard refit ignores, count with their
+ * weight. */
+#define ER_FUND_ROBUST_GATE 3.0
+static int robust_fit(fund_work *w, er_fund_result *res, const er_fund_params *p,
+                      er_error *err)
+{
+    er_fund_robust_params rp;
+    er_fund_robust_result rr;
+    er_match *g = malloc((size_t)w->nd * sizeof *g);
+    unsigned char *gin = malloc((size_t)w->nd);
+    double gate = ER_FUND_ROBUST_GATE * res->precision;
+    int i, ng = 0, r;
+    if (!g || !gin) {
+        free(g);
+        free(gin);
+        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+    }
+    for (i = 0; i < w->nd; i++) {
+        double d0, d1;
+        er_fund_distances(&d0, &d1, res->F, &w->d[i]);
+        if (w->din[i] || (d0 <= gate && d1 <= gate)) {
+            g[ng] = w->d[i];
+            gin[ng++] = w->din[i];
+        }
+    }
+    er_fund_robust_params_default(&rp);
+    if (!p->robust)
+        rp.iterations = 0;
+    r = er_fund_robust(res->F, &rr, g, ng, gin, w->w0, w->h0, &rp, err);
+    free(g);
+    free(gin);
+    if (r != ER_OK)
+        return r;
+    res->sigma = rr.sigma;
+    res->rows_std_rms = rr.rows_std_rms;
+    res->rows_std_corner = rr.rows_std_corner;
+    return ER_OK;
+}
+
+/* Refit on all inliers: normalized 8-point, the optional Sampson
+ * refinement, then the robust fit. */
 static int stage_refit(fund_work *w, er_fund_result *res, const er_fund_params *p,
                        er_error *err)
 {
@@ -283,20 +329,7 @@ static int stage_refit(fund_work *w, er_fund_result *res, const er_fund_params *
     memcpy(res->F, F8, sizeof F8);
     if (p->refine && p->refine(res->F, w->inl, w->k, err) != ER_OK)
         return ER_ERR;
-    {
-        /* the robust fit, or (p->robust = 0) only the uncertainty of F */
-        er_fund_robust_params rp;
-        er_fund_robust_result rr;
-        er_fund_robust_params_default(&rp);
-        if (!p->robust)
-            rp.iterations = 0;
-        if (er_fund_robust(res->F, &rr, w->d, w->nd, w->din, w->w0, w->h0, &rp, err) != ER_OK)
-            return ER_ERR;
-        res->sigma = rr.sigma;
-        res->rows_std_rms = rr.rows_std_rms;
-        res->rows_std_corner = rr.rows_std_corner;
-    }
-    return ER_OK;
+    return robust_fit(w, res, p, err);
 }
 
 /* The ambiguous matches, set aside, classified by the final F: the best of

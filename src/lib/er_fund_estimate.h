@@ -14,6 +14,7 @@
 #include "er_error.h"
 #include "er_lens.h"
 #include "er_match.h"
+#include "er_orsa.h"
 
 /* A non-linear refinement of F on n matches (F in: estimate, out: refined);
  * reached through this pointer so that the library needs no solver. */
@@ -65,8 +66,7 @@ typedef enum {
 
 typedef struct {
     int iterations;          /* ORSA samples at most, 10000 suggested */
-    int exhaustive;          /* 1: the exhaustive schedule of er_orsa.h; 0
-                                (suggested): the published IPOL schedule */
+    er_orsa_schedule schedule; /* ER_ORSA_CONTINUED suggested (er_orsa.h) */
     double precision;        /* cap on the ORSA threshold, px; 0 = automatic */
     double ransac_threshold; /* > 0: plain RANSAC with this threshold, px */
     uint64_t seed;           /* random seed */
@@ -76,13 +76,13 @@ typedef struct {
     int check_degenerate;    /* 1: refuse planar / pure-rotation configurations */
     double degenerate_fraction; /* fraction of inliers explained by one
                                    homography above which F is refused (0.9) */
-    int robust;              /* 1: the final F is the robust fit of
-                                er_fund_robust.h over every distinct match
-                                (Cauchy loss on the Sampson residual); 0
-                                (suggested, measured as good or better on
-                                gt-warped): the 8-point refit of the inliers
-                                (the published pipeline).  The uncertainty
-                                of the final F is computed either way. */
+    int robust;              /* 1 (suggested, measured closer to gt-warped's
+                                corrected truth): the final F is the robust
+                                fit of er_fund_robust.h over every distinct
+                                match (Cauchy loss on the Sampson residual);
+                                0: the 8-point refit of the inliers (the
+                                published pipeline).  The uncertainty of the
+                                final F is computed either way. */
     er_distortion distortion; /* ER_DISTORTION_NONE here (today's results);
                                  orsa_fundamental chooses its own default */
 } er_fund_params;

@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_orsa.c - see er_orsa.h.  The loop follows Moisan, Moulon, Monasse, IPOL
  * 2016, Algorithm 1, with the schedule of its published code (or the
- * exhaustive one): at most 'iterations' samples, 10% of them drawn among
- * the inliers of the best meaningful model. */
+ * continued or the exhaustive one, er_orsa.h): at most 'iterations'
+ * samples, 10% of them drawn among the inliers of the best meaningful
+ * model. */
 #include "er_orsa.h"
 
 #include <math.h>
@@ -361,6 +362,7 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
     double *models = NULL, *lo_model = NULL;
     orsa_ws ws;
     int it, niter, reserve, refine = 0, ninl_pool = 0, found = 0, total = 0;
+    int escape = 0, phase; /* ER_ORSA_CONTINUED: 1 during an escape; its length */
     const double cap = par->precision > 0 ? par->precision : HUGE_VAL;
     const int ransac = par->ransac_threshold > 0;
     double best = HUGE_VAL;
@@ -386,6 +388,7 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
     niter = par->iterations;
     reserve = ransac ? 0 : niter / 10;
     niter -= reserve;
+    phase = reserve;
     res->ninliers = 0;
     for (it = 0; it < niter; it++) {
         int nm, j, better = 0;
@@ -434,10 +437,11 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
             }
         }
         /* focused sampling: among the inliers of the best meaningful model -
-         * at once and on every better one (IPOL's schedule), or for the
-         * reserve after the main samples (exhaustive) */
+         * at once and on every better one (IPOL's schedule, and the
+         * continued one), or for the reserve after the main samples
+         * (exhaustive) */
         if (!ransac && found && best < 0 && res->ninliers > s &&
-            ((par->schedule == ER_ORSA_IPOL && better) ||
+            ((par->schedule != ER_ORSA_EXHAUSTIVE && better) ||
              (it + 1 == niter && reserve > 0))) {
             int i;
             ninl_pool = 0;
@@ -448,7 +452,19 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
             if (reserve > 0) {
                 niter = it + 1 + reserve; /* the reserve, and no more */
                 reserve = 0;
+            } else if (escape) {
+                /* an escape found a better model: a reserve among its inliers */
+                escape = 0;
+                niter = it + 1 + phase < par->iterations ? it + 1 + phase : par->iterations;
             }
+        }
+        /* continued: a focused reserve ends, an escape over all the data
+         * begins (the run ends with an escape that found nothing better) */
+        if (par->schedule == ER_ORSA_CONTINUED && !ransac && found && best < 0 && phase > 0 &&
+            !escape && reserve == 0 && it + 1 == niter && niter < par->iterations) {
+            escape = 1;
+            refine = 0;
+            niter = it + 1 + phase < par->iterations ? it + 1 + phase : par->iterations;
         }
     }
     res->iterations = total;

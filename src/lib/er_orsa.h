@@ -52,15 +52,24 @@ typedef struct {
     void *ctx;
 } er_orsa_problem;
 
-/* How the samples are spent (both draw at most 'iterations'):
- *   ER_ORSA_IPOL (suggested): the schedule of the published code (IPOL
- *     2016.147, orsa.cpp): 10% of the samples are held in reserve; the first
- *     time a meaningful model improves on the best, sampling moves to its
- *     inliers (and to those of every later better model) and the run stops
- *     after the reserve - about 1,000 samples when a good model comes early;
+/* How the samples are spent (all draw at most 'iterations'):
+ *   ER_ORSA_IPOL: the schedule of the published code (IPOL 2016.147,
+ *     orsa.cpp): 10% of the samples are held in reserve; the first time a
+ *     meaningful model improves on the best, sampling moves to its inliers
+ *     (and to those of every later better model) and the run stops after the
+ *     reserve - about 1,000 samples when a good model comes early;
+ *   ER_ORSA_CONTINUED (suggested): the published schedule, then escapes: a
+ *     reserve of samples over all the data; when one of them beats the best
+ *     model, a reserve among its inliers and another escape; the run stops
+ *     after an escape that found nothing better.  The published schedule
+ *     never samples outside the inliers of its first meaningful model, and
+ *     when that model is a wrong basin (a plane and a few points off it:
+ *     chess-raw 01, seeds 1, 3 and 42: log10 NFA -251 to -263, epipole
+ *     inside the image, against -334 to -345) the run ends there; one escape
+ *     costs a reserve (about 1,000 samples);
  *   ER_ORSA_EXHAUSTIVE: 90% of the samples over all the data, then the
  *     reserve among the inliers of the best meaningful model. */
-typedef enum { ER_ORSA_IPOL, ER_ORSA_EXHAUSTIVE } er_orsa_schedule;
+typedef enum { ER_ORSA_IPOL, ER_ORSA_CONTINUED, ER_ORSA_EXHAUSTIVE } er_orsa_schedule;
 
 typedef struct {
     int iterations;          /* samples drawn at most, 10000 suggested */
