@@ -9,8 +9,8 @@ distortion-aware one on the real pairs of ../shared/data.
 
 Pairs: gt-warped (pinhole, dense true matches), gt-distorted (radial
 distortion, dense), chess-raw 06 and 01 (a raw rig, 54 chessboard corners).
-Pipelines: sift_match -> orsa_fundamental (--distortion none, then auto
-with --lens) -> rectifier (--lens) -> the true matches undistorted by the
+Pipelines: sift_match -> orsa_fundamental (--distortion none, then auto,
+shared and each with --lens) -> rectifier (--lens) -> the true matches undistorted by the
 lens file and mapped by H0, H1: RMS / 95th percentile / max of |y0' - y1'|,
 with the lambda chosen and its NFA test.  OpenCV: stereoRectify with the
 rig's intrinsics.yml / extrinsics.yml, the corners through undistortPoints.
@@ -123,13 +123,13 @@ def main():
         for name, im0, im1, g, calib in pairs:
             print("== %s (%d true matches)" % (name, len(g)))
             for meth in a.methods.split(","):
-                for dist in ("none", "auto"):
+                for dist in ("none", "auto", "shared", "each"):
                     try:
                         r = ours(im0, im1, g, dist, meth, d)
                     except RuntimeError as e:
                         r = "failed: %s" % e
                     print("  %-16s %-22s %s" % (meth, "pinhole" if dist == "none"
-                                               else "lens estimated (auto)", r))
+                                               else "lens estimated (%s)" % dist, r))
             if calib:
                 f = lambda n: os.path.join(d, n)  # noqa: E731
                 run(os.path.join(BIN, "rectify_calibrated"), "--lens", f("CL.txt"), im0, im1,

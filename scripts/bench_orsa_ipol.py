@@ -110,7 +110,7 @@ def main():
             for label, sec, ninl, nf, fnf, it, dr in rows:
                 print("%-12s %-24s %8.4f %8d %9.1f %9.1f %8s %11s" % (
                     name, label, sec, ninl, nf, fnf, it, "%.4f" % dr if dr is not None else "-"))
-            print("%-12s ratio default / reference: %.2f" % (name, rows[0][1] / rows[2][1]))
+            print("%-12s ratio default / reference: %.2f" % (name, rows[0][1] / rows[-1][1]))
     finally:
         shutil.rmtree(d, ignore_errors=True)
     return 0

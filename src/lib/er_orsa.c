@@ -388,7 +388,7 @@ int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
     niter = par->iterations;
     reserve = ransac ? 0 : niter / 10;
     niter -= reserve;
-    phase = reserve;
+    phase = reserve / 2; /* an escape: half a reserve (chess-raw 01 escapes in 500) */
     res->ninliers = 0;
     for (it = 0; it < niter; it++) {
         int nm, j, better = 0;

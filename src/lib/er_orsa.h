@@ -66,7 +66,7 @@ typedef struct {
  *     when that model is a wrong basin (a plane and a few points off it:
  *     chess-raw 01, seeds 1, 3 and 42: log10 NFA -251 to -263, epipole
  *     inside the image, against -334 to -345) the run ends there; one escape
- *     costs a reserve (about 1,000 samples);
+ *     costs half a reserve (about 500 samples);
  *   ER_ORSA_EXHAUSTIVE: 90% of the samples over all the data, then the
  *     reserve among the inliers of the best meaningful model. */
 typedef enum { ER_ORSA_IPOL, ER_ORSA_CONTINUED, ER_ORSA_EXHAUSTIVE } er_orsa_schedule;
