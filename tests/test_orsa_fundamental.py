@@ -190,7 +190,7 @@ def test_books_default_pair():
     assert e0[0] > 612 and e1[0] < 0, k
     # the demo's answer does not depend on the seed: with its settings (the
     # lens search), at least 95% of seeds keep epipole 1 outside image 1, so
-    # that the homography methods run (measured: 198 of seeds 1-200)
+    # that the homography methods run (measured: 200 of seeds 1-200)
     outside = 0
     for seed in range(1, 41):
         k = kv(run(PROG, "--seed", seed, "--distortion", "auto", "--lens",
