@@ -17,6 +17,20 @@
  * read by this test, tests/test_rectify_calibrated.py and the figures) */
 static double Po1[12], Po2[12], Pn1p[12], Pn2p[12];
 
+/* er_calib_rectify's result into the paper's four outputs. */
+static int rectify4(double *T1, double *T2, double *Pn1, double *Pn2, const double *Po1,
+                    const double *Po2, const er_calib_options *opt, er_error *err)
+{
+    er_calib_rectification r;
+    if (er_calib_rectify(&r, Po1, Po2, opt, err) != ER_OK)
+        return ER_ERR;
+    memcpy(T1, r.T1, sizeof r.T1);
+    memcpy(T2, r.T2, sizeof r.T2);
+    memcpy(Pn1, r.Pn1, sizeof r.Pn1);
+    memcpy(Pn2, r.Pn2, sizeof r.Pn2);
+    return ER_OK;
+}
+
 static int read_sport(void)
 {
     static const char *names[4] = {"Po1", "Po2", "Pn1", "Pn2"};
@@ -83,7 +97,7 @@ static void rig(const char *name, const double *t, double roll, double pitch, do
             P2[4 * i + j] = j < 3 ? K[3 * i] * R[j] + K[3 * i + 1] * R[3 + j] + K[3 * i + 2] * R[6 + j]
                                   : -(K[3 * i] * t[0] + K[3 * i + 1] * t[1] + K[3 * i + 2] * t[2]);
         }
-    check(er_calib_rectify(T1, T2, Pn1, Pn2, P1, P2, NULL, &err) == ER_OK, "%s: %s", name,
+    check(rectify4(T1, T2, Pn1, Pn2, P1, P2, NULL, &err) == ER_OK, "%s: %s", name,
           err.msg);
     for (i = 0; i < 12; i++)
         if (i % 4 != 3)
@@ -141,9 +155,9 @@ int main(void)
                A[0], A[4]);
     }
     /* the Sport table */
-    check(er_calib_rectify(T1, T2, Pn1, Pn2, Po1, Po2, &typo, NULL) == ER_OK, "sport typo");
+    check(rectify4(T1, T2, Pn1, Pn2, Po1, Po2, &typo, NULL) == ER_OK, "sport typo");
     dt = table_diff(Pn1, Pn2);
-    check(er_calib_rectify(T1, T2, Pn1, Pn2, Po1, Po2, &fixed, NULL) == ER_OK, "sport fixed");
+    check(rectify4(T1, T2, Pn1, Pn2, Po1, Po2, &fixed, NULL) == ER_OK, "sport fixed");
     df = table_diff(Pn1, Pn2);
     printf("Sport table: largest relative difference to the printed Pn1, Pn2 (to the "
            "size of the terms): code as printed (art(Po1) twice) %.3g, corrected "

@@ -19,14 +19,14 @@ int main(void)
     er_rng rng;
     int t, k, x, y;
     er_rng_seed(&rng, 3);
-    er_compose_plan(&L, 30, 20, 25, 24, 4, 5000);
+    er_compose_plan(&L, (const int[4]){30, 20, 25, 24}, 4, 5000);
     check(L.w[0] == 30 && L.h[1] == 24 && L.W == 59 && L.H == 24 && L.x0[1] == 34 &&
           L.sx[0] == 1 && L.sy[1] == 1, "fits: %d x %d", L.W, L.H);
     for (t = 0; t < 500; t++) {
         int w0 = 1 + (int)(5000 * er_rng_uniform(&rng)), h0 = 1 + (int)(4000 * er_rng_uniform(&rng));
         int w1 = 1 + (int)(5000 * er_rng_uniform(&rng)), h1 = 1 + (int)(4000 * er_rng_uniform(&rng));
         double P = 1e4 + 4e6 * er_rng_uniform(&rng), area;
-        er_compose_plan(&L, w0, h0, w1, h1, 4, P);
+        er_compose_plan(&L, (const int[4]){w0, h0, w1, h1}, 4, P);
         area = (double)L.W * L.H;
         check(area <= P, "%dx%d + %dx%d into %.0f: %d x %d", w0, h0, w1, h1, P, L.W, L.H);
         if ((double)(w0 + 4 + w1) * (h0 > h1 ? h0 : h1) > P && L.w[0] > 50 && L.w[1] > 50)
@@ -43,7 +43,7 @@ int main(void)
         size_t i;
         for (i = 0; i < 60 * 40 * 3; i++)
             f->data[i] = src->rgb[i] = (unsigned char)((i * 7919u) % 256);
-        er_compose_plan(&L, 60, 40, 60, 40, 4, t ? 2000 : 0);
+        er_compose_plan(&L, (const int[4]){60, 40, 60, 40}, 4, t ? 2000 : 0);
         a = er_canvas_new(L.W, L.H, &err);
         b = er_canvas_new(L.W, L.H, &err);
         for (k = 0; k < 2; k++) {

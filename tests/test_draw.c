@@ -49,17 +49,19 @@ int main(void)
         const double Hinf[9] = {1, 0, 0, 0, 1, 0, -1.0 / 30, 0, 1};
         const unsigned char *p;
         memset(cv->rgb, 0, 3 * 40 * 30);
-        er_canvas_matches(cv, H, m, 2, m, 1, 1, 2); /* side 1, inlier: the first */
+        er_canvas_matches(cv, H, &(const er_match_list){m, 2}, &(const er_match_list){m, 1}, 1,
+                          2); /* side 1, inlier: the first */
         p = cv->rgb + 3 * (40 * 9 + 12);
         check(p[0] == 0 && p[1] == 255, "inlier at (12, 9): %d %d", p[0], p[1]);
         p = cv->rgb + 3 * (40 * 23 + 27);
         check(p[0] == 255 && p[1] == 0, "outlier at (27, 23): %d %d", p[0], p[1]);
         check(cv->rgb[3 * (40 * 7 + 7) + 1] == 0, "side 0 drawn");
         memset(cv->rgb, 0, 3 * 40 * 30);
-        er_canvas_matches(cv, NULL, m, 1, NULL, 0, 0, 2); /* one list: green, as is */
+        er_canvas_matches(cv, NULL, &(const er_match_list){m, 1}, NULL, 0,
+                          2); /* one list: green, as is */
         check(cv->rgb[3 * (40 * 6 + 5) + 1] == 255, "match at (5, 6) not green");
         memset(cv->rgb, 0, 3 * 40 * 30);
-        er_canvas_matches(cv, Hinf, m + 2, 1, NULL, 0, 1, 2);
+        er_canvas_matches(cv, Hinf, &(const er_match_list){m + 2, 1}, NULL, 1, 2);
         for (x = 0; x < 3 * 40 * 30; x++)
             check(cv->rgb[x] == 0, "a point at infinity drawn (byte %d)", x);
     }

@@ -65,7 +65,8 @@ int main(void)
         er_fund_robust_params_default(&p);
         check(er_fund_8point(F8, m, N, 1, NULL) == ER_OK, "8-point");
         memcpy(F, F8, sizeof F);
-        check(er_fund_robust(F, &r, m, N, inl, 640, 480, &p, &err) == ER_OK, "robust: %s",
+        const er_fund_robust_data data = {m, N, inl, 640, 480};
+        check(er_fund_robust(F, &r, &data, &p, &err) == ER_OK, "robust: %s",
               err.msg);
         check(fabs(er_mat3_det(F)) < 1e-12 * er_mat3_norm(F), "rank 2 kept");
         check(r.cost <= r.cost0, "cost decreases %g -> %g", r.cost0, r.cost);
@@ -84,7 +85,7 @@ int main(void)
          * the noise (its uncertainty) */
         memcpy(Fo, F8, sizeof Fo);
         m[7].y1 += 20;
-        check(er_fund_robust(Fo, &ro, m, N, inl, 640, 480, &p, &err) == ER_OK, "robust: %s",
+        check(er_fund_robust(Fo, &ro, &data, &p, &err) == ER_OK, "robust: %s",
               err.msg);
         {
             double s = 0;

@@ -23,9 +23,12 @@ int main(void)
 {
     er_rng r;
     er_features *f0 = features(50), *f1 = features(120);
+    const er_features *f[2];
     er_match *m = NULL;
     er_error err;
     int i, j, n = 0, right = 0;
+    f[0] = f0;
+    f[1] = f1;
     er_rng_seed(&r, 5);
     for (i = 0; i < 120; i++) {
         for (j = 0; j < ER_SIFT_DIM; j++)
@@ -45,7 +48,7 @@ int main(void)
      * two equal nearest neighbours, refused by the ratio test */
     memcpy(f1->desc, f0->desc, ER_SIFT_DIM);
     memcpy(f1->desc + ER_SIFT_DIM, f0->desc, ER_SIFT_DIM);
-    check(er_nn_match(&m, &n, f0, f1, 0.8, 0, &err) == ER_OK, "%s", err.msg);
+    check(er_nn_match(&m, &n, f, 0.8, 0, &err) == ER_OK, "%s", err.msg);
     for (i = 0; i < n; i++) {
         int k = (int)m[i].x0;
         right += m[i].y0 == 3 * k && m[i].x1 == 100 + 2 * k + 1 && m[i].y1 == 2 * (2 * k + 1);
@@ -56,7 +59,7 @@ int main(void)
     /* mutual: keypoint 5 of image 1 (= match of 2) gets a nearer twin in
      * image 0 (keypoint 7 made equal to it): 2 is then not mutual */
     memcpy(f0->desc + ER_SIFT_DIM * 7, f1->desc + ER_SIFT_DIM * 5, ER_SIFT_DIM);
-    check(er_nn_match(&m, &n, f0, f1, 1.0, 1, &err) == ER_OK, "%s", err.msg);
+    check(er_nn_match(&m, &n, f, 1.0, 1, &err) == ER_OK, "%s", err.msg);
     for (i = 0; i < n; i++)
         check((int)m[i].x0 != 2, "keypoint 2 kept although not mutual");
     free(m);

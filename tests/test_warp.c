@@ -6,6 +6,7 @@
  * comes out grey with anti-aliasing and aliased without. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
 #include "er_warp.h"
@@ -40,7 +41,15 @@ static void test_spline_threads(void)
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
             float v[3];
-            er_warp_sample(v, a, x, y, ER_INTERP_SPLINE, 0);
+            double p[3];
+            er_warp_levels one;
+            memset(&one, 0, sizeof one);
+            one.n = 1;
+            one.level[0] = a;
+            p[0] = x;
+            p[1] = y;
+            p[2] = 1;
+            er_warp_levels_sample(v, &one, p, ER_INTERP_SPLINE, 0);
             for (k = 0; k < 3; k++) {
                 double s = (double)((((size_t)y * w + x) * 3 + k) * 2654435761u % 256);
                 worst = fmax(worst, fabs(v[k] - s));
@@ -86,7 +95,8 @@ static void test_wide(void)
                 double S[9] = {2.5, 0, 0, 0, 2.5, 0, 0, 0, 1}; /* shrink by 2.5 */
                 long valid;
                 int samples = 0, wrong = 0;
-                check(er_warp_levels_build(&L, ref, it, 2.5, 2.5, 2, &err) == ER_OK, "levels");
+                check(er_warp_levels_build(&L, ref, it, (const double[2]){2.5, 2.5},
+                                           2, &err) == ER_OK, "levels");
                 er_warp_prepare(ref, it, 2, &err);
                 valid = er_warp_levels_to_bytes(&(er_warp_target){out, c, mask, w, h, 9, 2},
                                                 &L, S, it, &samples);
@@ -122,17 +132,20 @@ static void test_level_choice(void)
     int samples = 0, x;
     for (x = 0; x < 64 * 48; x++)
         im->data[x] = (float)(x % 7 * 30);
-    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 1.3, 1.31, 1, &err) == ER_OK &&
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, (const double[2]){1.3, 1.31},
+                               1, &err) == ER_OK &&
               L.n == 2 && fabs(L.sigma1 - 0.5 * (want + 0.8 * sqrt(1.31 * 1.31 - 1))) < 1e-12,
           "one level: n %d, sigma %g", L.n, L.sigma1);
     er_warp_levels_to_bytes(&(er_warp_target){out, 1, NULL, 40, 30, 0, 1},
                             &L, S, ER_INTERP_BICUBIC, &samples);
     check(samples == 1, "one sample per pixel with one level: %d", samples);
     er_warp_levels_free(&L);
-    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 1.3, 1.6, 1, &err) == ER_OK &&
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, (const double[2]){1.3, 1.6},
+                               1, &err) == ER_OK &&
               L.sigma1 == 0 && L.n == 3, "a wider range: the pyramid (n %d)", L.n);
     er_warp_levels_free(&L);
-    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 2.5, 2.5, 1, &err) == ER_OK &&
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, (const double[2]){2.5, 2.5},
+                               1, &err) == ER_OK &&
               L.n == 2 && L.octave1 == 1 && L.level[1]->w == 32 &&
               fabs(L.sigma1 - 0.8 * sqrt(2.5 * 2.5 - 1)) < 1e-12,
           "a strong uniform shrink: one level at the resolution of octave 1");
@@ -142,7 +155,8 @@ static void test_level_choice(void)
                             &L, S, ER_INTERP_BICUBIC, &samples);
     check(samples == 1, "one sample per pixel: %d", samples);
     er_warp_levels_free(&L);
-    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 1.3, 2.5, 1, &err) == ER_OK &&
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, (const double[2]){1.3, 2.5},
+                               1, &err) == ER_OK &&
               L.sigma1 == 0 && L.n == 4, "a wide range of scales: the pyramid (n %d)", L.n);
     S[0] = 1.3;
     samples = 0;
@@ -150,7 +164,8 @@ static void test_level_choice(void)
                             &L, S, ER_INTERP_BICUBIC, &samples);
     check(samples == 2, "two samples per pixel: %d", samples);
     er_warp_levels_free(&L);
-    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, 0.5, 1.05, 1, &err) == ER_OK &&
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, (const double[2]){0.5, 1.05},
+                               1, &err) == ER_OK &&
               L.n == 1, "no shrink beyond 1.068: no level");
     er_warp_levels_free(&L);
     er_image_delete(im);
@@ -173,7 +188,8 @@ static void test_horizon(void)
     for (x = 0; x < w * h * 3; x++)
         im->data[x] = (float)(x % 255);
     er_warp_scale_range(Hi, w, h, &smin, &smax);
-    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, smin, smax, 2, &err) == ER_OK,
+    check(er_warp_levels_build(&L, im, ER_INTERP_BICUBIC, (const double[2]){smin, smax},
+                               2, &err) == ER_OK,
           "levels: %s", err.msg);
     valid = er_warp_levels_to_bytes(&(er_warp_target){out, 3, mask, w, h, 7, 2},
                                     &L, Hi, ER_INTERP_BICUBIC, &samples);

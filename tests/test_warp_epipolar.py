@@ -163,16 +163,23 @@ def test_bad_input():
     assert p.returncode == 2 and "usage:" in p.stderr
 
 
-def test_antialiasing():
-    """Shrinking a 1-pixel stripe pattern by 2.7: with the anti-aliasing (the
-    prefiltered levels, or the n x n supersampling) the result is nearly
-    uniform grey; without it, the stripes alias."""
-    d = tmpdir()
+def stripes(d):
+    """A 120 x 60 image of 1-pixel vertical stripes and H shrinking it by 2.7:
+    (w, h, image path, H path)."""
     w, h = 120, 60
     src = os.path.join(d, "stripes.png")
     write_png(src, w, h, [255 * (x % 2) for y in range(h) for x in range(w)])
     Hm = os.path.join(d, "S.txt")
     write_matrix(Hm, [[1 / 2.7, 0, 0.3], [0, 1 / 2.7, 0.1], [0, 0, 1]])
+    return w, h, src, Hm
+
+
+def test_antialiasing():
+    """Shrinking a 1-pixel stripe pattern by 2.7: with the anti-aliasing (the
+    prefiltered levels, or the n x n supersampling) the result is nearly
+    uniform grey; without it, the stripes alias."""
+    d = tmpdir()
+    w, h, src, Hm = stripes(d)
     outs = {}
     for name, flag in (("levels", []), ("supersample", ["--supersample"]),
                        ("none", ["--no-antialias"])):
@@ -369,3 +376,28 @@ def test_reduced_output_and_reduced_source():
     for n in ("small.png", "copy.png", "full.png", "ref.png", "viacopy.png", "byhand.png",
               "orig.png", "ref2.png", "o.png", "lens.txt", "lens_c.txt"):
         os.remove(os.path.join(d, n))
+
+
+def test_lens_antialiasing():
+    """Through a lens (--lens), shrinking the 1-pixel stripes by 2.7: the
+    levels at the local scale of distort(H^-1 q) give a nearly uniform grey,
+    the same map without anti-aliasing aliases them; the lens is applied
+    (the output differs from the pinhole warp's)."""
+    d = tmpdir()
+    w, h, src, Hm = stripes(d)
+    lens = os.path.join(d, "lens.txt")
+    with open(lens, "w") as f:
+        r0 = math.hypot(w, h) / 2
+        f.write("division -0.1 %.1f %.1f %.6f\n" % ((w - 1) / 2, (h - 1) / 2, r0) * 2)
+    std = {}
+    for name, flag in (("levels", ["--lens", lens]), ("none", ["--lens", lens, "--no-antialias"]),
+                       ("pinhole", ["--no-antialias"])):
+        out = os.path.join(d, name + ".png")
+        run(PROG, "--size", 40, 20, "--interp", "bilinear", *flag, src, Hm, out, check=0)
+        _, _, _, px = read_png(out)
+        vals = [px[y * 40 + x] for y in range(3, 17) for x in range(3, 37)]
+        mean = sum(vals) / len(vals)
+        std[name] = (math.sqrt(sum((v - mean) ** 2 for v in vals) / len(vals)), bytes(px))
+    assert std["levels"][0] < 4, std["levels"][0]   # filtered: grey
+    assert std["none"][0] > 30, std["none"][0]      # aliased stripes
+    assert std["none"][1] != std["pinhole"][1]      # the lens is applied

@@ -33,7 +33,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     for (k = 0; k < 2; k++)
         if (er_png_read_size(&w[k], &h[k], pos[k], err) != ER_OK)
             goto done;
-    er_compose_plan(&L, w[0], h[0], w[1], h[1], o->gap, o->max_pixels);
+    er_compose_plan(&L, (const int[4]){w[0], h[0], w[1], h[1]}, o->gap, o->max_pixels);
     for (k = 0; k < 2; k++) /* reduced copies: their reductions compose (er_reduce.h) */
         if (o->size[k][0] > 0) {
             if (o->size[k][0] < w[k] || o->size[k][1] < h[k]) {

@@ -109,7 +109,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         er_image_delete(g[k]);
         g[k] = red;
     }
-    if (er_disparity_search(&dmin, &dmax, range.min, range.max, s, w, err) != ER_OK)
+    if (er_disparity_search(&dmin, &dmax, (const double[2]){range.min, range.max}, s, w, err) !=
+        ER_OK)
         goto done;
     disp = malloc((size_t)w * h * sizeof *disp);
     code = malloc((size_t)w * h * sizeof *code);

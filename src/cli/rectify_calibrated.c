@@ -131,8 +131,15 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     }
     opt.paper_typo = typo;
     opt.du0 = du0;
-    if (er_calib_rectify(T[0], T[1], Pn[0], Pn[1], Po[0], Po[1], &opt, err) != ER_OK)
-        goto done;
+    {
+        er_calib_rectification cr;
+        if (er_calib_rectify(&cr, Po[0], Po[1], &opt, err) != ER_OK)
+            goto done;
+        memcpy(T[0], cr.T1, sizeof cr.T1);
+        memcpy(T[1], cr.T2, sizeof cr.T2);
+        memcpy(Pn[0], cr.Pn1, sizeof cr.Pn1);
+        memcpy(Pn[1], cr.Pn2, sizeof cr.Pn2);
+    }
     {
         double Fc[9];
         er_calib_fundamental(Fc, Po[0], Po[1]);

@@ -55,8 +55,8 @@ static void *resample_rows(void *arg)
         double c = cos(p->theta[j->k][i]), s = sin(p->theta[j->k][i]), r0 = p->r0[j->k][i];
         int dir = p->dir[j->k];
         const double A[4] = {dir * c, p->e[j->k][0] + r0 * c, dir * s, p->e[j->k][1] + r0 * s};
-        long v = er_warp_line_to_bytes(j->cv->rgb + (size_t)3 * W * i, 3, W, j->in, A,
-                                       j->interp, 0);
+        const er_warp_target row = {j->cv->rgb + (size_t)3 * W * i, 3, NULL, W, 1, 0, 1};
+        long v = er_warp_line_to_bytes(&row, j->in, A, j->interp);
         if (v < 0)
             j->fail = 1;
         else
@@ -127,7 +127,8 @@ static int write_composite(const char *path, er_canvas *const *cv, const opts_t 
     er_compose_layout L;
     er_canvas *c;
     int k, r = ER_ERR;
-    er_compose_plan(&L, cv[0]->w, cv[0]->h, cv[1]->w, cv[1]->h, 4, o->composite_max);
+    er_compose_plan(&L, (const int[4]){cv[0]->w, cv[0]->h, cv[1]->w, cv[1]->h}, 4,
+                    o->composite_max);
     c = er_canvas_new(L.W, L.H, err);
     if (!c)
         return ER_ERR;
@@ -301,7 +302,8 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
     }
     sx = (double)Wc / Wm;
     sy = (double)H / Hm;
-    if (er_disparity_search(&dmin, &dmax, range.min, range.max, 1 / sx, Wm, err) != ER_OK)
+    if (er_disparity_search(&dmin, &dmax, (const double[2]){range.min, range.max}, 1 / sx, Wm,
+                            err) != ER_OK)
         goto done;
     for (k = 0; k < 2; k++) {
         er_image *pad = er_image_new(Wc, H, 1, err);

@@ -119,6 +119,7 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
     double sx[2] = {1, 1}, sy[2] = {1, 1};
     const char *in[2] = {in0, in1};
     er_features *f[2] = {NULL, NULL};
+    const er_features *fc[2] = {NULL, NULL}; /* the same, read only */
     er_image *g[2] = {NULL, NULL};
     er_match *m = NULL;
     int k, i, n = 0, r = ER_ERR;
@@ -137,6 +138,8 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
             goto done;
     if (er_sift_detect_pair(&f[0], &f[1], g[0], g[1], max_features, err) != ER_OK)
         goto done;
+    fc[0] = f[0];
+    fc[1] = f[1];
     if (guided) { /* along the epipolar lines of F, in the matched images' pixels */
         double F[9], S0[9] = {0}, S1[9] = {0}, S1t[9], Fr[9];
         er_nn_guided_params gp;
@@ -157,7 +160,7 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
         er_mat3_mul3(Fr, S1t, F, S0);
         gp.band = band / (0.5 * (sx[1] + sy[1]));
         gp.ratio = ratio;
-        if (er_nn_match_guided(&m, &n, f[0], f[1], Fr, &gp, err) != ER_OK)
+        if (er_nn_match_guided(&m, &n, fc, Fr, &gp, err) != ER_OK)
             goto done;
         printf("matcher=guided\n");
     } else {
@@ -165,7 +168,7 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
                     (strcmp(matcher, "auto") == 0 && f[0]->n > AUTO_EXACT_MAX &&
                      f[1]->n > AUTO_EXACT_MAX);
         if ((flann ? er_flann_match(&m, &n, f[0], f[1], ratio, mutual, 4, checks, err)
-                   : er_nn_match(&m, &n, f[0], f[1], ratio, mutual, err)) != ER_OK)
+                   : er_nn_match(&m, &n, fc, ratio, mutual, err)) != ER_OK)
             goto done;
         printf("matcher=%s\n", flann ? "flann" : "exact");
     }

@@ -142,7 +142,7 @@ static double now(void)
 static int stage_warp(warp_run *r, er_error *err)
 {
     const opts_t *o = r->o;
-    int y, levels = !o->noaa && !o->supersample && !r->have_lens;
+    int y, levels = !o->noaa && !o->supersample;
     double t0;
     er_warp_target t;
     if (o->original) { /* the original, for its overlays, before preparing */
@@ -166,11 +166,14 @@ static int stage_warp(warp_run *r, er_error *err)
     t0 = now();
     /* the prefiltered levels (before the input is prepared: they are made
      * from its samples, not from its spline coefficients) */
-    if (levels) {
-        double smin, smax;
-        er_warp_scale_range(r->Hi, r->W, r->Hh, &smin, &smax);
-        if (er_warp_levels_build(&r->levels, r->in, r->interp, smin, smax, o->threads, err) !=
-            ER_OK)
+    if (levels || r->have_lens) {
+        double smin = 1, smax = 1; /* a lens without anti-aliasing: level 0 alone */
+        if (levels && r->have_lens)
+            er_warp_lens_scale_range(r->Hi, &r->L, r->W, r->Hh, &smin, &smax);
+        else if (levels)
+            er_warp_scale_range(r->Hi, r->W, r->Hh, &smin, &smax);
+        const double range[2] = {smin, smax};
+        if (er_warp_levels_build(&r->levels, r->in, r->interp, range, o->threads, err) != ER_OK)
             return ER_ERR;
     }
     if (er_warp_prepare(r->in, r->interp, o->threads, err) != ER_OK)
@@ -190,7 +193,7 @@ static int stage_warp(warp_run *r, er_error *err)
     t.H = r->Hh;
     t.fill = (float)o->fill;
     t.nthreads = o->threads;
-    r->valid = r->have_lens ? er_warp_lens_to_bytes(&t, r->in, r->Hi, &r->L, r->interp)
+    r->valid = r->have_lens ? er_warp_lens_to_bytes(&t, &r->levels, r->Hi, &r->L, r->interp)
                : levels ? er_warp_levels_to_bytes(&t, &r->levels, r->Hi, r->interp, &r->nsamples)
                         : er_warp_to_bytes(&t, r->in, r->Hi, r->interp, !o->noaa, &r->nsamples);
     r->seconds = now() - t0;
@@ -274,7 +277,8 @@ static void lens_matches(warp_run *r, const er_match *pts, int npts, const er_ma
             memcpy(b, inl, (size_t)ni * sizeof *b);
             er_lens_undistort_matches(b, ni, L2);
         }
-        er_canvas_matches(r->cv, r->H, a, npts, b, ni, r->o->side, cross_size(r->cv));
+        er_canvas_matches(r->cv, r->H, &(const er_match_list){a, npts},
+                          &(const er_match_list){b, ni}, r->o->side, cross_size(r->cv));
     }
     free(a);
     free(b);
@@ -310,13 +314,13 @@ static void stage_overlays(warp_run *r)
     if (pts) { /* all matches (outliers red) or the inliers alone */
         const er_match *inl = r->m ? r->inl : NULL;
         int ni = r->m ? r->ni : 0;
+        const er_match_list all = {pts, npts}, in = {inl, ni};
         if (r->have_lens) /* the rectified image shows the undistorted points */
             lens_matches(r, pts, npts, inl, ni);
         else
-            er_canvas_matches(r->cv, r->H, pts, npts, inl, ni, o->side, cross_size(r->cv));
+            er_canvas_matches(r->cv, r->H, &all, &in, o->side, cross_size(r->cv));
         if (r->orig)
-            er_canvas_matches(r->orig, r->Ro, pts, npts, inl, ni, o->side,
-                              cross_size(r->orig));
+            er_canvas_matches(r->orig, r->Ro, &all, &in, o->side, cross_size(r->orig));
     }
 }
 
@@ -390,8 +394,8 @@ int main(int argc, char **argv)
          "prefilter), a matcher's copy (0 = the output itself)", 0},
         {"lens", ER_OPT_STRING, &o.lens, NULL, 0, 0, NULL, "FILE",
          "the image was recorded through the lens of --side in FILE (orsa_fundamental "
-         "--lens): H maps its undistorted pixels, the output samples distort(H^-1 q) (no "
-         "anti-aliasing), lines on the original are curves", 'i'},
+         "--lens): H maps its undistorted pixels, the output samples distort(H^-1 q), "
+         "anti-aliased at that map's local scale, lines on the original are curves", 'i'},
         {"plain", ER_OPT_STRING, &o.plain, NULL, 0, 0, NULL, "FILE",
          "also write the output without its overlays (lines, crosses): what a stereo "
          "matcher reads", 'o'},

@@ -216,8 +216,9 @@ extern "C" int er_flann_match(er_match **out, int *n, const er_features *f0,
             for (int j = 0; j < f1->n; j++)
                 back[j] = ridx.at<int>(j, 0);
         }
-        return er_nn_select(out, n, f0, f1, best.data(), rat.data(),
-                            mutual ? back.data() : nullptr, ratio, err);
+        const er_features *const f[2] = {f0, f1};
+        const er_nn_candidates cand = {best.data(), rat.data(), mutual ? back.data() : nullptr};
+        return er_nn_select(out, n, f, &cand, ratio, err);
     } catch (const std::exception &e) {
         return er_fail(err, ER_ERR, "FLANN failed: %s", e.what());
     }

@@ -93,10 +93,10 @@ int er_calib_centre(double *c, const double *P)
     return 1;
 }
 
-int er_calib_rectify(double *T1, double *T2, double *Pn1, double *Pn2,
-                     const double *Po1, const double *Po2,
+int er_calib_rectify(er_calib_rectification *r, const double *Po1, const double *Po2,
                      const er_calib_options *opt, er_error *err)
 {
+    double *T1 = r->T1, *T2 = r->T2, *Pn1 = r->Pn1, *Pn2 = r->Pn2;
     double A1[9], R1[9], t1[3], A2[9], R2[9], t2[3], c1[3], c2[3], v1[3], v2[3], v3[3];
     double k[3], R[9], A[9], Q[9], q[3], Qi[9], n1, n2, n3;
     const double *P[2] = {Po1, Po2};

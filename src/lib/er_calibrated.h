@@ -50,11 +50,16 @@ typedef struct {
     double du0;       /* added to A(1,3) ("A(1,3) = A(1,3) + 160" in §6.1) */
 } er_calib_options;
 
-/* T1, T2 (3x3), Pn1, Pn2 (3x4) from Po1, Po2 (3x4), exactly as the paper's
- * rectify function.  Errors: singular Q, coincident optical centres,
- * baseline parallel to the old optical axis. */
-int er_calib_rectify(double *T1, double *T2, double *Pn1, double *Pn2,
-                     const double *Po1, const double *Po2,
+/* What the paper's rectify function returns: [T1,T2,Pn1,Pn2]. */
+typedef struct {
+    double T1[9], T2[9];     /* 3x3, row-major */
+    double Pn1[12], Pn2[12]; /* 3x4, row-major */
+} er_calib_rectification;
+
+/* r from Po1, Po2 (3x4), exactly as the paper's rectify function.  Errors:
+ * singular Q, coincident optical centres, baseline parallel to the old
+ * optical axis. */
+int er_calib_rectify(er_calib_rectification *r, const double *Po1, const double *Po2,
                      const er_calib_options *opt, er_error *err);
 
 #ifdef __cplusplus

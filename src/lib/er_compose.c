@@ -26,9 +26,9 @@ static void sizes(er_compose_layout *L, int w0, int h0, int w1, int h1, int gap,
     L->H = L->h[0] > L->h[1] ? L->h[0] : L->h[1];
 }
 
-void er_compose_plan(er_compose_layout *L, int w0, int h0, int w1, int h1, int gap,
-                     double max_pixels)
+void er_compose_plan(er_compose_layout *L, const int *size, int gap, double max_pixels)
 {
+    const int w0 = size[0], h0 = size[1], w1 = size[2], h1 = size[3];
     double h = h0 > h1 ? h0 : h1, A = ((double)w0 + w1) * h, B = (double)gap * h, s = 1;
     int tries = 0;
     if (max_pixels > 0 && (A + B) > max_pixels) {
@@ -103,8 +103,9 @@ void er_compose_matches(er_canvas *cv, const er_compose_layout *L, const er_matc
         const double H[9] = {1 / sx, 0, L->x0[k] + 0.5 / sx - 0.5, 0, 1 / sy, 0.5 / sy - 0.5,
                              0, 0, 1};
         if (m)
-            er_canvas_matches(cv, H, m, nm, inl, ni, k, r);
+            er_canvas_matches(cv, H, &(const er_match_list){m, nm},
+                              &(const er_match_list){inl, ni}, k, r);
         else if (inl)
-            er_canvas_matches(cv, H, inl, ni, NULL, 0, k, r);
+            er_canvas_matches(cv, H, &(const er_match_list){inl, ni}, NULL, k, r);
     }
 }

@@ -27,13 +27,13 @@ typedef struct {
     double sx[2], sy[2];  /* original / reduced size, per axis */
 } er_compose_layout;
 
-/* The layout for images of w0 x h0 and w1 x h1 pixels: one factor s for
+/* The layout for images of size[0] x size[1] and size[2] x size[3] pixels
+ * (w0 h0 w1 h1): one factor s for
  * both when the composite's area exceeds max_pixels (> 0; 0: no limit), the
  * smallest for which the composite (the gap not reduced) has at most
  * max_pixels pixels, each reduced size floor(w / s) x floor(h / s) (at least
  * 1; with 1-pixel images and a large gap the budget can be beyond reach). */
-void er_compose_plan(er_compose_layout *L, int w0, int h0, int w1, int h1, int gap,
-                     double max_pixels);
+void er_compose_plan(er_compose_layout *L, const int *size, int gap, double max_pixels);
 
 /* Image k of the layout into the composite cv (L->W x L->H), reduced to its
  * planned size when that differs from its own. */

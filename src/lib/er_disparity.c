@@ -21,9 +21,10 @@ float er_disparity_decode(uint16_t v)
     return v == 0 ? NAN : (float)((v - 32768) / 16.0);
 }
 
-int er_disparity_search(int *dmin, int *dmax, double lo, double hi, double s, int w,
+int er_disparity_search(int *dmin, int *dmax, const double *range, double s, int w,
                         er_error *err)
 {
+    const double lo = range[0], hi = range[1];
     double a = lo * s, b = hi * s;
     if (!(isfinite(a) && isfinite(b) && a <= b && s > 0))
         return er_fail(err, ER_ERR, "no disparity range: the rectification gave [%g, %g]",

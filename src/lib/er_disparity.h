@@ -35,12 +35,12 @@ uint16_t er_disparity_code(float d);
 float er_disparity_decode(uint16_t v);
 
 /* The integer search range [*dmin, *dmax] of a matcher for the robust range
- * [lo, hi] of the rectification (er_disparity_range, lib/er_rectify.h: the
+ * [range[0], range[1]] of the rectification (er_disparity_range, lib/er_rectify.h: the
  * inliers' 0.5-99.5th percentiles with their margin), at the scale s
  * (matched width / rectified width): floor and ceil, widened by 1 px on each
  * side for the matcher's sub-pixel fit at the ends.  ER_ERR with a message
  * when the range is not finite or wider than half the matched width w. */
-int er_disparity_search(int *dmin, int *dmax, double lo, double hi, double s, int w,
+int er_disparity_search(int *dmin, int *dmax, const double *range, double s, int w,
                         er_error *err);
 
 /* Fraction of the valid (finite) values among n. */

@@ -175,9 +175,11 @@ static int same(const er_match *a, const er_match *b)
     return a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1;
 }
 
-void er_canvas_matches(er_canvas *cv, const double *H, const er_match *m, int nm,
-                       const er_match *inl, int ni, int side, int r)
+void er_canvas_matches(er_canvas *cv, const double *H, const er_match_list *all,
+                       const er_match_list *in_list, int side, int r)
 {
+    const er_match *m = all->m, *inl = in_list ? in_list->m : NULL;
+    const int nm = all->n, ni = inl ? in_list->n : 0;
     int i, j;
     for (i = 0; i < nm; i++) {
         double x = side ? m[i].x1 : m[i].x0, y = side ? m[i].y1 : m[i].y0, u = x, v = y;

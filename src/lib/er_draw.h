@@ -49,10 +49,10 @@ void er_canvas_cross(er_canvas *cv, double x, double y, int r,
                      const unsigned char *colour);
 
 /* Crosses of half-size r at the points of side 'side' (0: x0 y0, 1: x1 y1)
- * of the nm matches m, mapped by the homography H (NULL: as they are; points
- * H sends to infinity are skipped): green for those also among the ni
- * matches inl (all of them when inl is NULL), red for the others. */
-void er_canvas_matches(er_canvas *cv, const double *H, const er_match *m, int nm,
-                       const er_match *inl, int ni, int side, int r);
+ * of the matches all, mapped by the homography H (NULL: as they are; points
+ * H sends to infinity are skipped): green for those also among the matches
+ * inl (all of them when inl or inl->m is NULL), red for the others. */
+void er_canvas_matches(er_canvas *cv, const double *H, const er_match_list *all,
+                       const er_match_list *inl, int side, int r);
 
 #endif

@@ -307,7 +307,10 @@ static int robust_fit(fund_work *w, er_fund_result *res, const er_fund_params *p
     er_fund_robust_params_default(&rp);
     if (!p->robust)
         rp.iterations = 0;
-    r = er_fund_robust(res->F, &rr, g, ng, gin, w->w0, w->h0, &rp, err);
+    {
+        const er_fund_robust_data data = {g, ng, gin, w->w0, w->h0};
+        r = er_fund_robust(res->F, &rr, &data, &rp, err);
+    }
     free(g);
     free(gin);
     if (r != ER_OK)
@@ -419,8 +422,13 @@ static int stage_final_nfa(fund_work *w, er_fund_result *res, int w0, int h0, in
     fp.m = all;
     fp.n = k;
     orsa_problem(&pb, &fp, w0, h0, w1, h1);
-    r = er_orsa_evaluate(&res->final_log10_nfa, &res->final_inliers, &res->final_precision,
-                         &pb, res->F, 0, err);
+    {
+        er_orsa_result ev;
+        r = er_orsa_evaluate(&ev, &pb, res->F, 0, err);
+        res->final_log10_nfa = ev.log10_nfa;
+        res->final_inliers = ev.ninliers;
+        res->final_precision = ev.precision;
+    }
     free(all);
     return r;
 }
@@ -533,8 +541,9 @@ static double lens_nfa(double lambda, void *ctx)
     er_lens L0, L1;
     er_orsa_problem pb;
     fprob fp;
-    double F[9], nfa, thr, best = HUGE_VAL;
-    int i, k = 0, kin, round;
+    er_orsa_result ev;
+    double F[9], nfa, best = HUGE_VAL;
+    int i, k = 0, round;
     er_lens_init(&L0, ls->w0, ls->h0, ls->which == 1 ? ls->fixed[0] : lambda);
     er_lens_init(&L1, ls->w1, ls->h1, ls->which == 0 ? ls->fixed[1] : lambda);
     undistort_all(ls->u, ls->m, ls->n, &L0, &L1);
@@ -547,8 +556,9 @@ static double lens_nfa(double lambda, void *ctx)
     orsa_problem(&pb, &fp, ls->w0, ls->h0, ls->w1, ls->h1);
     for (round = 0; round < ER_LENS_ROUNDS; round++) {
         if (er_fund_8point(F, ls->ui, k, 1, NULL) != ER_OK ||
-            er_orsa_evaluate(&nfa, &kin, &thr, &pb, F, 0, NULL) != ER_OK || kin < 8)
+            er_orsa_evaluate(&ev, &pb, F, 0, NULL) != ER_OK || ev.ninliers < 8)
             break;
+        nfa = ev.log10_nfa;
         if (!(nfa < best - 1e-9))
             break;
         best = nfa;
@@ -562,7 +572,7 @@ static double lens_nfa(double lambda, void *ctx)
             }
             f_errors(&fp, F, e, side);
             for (i = 0, k = 0; i < ls->n; i++)
-                if (e[i] <= thr)
+                if (e[i] <= ev.precision)
                     ls->ui[k++] = ls->u[i];
             free(e);
             free(side);

@@ -201,10 +201,12 @@ static void carry(double *x1, double *y1, const double *F, double x0, double y0,
     *y1 = v - e * l[1];
 }
 
-int er_fund_robust(double *F, er_fund_robust_result *res, const er_match *m, int n,
-                   const unsigned char *inlier, int w0, int h0,
+int er_fund_robust(double *F, er_fund_robust_result *res, const er_fund_robust_data *d,
                    const er_fund_robust_params *p, er_error *err)
 {
+    const er_match *m = d->m;
+    const unsigned char *inlier = d->inlier;
+    const int n = d->n, w0 = d->w0, h0 = d->h0;
     orep o;
     double N[NP * NP], b[NP], c, lambda = 1e-3, cost, *r;
     int i, k = 0, it;

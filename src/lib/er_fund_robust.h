@@ -56,13 +56,20 @@ typedef struct {
     double rows_std_corner;/* the largest of it at the 4 corners, px */
 } er_fund_robust_result;
 
+/* The matches of a fit: n matches m; inlier[i] (n flags) marks the
+ * starting inliers (sigma and the prediction's disparities); w0 x h0 the
+ * size of image 0 (the prediction's grid). */
+typedef struct {
+    const er_match *m;
+    int n;
+    const unsigned char *inlier;
+    int w0, h0;
+} er_fund_robust_data;
+
 /* Refine F (in: a rank-2 estimate, e.g. the 8-point fit of the inliers;
- * out: the robust fit, unit Frobenius norm) on the n matches m; inlier[i]
- * (n flags) marks the starting inliers (sigma and the prediction's
- * disparities).  w0, h0: the size of image 0 (the prediction's grid).
- * ER_ERR with a message for fewer than 8 inliers or a failed SVD. */
-int er_fund_robust(double *F, er_fund_robust_result *res, const er_match *m, int n,
-                   const unsigned char *inlier, int w0, int h0,
+ * out: the robust fit, unit Frobenius norm) on the matches of d.  ER_ERR
+ * with a message for fewer than 8 inliers or a failed SVD. */
+int er_fund_robust(double *F, er_fund_robust_result *res, const er_fund_robust_data *d,
                    const er_fund_robust_params *p, er_error *err);
 
 #ifdef __cplusplus

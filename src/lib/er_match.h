@@ -19,6 +19,12 @@ typedef struct {
     double x0, y0, x1, y1;
 } er_match;
 
+/* n matches (read only). */
+typedef struct {
+    const er_match *m;
+    int n;
+} er_match_list;
+
 /* (u, v) = H (x, y) in homogeneous coordinates; 0 when the point goes to
  * infinity (its third coordinate is 0). */
 int er_homog_apply(double *u, double *v, const double *H, double x, double y);

@@ -30,9 +30,11 @@ static void keep_two(int *d1, int *d2, int *arg, int d, int j)
     }
 }
 
-int er_nn_match(er_match **out, int *n, const er_features *f0,
-                const er_features *f1, double ratio, int mutual, er_error *err)
+int er_nn_match(er_match **out, int *n, const er_features *const f[2], double ratio,
+                int mutual, er_error *err)
 {
+    const er_features *f0 = f[0], *f1 = f[1];
+    er_nn_candidates cand;
     int i, j;
     int *best1 = NULL, *col_best = NULL, *col_arg = NULL;
     double *rat = NULL;
@@ -70,15 +72,20 @@ int er_nn_match(er_match **out, int *n, const er_features *f0,
         /* d1 < ratio d2  <=>  d1^2 < ratio^2 d2^2 */
         rat[i] = d2 > 0 ? (double)d1 / (double)d2 : 1.0;
     }
-    j = er_nn_select(out, n, f0, f1, best1, rat, mutual ? col_arg : NULL, ratio, err);
+    cand.best1 = best1;
+    cand.rat2 = rat;
+    cand.back = mutual ? col_arg : NULL;
+    j = er_nn_select(out, n, f, &cand, ratio, err);
     free(best1); free(rat); free(col_best); free(col_arg);
     return j;
 }
 
-int er_nn_select(er_match **out, int *n, const er_features *f0, const er_features *f1,
-                 const int *best1, const double *rat2, const int *back, double ratio,
-                 er_error *err)
+int er_nn_select(er_match **out, int *n, const er_features *const f[2],
+                 const er_nn_candidates *cand, double ratio, er_error *err)
 {
+    const er_features *f0 = f[0], *f1 = f[1];
+    const int *best1 = cand->best1, *back = cand->back;
+    const double *rat2 = cand->rat2;
     er_match *m;
     int i, j, cnt = 0;
     *out = NULL;
@@ -110,9 +117,11 @@ int er_nn_select(er_match **out, int *n, const er_features *f0, const er_feature
     return ER_OK;
 }
 
-int er_nn_match_guided(er_match **out, int *n, const er_features *f0, const er_features *f1,
+int er_nn_match_guided(er_match **out, int *n, const er_features *const f[2],
                        const double *F, const er_nn_guided_params *p, er_error *err)
 {
+    const er_features *f0 = f[0], *f1 = f[1];
+    er_nn_candidates cand;
     int i, j, *best1 = NULL, r;
     double *rat = NULL;
     *out = NULL;
@@ -148,7 +157,10 @@ int er_nn_match_guided(er_match **out, int *n, const er_features *f0, const er_f
          * nothing to be compared with: refused) */
         rat[i] = arg < 0 || d2 == INT_MAX ? 1.0 : d2 > 0 ? (double)d1 / d2 : 1.0;
     }
-    r = er_nn_select(out, n, f0, f1, best1, rat, NULL, p->ratio, err);
+    cand.best1 = best1;
+    cand.rat2 = rat;
+    cand.back = NULL;
+    r = er_nn_select(out, n, f, &cand, p->ratio, err);
     free(best1);
     free(rat);
     return r;

@@ -20,19 +20,26 @@
 extern "C" {
 #endif
 
-/* *out (owned by the caller, free()) receives *n matches. */
-int er_nn_match(er_match **out, int *n, const er_features *f0,
-                const er_features *f1, double ratio, int mutual, er_error *err);
+/* *out (owned by the caller, free()) receives *n matches between the
+ * features f[0] of image 0 and f[1] of image 1. */
+int er_nn_match(er_match **out, int *n, const er_features *const f[2], double ratio,
+                int mutual, er_error *err);
 
-/* The matches from nearest neighbours found by any search (exhaustive
- * above, approximate in glue/er_flann.h): best1[i] the nearest keypoint of
- * image 1 to keypoint i of image 0 (-1: none), rat2[i] the ratio of the
- * squared distances to the nearest and the second nearest, back[j] (NULL:
- * no mutual test) the nearest keypoint of image 0 to keypoint j.  The ratio
- * test, the mutual test and the removal of repeats of er_nn_match. */
-int er_nn_select(er_match **out, int *n, const er_features *f0, const er_features *f1,
-                 const int *best1, const double *rat2, const int *back, double ratio,
-                 er_error *err);
+/* Nearest neighbours found by any search (exhaustive above, approximate in
+ * glue/er_flann.h): best1[i] the nearest keypoint of image 1 to keypoint i
+ * of image 0 (-1: none), rat2[i] the ratio of the squared distances to the
+ * nearest and the second nearest, back[j] (NULL: no mutual test) the
+ * nearest keypoint of image 0 to keypoint j. */
+typedef struct {
+    const int *best1;
+    const double *rat2;
+    const int *back;
+} er_nn_candidates;
+
+/* The matches of the candidates c: the ratio test, the mutual test and the
+ * removal of repeats of er_nn_match. */
+int er_nn_select(er_match **out, int *n, const er_features *const f[2],
+                 const er_nn_candidates *c, double ratio, er_error *err);
 
 /* Guided matching (Hartley-Zisserman, "Multiple view geometry", 11.6):
  * with a fundamental matrix F (x1^T F x0 = 0, in the keypoints'
@@ -46,8 +53,8 @@ typedef struct {
     double ratio;  /* (0.9) */
 } er_nn_guided_params;
 
-int er_nn_match_guided(er_match **out, int *n, const er_features *f0, const er_features *f1,
-                       const double *F, const er_nn_guided_params *p, er_error *err);
+int er_nn_match_guided(er_match **out, int *n, const er_features *const f[2], const double *F,
+                       const er_nn_guided_params *p, er_error *err);
 
 #ifdef __cplusplus
 }

@@ -231,9 +231,8 @@ static void ws_free(orsa_ws *ws)
     free(ws->bin_of);
 }
 
-int er_orsa_evaluate(double *log10_nfa, int *ninliers, double *threshold,
-                     const er_orsa_problem *pb, const double *model, double precision,
-                     er_error *err)
+int er_orsa_evaluate(er_orsa_result *res, const er_orsa_problem *pb, const double *model,
+                     double precision, er_error *err)
 {
     orsa_ws ws;
     double eps;
@@ -247,9 +246,9 @@ int er_orsa_evaluate(double *log10_nfa, int *ninliers, double *threshold,
         return er_fail(err, ER_ERR_ALLOC, "ORSA: out of memory");
     }
     pb->errors(pb->ctx, model, ws.err, ws.side);
-    *log10_nfa = best_nfa(&ws, precision > 0 ? precision : HUGE_VAL, HUGE_VAL, &k, &eps);
-    *ninliers = k;
-    *threshold = eps;
+    res->log10_nfa = best_nfa(&ws, precision > 0 ? precision : HUGE_VAL, HUGE_VAL, &k, &eps);
+    res->ninliers = k;
+    res->precision = eps;
     ws_free(&ws);
     return ER_OK;
 }

@@ -96,11 +96,12 @@ typedef struct {
 int er_orsa(er_orsa_result *res, const er_orsa_problem *pb,
             const er_orsa_params *par, er_error *err);
 
-/* The NFA of a given model on the problem's data (no sampling): its best
- * log10 NFA, the number of data k of the best cut and its threshold e_k
- * (capped at precision when > 0), as er_orsa computes them. */
-int er_orsa_evaluate(double *log10_nfa, int *ninliers, double *threshold,
-                     const er_orsa_problem *pb, const double *model, double precision,
-                     er_error *err);
+/* The NFA of a given model on the problem's data (no sampling), as er_orsa
+ * computes them: into res, its best log10 NFA (log10_nfa), the number of
+ * data k of the best cut (ninliers) and its threshold e_k (precision,
+ * capped at 'precision' when > 0); res->model and res->inlier are not
+ * used. */
+int er_orsa_evaluate(er_orsa_result *res, const er_orsa_problem *pb, const double *model,
+                     double precision, er_error *err);
 
 #endif

@@ -630,9 +630,11 @@ static long fast_row_any(unsigned char *o, int c_out, unsigned char *mask, int x
 #undef ER_FAST
 }
 
-long er_warp_line_to_bytes(unsigned char *out, int c_out, int W, const er_image *prepared,
-                           const double *A, er_interp interp, float fill)
+long er_warp_line_to_bytes(const er_warp_target *t, const er_image *prepared,
+                           const double *A, er_interp interp)
 {
+    unsigned char *out = t->out;
+    const int c_out = t->c_out, W = t->W;
     /* the map as a homography whose output row does not matter: u = A0 x +
      * A1, v = A2 x + A3 (z = 1) */
     const double Hi[9] = {A[0], 0, A[1], A[2], 0, A[3], 0, 0, 1};
@@ -643,7 +645,7 @@ long er_warp_line_to_bytes(unsigned char *out, int c_out, int W, const er_image 
     for (xb = 0; xb < W; xb += ER_TILE)
         valid += fast_row_any(out + (size_t)c_out * xb, c_out, NULL, xb,
                               xb + ER_TILE < W ? xb + ER_TILE : W, 0, prepared, NULL, Hi,
-                              interp, to_byte(fill), &used);
+                              interp, to_byte(t->fill), &used);
     return valid;
 }
 
@@ -790,16 +792,20 @@ double er_warp_max_scale(const double *Hi, int W, int H)
 }
 
 
-int er_warp_sample(float *out, const er_image *prepared, double u, double v, er_interp interp,
-                   float fill)
+int er_warp_levels_sample(float *out, const er_warp_levels *L, const double *p,
+                          er_interp interp, float fill)
 {
+    const er_image *in = L->level[0];
     int k;
-    if (!(u >= -0.5 && u <= prepared->w - 0.5 && v >= -0.5 && v <= prepared->h - 0.5)) {
-        for (k = 0; k < prepared->c; k++)
+    if (!(p[0] >= -0.5 && p[0] <= in->w - 0.5 && p[1] >= -0.5 && p[1] <= in->h - 0.5)) {
+        for (k = 0; k < in->c; k++)
             out[k] = fill;
         return 0;
     }
-    sample(out, prepared, u, v, interp);
+    if (L->n > 1 && p[2] > 1.068) /* no filter below (er_warp.h) */
+        sample_levels(out, L, p[0], p[1], p[2], interp);
+    else
+        sample(out, in, p[0], p[1], interp);
     return 1;
 }
 

@@ -59,7 +59,7 @@ typedef struct {
     int octave1;   /* at the resolution of this octave (x' = x / 2^octave1) */
 } er_warp_levels;
 
-/* Build the levels needed for local scales in [min_scale, max_scale]
+/* Build the levels needed for local scales in [scales[0], scales[1]]
  * (er_warp_scale_range) from the input in, not yet prepared, on nthreads
  * threads; levels 1.. are owned by L (er_warp_levels_free).  When the blur
  * the shrunk pixels need varies by at most 0.1 pixel of octave o over the
@@ -67,8 +67,8 @@ typedef struct {
  * rectifications), one level - the pyramid up to octave o, then the blur
  * that brings it to the mean of that range - replaces the pyramid: one
  * sample per pixel. */
-int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double min_scale,
-                         double max_scale, int nthreads, er_error *err);
+int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp,
+                         const double *scales, int nthreads, er_error *err);
 void er_warp_levels_free(er_warp_levels *L);
 
 /* The largest local scale of H^-1 over a 33 x 33 grid of the W x H output. */
@@ -115,22 +115,30 @@ long er_warp_to_bytes(const er_warp_target *t, const er_image *prepared, const d
  * er_warp_to_bytes without anti-aliasing (polar rectification: a row of its
  * output is a half-line of the input).  Returns the number of samples inside
  * the domain, -1 for another channel count. */
-long er_warp_line_to_bytes(unsigned char *out, int c_out, int W, const er_image *prepared,
-                           const double *A, er_interp interp, float fill);
+long er_warp_line_to_bytes(const er_warp_target *t, const er_image *prepared,
+                           const double *A, er_interp interp);
 
-/* The value at the point (u, v) of a prepared input (its c channels into
- * out), for maps other than homographies (polar rectification); 'fill'
- * outside the input domain.  Returns 1 inside, 0 outside. */
-int er_warp_sample(float *out, const er_image *prepared, double u, double v, er_interp interp,
-                   float fill);
+/* The value at p[0], p[1] of the input (levels->level[0], prepared) seen at
+ * the local scale p[2] (input pixels per output pixel): above 1.068, from
+ * the levels, as er_warp_levels_to_bytes; 'fill' outside the input
+ * domain.  For maps other than homographies (a lens).  Returns 1 inside. */
+int er_warp_levels_sample(float *out, const er_warp_levels *L, const double *p,
+                          er_interp interp, float fill);
 
 /* The resampling of an image recorded through a lens L (er_lens.h): the
  * output pixel q takes the value of the input at distort(H^-1 q), H mapping
- * undistorted input pixels to output pixels; into t as er_warp_to_bytes
- * (one thread), without
- * anti-aliasing (the rectifications of real lenses shrink little).  Returns
- * the number of pixels inside the input, -1 for another channel count. */
-long er_warp_lens_to_bytes(const er_warp_target *t, const er_image *prepared, const double *Hi,
-                           const er_lens *L, er_interp interp);
+ * undistorted input pixels to output pixels, seen at the local scale of
+ * that map (the largest singular value of its Jacobian, by differences
+ * between neighbouring output pixels) - the anti-aliasing of the levels
+ * (levels built for er_warp_lens_scale_range, or one level, the prepared
+ * input, for none); into t as er_warp_to_bytes.  Returns the number of
+ * pixels inside the input, -1 for another channel count or out of memory. */
+long er_warp_lens_to_bytes(const er_warp_target *t, const er_warp_levels *levels,
+                           const double *Hi, const er_lens *L, er_interp interp);
+
+/* The smallest and largest local scales of q -> distort(H^-1 q) over a
+ * 33 x 33 grid of the W x H output (the levels' range). */
+void er_warp_lens_scale_range(const double *Hi, const er_lens *L, int W, int H, double *smin,
+                              double *smax);
 
 #endif

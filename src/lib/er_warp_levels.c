@@ -180,9 +180,10 @@ static int single_level(er_warp_levels *L, er_image *in, double sigma, int o, in
     return ER_OK;
 }
 
-int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp, double min_scale,
-                         double max_scale, int nthreads, er_error *err)
+int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp,
+                         const double *scales, int nthreads, er_error *err)
 {
+    const double min_scale = scales[0], max_scale = scales[1];
     double prev = 0; /* the blur of the previous level, input pixels */
     int k, n = 1;
     nthreads = nthreads < 1 ? 1 : nthreads > ER_WARP_MAX_THREADS ? ER_WARP_MAX_THREADS : nthreads;

@@ -39,7 +39,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         im->data[k] = (float)((k * 37) % 256);
     memset(&L, 0, sizeof L);
     er_warp_scale_range(Hi, W, H, &smin, &smax);
-    if (er_warp_levels_build(&L, im, interp, smin, smax, 1, &err) == ER_OK) {
+    if (er_warp_levels_build(&L, im, interp, (const double[2]){smin, smax}, 1, &err) == ER_OK) {
         v = er_warp_levels_to_bytes(&(er_warp_target){out, 3, mask, W, H, 0, 1},
                                     &L, Hi, interp, &ns);
         if (v > (long)W * H)
