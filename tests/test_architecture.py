@@ -62,3 +62,26 @@ def test_plain_c_program_links_the_library():
         assert not [l for l in needed if lib in l], (lib, needed)
     p = subprocess.run([exe], capture_output=True, text=True)
     assert p.returncode == 0, p.stdout
+
+
+def test_constants_named_once():
+    """A shared number is written once, where it is named and derived: pi
+    (er_constants.h), the anti-aliasing's thresholds (er_warp.h), the
+    finite-epipole test (er_fundamental.c); the others use the name.  And no
+    public call of the library takes more than 6 parameters (a parameter
+    struct, as VLFeat's, when more are needed)."""
+    sources = {p: open(p).read() for p in glob.glob(os.path.join(ROOT, "src", "*", "*.[ch]")) +
+               glob.glob(os.path.join(ROOT, "src", "*", "*.cpp"))}
+    strip = lambda s: re.sub(r"/\*.*?\*/|//[^\n]*", "", s, flags=re.S)  # noqa: E731
+    rules = [(r"3\.14159", "er_constants.h"), (r"\b1\.068\b", "er_warp.h"),
+             (r"\b1\.06\b", "er_warp.h"), (r"1e-12 \* hypot", "er_fundamental.c")]
+    for pattern, home in rules:
+        where = sorted(os.path.basename(p) for p, s in sources.items()
+                       if re.search(pattern, strip(s)))
+        assert where == [home], (pattern, where)
+    for p, s in sources.items():
+        if not (p.endswith(".h") and os.sep + "lib" + os.sep in p):
+            continue
+        for m in re.finditer(r"\n[A-Za-z_][\w \*]*?\b(er_\w+)\s*\(([^;{)]*)\)\s*;", strip(s)):
+            args = [a for a in m.group(2).split(",") if a.strip() not in ("", "void")]
+            assert len(args) <= 6, (os.path.basename(p), m.group(1), len(args))

@@ -138,10 +138,13 @@ static void spread(double *smin, double *smax, const double *x, int n)
 /* The work of er_fund_estimate, stage by stage (IPOL 2016.147's pipeline:
  * checks, ORSA, refit; then what real matches need: duplicates and
  * ambiguous matches, degeneracy). */
+/* What a match is to the pipeline (fund_work.kind). */
+enum { KIND_DUPLICATE = 0, KIND_KEPT = 1, KIND_AMBIGUOUS = 2 };
+
 typedef struct {
     const er_match *m;
     int n;
-    unsigned char *kind; /* per match: 0 duplicate, 1 kept, 2 ambiguous */
+    unsigned char *kind; /* per match: KIND_DUPLICATE, KIND_KEPT, KIND_AMBIGUOUS */
     int *idx, *scratch;
     er_match *d;         /* the kept matches ... */
     int *orig, nd;       /* ... and their indices in m */
@@ -155,7 +158,7 @@ typedef struct {
 /* Duplicates fake consensus: the first occurrence of each match is kept.  A
  * point matched to several distinct points of the other image: at most one
  * of these matches is right, and a model whose epipole falls on the point
- * fits them all exactly: all are set aside (kind 2). */
+ * fits them all exactly: all are set aside (KIND_AMBIGUOUS). */
 static int stage_classify(fund_work *w, er_fund_result *res, er_error *err)
 {
     const er_match *m = w->m;
@@ -164,28 +167,28 @@ static int stage_classify(fund_work *w, er_fund_result *res, er_error *err)
         w->idx[i] = i;
     sort_idx(w->idx, w->scratch, n, m, ER_KEY_ALL);
     for (i = 0; i < n; i++)
-        w->kind[i] = 1;
+        w->kind[i] = KIND_KEPT;
     for (i = 1; i < n; i++) {
         const er_match *a = &m[w->idx[i]], *b = &m[w->idx[i - 1]];
         if (a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1)
-            w->kind[w->idx[i]] = 0;
+            w->kind[w->idx[i]] = KIND_DUPLICATE;
     }
     for (k = 0; k < 2; k++) {
         int j = 0;
         for (i = 0; i < n; i++)
-            if (w->kind[i])
+            if (w->kind[i] != KIND_DUPLICATE)
                 w->idx[j++] = i;
         sort_idx(w->idx, w->scratch, j, m, k ? ER_KEY_P1 : ER_KEY_P0);
         for (i = 0; i + 1 < j; i++)
             if (k ? m[w->idx[i]].x1 == m[w->idx[i + 1]].x1 && m[w->idx[i]].y1 == m[w->idx[i + 1]].y1
                   : m[w->idx[i]].x0 == m[w->idx[i + 1]].x0 && m[w->idx[i]].y0 == m[w->idx[i + 1]].y0)
-                w->kind[w->idx[i]] = w->kind[w->idx[i + 1]] = 2;
+                w->kind[w->idx[i]] = w->kind[w->idx[i + 1]] = KIND_AMBIGUOUS;
     }
     for (i = 0; i < n; i++) {
-        if (w->kind[i] == 1) {
+        if (w->kind[i] == KIND_KEPT) {
             w->orig[w->nd] = i;
             w->d[w->nd++] = m[i];
-        } else if (w->kind[i] == 2) {
+        } else if (w->kind[i] == KIND_AMBIGUOUS) {
             res->n_ambiguous++;
         }
     }
@@ -355,7 +358,7 @@ static int stage_readmit(fund_work *w, er_fund_result *res, unsigned char *inlie
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
     }
     for (i = 0; i < n; i++)
-        if (w->kind[i] == 2) {
+        if (w->kind[i] == KIND_AMBIGUOUS) {
             double d0, d1;
             er_fund_distances(&d0, &d1, res->F, &m[i]);
             amb[na] = i;
@@ -417,7 +420,7 @@ static int stage_final_nfa(fund_work *w, er_fund_result *res, int w0, int h0, in
     if (!all)
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
     for (i = 0; i < w->n; i++)
-        if (w->kind[i])
+        if (w->kind[i] != KIND_DUPLICATE)
             all[k++] = w->m[i];
     fp.m = all;
     fp.n = k;

@@ -257,10 +257,15 @@ int er_fund_epipoles(double *e0, double *e1, const double *F)
     return 1;
 }
 
+int er_epipole_is_finite(const double *e)
+{
+    return fabs(e[2]) > 1e-12 * hypot(e[0], e[1]);
+}
+
 void er_epipole_format(char *buf, size_t size, const double *e)
 {
     double n = hypot(e[0], e[1]);
-    if (fabs(e[2]) <= 1e-12 * n)
+    if (!er_epipole_is_finite(e))
         snprintf(buf, size, "at_infinity %.9g %.9g", e[0] / n, e[1] / n);
     else
         snprintf(buf, size, "%.9g %.9g", e[0] / e[2], e[1] / e[2]);

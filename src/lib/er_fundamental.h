@@ -74,6 +74,10 @@ int er_fund_sampson(double *r, double *dF, const double *F, const er_match *m);
  * sign so that the third coordinate is >= 0). */
 int er_fund_epipoles(double *e0, double *e1, const double *F);
 
+/* 1 when the homogeneous point e is finite: |e_3| > 1e-12 |(e_1, e_2)| (below,
+ * its coordinates would exceed 1e12 pixels: at infinity for every use here). */
+int er_epipole_is_finite(const double *e);
+
 /* An epipole as text: "x y" (its inhomogeneous coordinates), or
  * "at_infinity dx dy" (the unit direction) when it is at infinity. */
 void er_epipole_format(char *buf, size_t size, const double *e);

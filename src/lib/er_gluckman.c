@@ -105,7 +105,7 @@ int er_rectify_gluckman(double *H0, double *H1, const er_rect_input *in, er_erro
     c1x = 0.5 * (in->w1 - 1);
     c1y = 0.5 * (in->h1 - 1);
     /* T0: centre of image 0 to the origin, e0 on the x axis */
-    if (fabs(e0[2]) > 1e-12 * hypot(e0[0], e0[1]))
+    if (er_epipole_is_finite(e0))
         th0 = atan2(e0[1] / e0[2] - c0y, e0[0] / e0[2] - c0x);
     else
         th0 = atan2(e0[1], e0[0]);

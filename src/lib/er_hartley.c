@@ -32,7 +32,7 @@ int er_rectify_hartley(double *H0, double *H1, const er_rect_input *in, er_error
     T[2] = -0.5 * (in->w1 - 1);
     T[5] = -0.5 * (in->h1 - 1);
     er_mat3_apply(e, T, e1);
-    if (fabs(e[2]) > 1e-12 * hypot(e[0], e[1])) {
+    if (er_epipole_is_finite(e)) {
         double ex = e[0] / e[2], ey = e[1] / e[2];
         th = atan2(ey, ex);
         G[6] = -1 / hypot(ex, ey); /* -1/f */

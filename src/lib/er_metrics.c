@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "er_constants.h"
 #include "er_linalg.h"
 #include "er_quadrature.h"
 
@@ -27,7 +28,7 @@ int er_metrics_compute(er_metrics *m, const double *H, int w, int h)
     yu = P[2][0] - P[0][0];
     yv = P[2][1] - P[0][1];
     c = (xu * yu + xv * yv) / (hypot(xu, xv) * hypot(yu, yv));
-    m->orthogonality_deg = acos(fmax(-1, fmin(1, c))) * 180 / 3.14159265358979323846;
+    m->orthogonality_deg = acos(fmax(-1, fmin(1, c))) * 180 / ER_PI;
     d1 = hypot(P[6][0] - P[4][0], P[6][1] - P[4][1]);
     d2 = hypot(P[7][0] - P[5][0], P[7][1] - P[5][1]);
     m->aspect_ratio = d1 / d2;

@@ -344,7 +344,7 @@ static int row_impl(float *row, unsigned char *mask, int W, int y, const er_imag
             mask[x] = 255;
         if (antialias && L) {
             double ls = local_scale(Hi, x, y);
-            if (ls > 1.068 && L->n > 1) { /* sigma >= 0.3 px: see below */
+            if (ls > ER_WARP_AA_SCALE && L->n > 1) { /* sigma >= 0.3 px: see below */
                 sample_levels(o, L, u, v, ls, interp);
                 if (max_samples && L->sigma1 <= 0 && 2 > *max_samples)
                     *max_samples = 2;
@@ -583,7 +583,7 @@ ER_SPECIALISE long fast_row(unsigned char *o, int c_out, unsigned char *mask, in
             continue;
         }
         valid++;
-        if (!L || (ls2 = ls2s[x - x0]) <= 1.068 * 1.068 || L->n < 2) {
+        if (!L || (ls2 = ls2s[x - x0]) <= ER_WARP_AA_SCALE * ER_WARP_AA_SCALE || L->n < 2) {
             int iu = ius[x - x0], iv = ivs[x - x0];
             kernel_at(a, in, u, v, iu, iv, u - iu, v - iv, interp, c);
         } else if (L->sigma1 > 0) { /* one level for all the shrunk pixels */
@@ -678,7 +678,7 @@ static void *warp_rows(void *arg)
          * anti-aliased by the levels: the specialised path, tile by tile */
         for (y = yb; y < ye; y++)
             fast[y - yb] = !(c == 1 || c == 3) ? 0
-                           : !j->antialias || row_max_scale(j->Hi, j->W, y) < 1.06 ? 1
+                           : !j->antialias || row_max_scale(j->Hi, j->W, y) < ER_WARP_AA_SKIP_SCALE ? 1
                            : j->levels ? 2 : 0;
         for (xb = 0; xb < j->W; xb += ER_TILE) {
             int xe = xb + ER_TILE < j->W ? xb + ER_TILE : j->W;
@@ -721,9 +721,10 @@ static long to_bytes(unsigned char *out, int c_out, unsigned char *mask, int W, 
     if (nthreads > ER_WARP_MAX_THREADS)
         nthreads = ER_WARP_MAX_THREADS;
     /* the local scale of a homography varies smoothly: when it stays below
-     * 1.06 on a 33 x 33 grid of the output (no filter is used below 1.068),
+     * ER_WARP_AA_SKIP_SCALE on a 33 x 33 grid of the output (no filter is
+     * used below ER_WARP_AA_SCALE),
      * no pixel needs anti-aliasing: skip the test */
-    if (antialias && er_warp_max_scale(Hi, W, H) < 1.06)
+    if (antialias && er_warp_max_scale(Hi, W, H) < ER_WARP_AA_SKIP_SCALE)
         antialias = 0;
     /* one job per thread: the same task, rows t, t + nthreads, ... */
     memset(&jobs[0], 0, sizeof jobs[0]);
@@ -802,7 +803,7 @@ int er_warp_levels_sample(float *out, const er_warp_levels *L, const double *p,
             out[k] = fill;
         return 0;
     }
-    if (L->n > 1 && p[2] > 1.068) /* no filter below (er_warp.h) */
+    if (L->n > 1 && p[2] > ER_WARP_AA_SCALE) /* no filter below (er_warp.h) */
         sample_levels(out, L, p[0], p[1], p[2], interp);
     else
         sample(out, in, p[0], p[1], interp);

@@ -29,6 +29,13 @@
 #ifndef ER_WARP_H
 #define ER_WARP_H
 
+/* The anti-aliasing's threshold (above): local scales s <= this take one
+ * sample, sigma = 0.8 sqrt(s^2 - 1) <= 0.3 px; and the margin under it at
+ * which a 33 x 33 grid of an output's local scales lets the whole output,
+ * or a row, skip the test (a homography's scale varies smoothly). */
+#define ER_WARP_AA_SCALE 1.068
+#define ER_WARP_AA_SKIP_SCALE 1.06
+
 #include "er_error.h"
 #include "er_image.h"
 #include "er_lens.h"

@@ -190,10 +190,10 @@ int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp,
     memset(L, 0, sizeof *L);
     L->level[0] = in;
     L->n = 1;
-    if (max_scale > 1.068 && isfinite(max_scale)) {
+    if (max_scale > ER_WARP_AA_SCALE && isfinite(max_scale)) {
         /* the blur of IPOL's rule over the shrunk pixels: nearly uniform
          * (within 0.1 px of octave o's pixels)? */
-        double lo = fmax(min_scale, 1.068), s_lo = 0.8 * sqrt(lo * lo - 1);
+        double lo = fmax(min_scale, ER_WARP_AA_SCALE), s_lo = 0.8 * sqrt(lo * lo - 1);
         double s_hi = 0.8 * sqrt(max_scale * max_scale - 1);
         int o = (int)floor(log2(lo));
         o = o < 0 ? 0 : o > ER_WARP_LEVELS / 2 - 1 ? ER_WARP_LEVELS / 2 - 1 : o;
@@ -208,7 +208,7 @@ int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp,
     }
     /* a pixel of scale s reads levels floor(t) and floor(t) + 1, t = 2 log2 s
      * (sample_levels): up to ceil(t_max); beyond, the last level alone */
-    if (max_scale > 1.068 && isfinite(max_scale))
+    if (max_scale > ER_WARP_AA_SCALE && isfinite(max_scale))
         n = (int)ceil(2 * log2(max_scale)) + 1;
     if (n > ER_WARP_LEVELS)
         n = ER_WARP_LEVELS;
