@@ -316,10 +316,8 @@ def copy_inputs(t, prog, srcs, out):
 
 def rectify_polar(t, prog, out, entry):
     """The polar rectification: its own outputs and figures (no homography)."""
-    if os.path.exists(os.path.join(out, "lens.txt")):
-        entry["error"] = ("the polar rectification does not take a lens yet: the pair was "
-                          "found distorted (run with --distortion none for it)")
-        return
+    lens = os.path.join(out, "lens.txt")
+    lens = lens if os.path.exists(lens) else None  # the rows of the undistorted images
     d = os.path.join(out, "polar")
     os.makedirs(d, exist_ok=True)
     f = lambda n: os.path.join(d, n)  # noqa: E731
@@ -333,8 +331,10 @@ def rectify_polar(t, prog, out, entry):
                   composite_max_pixels=COMPOSITE_MAX_PIXELS, disparity=f("disparity.png"),
                   disparity_preview=f("disparity_preview.png"),
                   disparity_max_pixels=DISPARITY_MAX_PIXELS, source_size0=srcs[0][1],
-                  source_size1=srcs[1][1])
-    entry["_full"] = {"same": not reduced, "polar": True}
+                  source_size1=srcs[1][1], lens=lens)
+    entry["_full"] = {"same": not reduced, "polar": True, "lens": lens}
+    if lens:
+        entry["lens"] = True
     seconds = time.time() - t0  # the composite included: made from the images in memory
     nan = float("nan")
     entry.update({
@@ -484,7 +484,7 @@ def write_full_size(t, prog, out, name, entry):
                       os.path.join(out, "input_0.png"), os.path.join(out, "input_1.png"),
                       os.path.join(out, "F.txt"), inl, f("rectified_0.png"),
                       f("rectified_1.png"), f("map0.txt"), f("map1.txt"), lines=LINES,
-                      compression=FULL_SIZE_COMPRESSION)
+                      compression=FULL_SIZE_COMPRESSION, lens=plan.get("lens"))
         entry["output_size"] = [int(v) for v in k["output_size0"].split()]
         entry["output_size1"] = [int(v) for v in k["output_size1"].split()]
         entry["on_display_copies"] = False

@@ -280,9 +280,9 @@ def test_results_page_in_browser():
 
 def test_distorted_pair_lens_found():
     """A pair recorded through a radial distortion (../shared gt-distorted):
-    the demo finds the lens, every homography method rectifies through it
-    (inlier rows error well under the pinhole's 0.5 px), the page says so;
-    the default pair keeps no lens."""
+    the demo finds the lens, every method rectifies through it, polar
+    included (inlier rows error well under the pinhole's 0.3-0.5 px), the
+    page says so; the default pair keeps no lens."""
     pdir = shared("gt-distorted", "cones_distorted")
     out = os.path.join(tmpdir(), "dist")
     p = demo(os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png"), "--out", out)
@@ -294,7 +294,9 @@ def test_distorted_pair_lens_found():
         m = s["methods"][name]
         assert m["status"] == "ok" and m.get("lens"), (name, m)
         assert m["rect_error_px"]["rms"] < 0.2, (name, m["rect_error_px"])
-    assert "polar" in s["methods"][("polar")]["error"]  # no lens for polar yet: said
+    m = s["methods"]["polar"]
+    assert m["status"] == "ok" and m.get("lens"), m
+    assert m["rect_error_input_rms_px"] < 0.2, m
     assert "Lens distortion found" in open(os.path.join(out, "index.html")).read()
     sd = json.load(open(os.path.join(default_run(), "summary.json")))
     assert sd["lens"]["lambda"] == 0, sd["lens"]

@@ -150,6 +150,65 @@ def test_true_F_is_exact():
     assert w * h <= 4 * W * H, k
 
 
+LAMBDA = -0.15  # a barrel lens (er_lens.h's division model), about 8 px at the corners
+
+
+def lens_undistort(x, y):
+    c, r0 = (W - 1) / 2.0, math.hypot(W, H) / 2
+    q = 1 + LAMBDA * ((x - c) ** 2 + (y - c) ** 2) / r0 ** 2
+    return c + (x - c) / q, c + (y - c) / q
+
+
+def lens_distort(u, v):
+    c, r0 = (W - 1) / 2.0, math.hypot(W, H) / 2
+    s = math.hypot(u - c, v - c) / r0
+    if s == 0:
+        return u, v
+    r = 2 * s / (1 + math.sqrt(1 - 4 * LAMBDA * s * s))
+    return c + (u - c) * r / s, c + (v - c) * r / s
+
+
+def test_true_F_through_a_lens():
+    """The scene recorded through a lens: each pixel x sees the ray of
+    undistort(x).  With the true F (of the undistorted pixels) and --lens,
+    the dense correspondences (recorded pixels) fall on the same rows as in
+    the pinhole case, exactly; the same F without the lens misses them.
+    The epipoles are printed in undistorted pixels (the pinhole ones)."""
+    s = scene()
+    d = tmpdir()
+    for cam in (0, 1):
+        px = []
+        for y in range(H):
+            for x in range(W):
+                o, dr = ray(cam, *lens_undistort(x, y))
+                px.append(shade(*hit(o, dr)))
+        write_png(os.path.join(d, "im%d.png" % cam), W, H, px)
+    dense = []
+    for x0, y0, x1, y1 in read_matches(s["dense"]):
+        a, b = lens_distort(x0, y0), lens_distort(x1, y1)
+        if all(-0.5 <= v <= W - 0.5 for v in a + b):
+            dense.append(a + b)
+    Dp, Lp = os.path.join(d, "dense.txt"), os.path.join(d, "lens.txt")
+    with open(Dp, "w") as f:
+        f.write("\n".join("%.9f %.9f %.9f %.9f" % m for m in dense) + "\n")
+    with open(Lp, "w") as f:
+        f.write("division %g %.1f %.1f %.9f\n" % (LAMBDA, (W - 1) / 2.0, (H - 1) / 2.0,
+                                                  math.hypot(W, H) / 2) * 2)
+    ims = [os.path.join(d, "im%d.png" % k) for k in (0, 1)]
+    pin = polar(ims[0], ims[1], s["F"], s["dense"], d)
+    k = polar(ims[0], ims[1], s["F"], Dp, d, "--lens", Lp)
+    assert int(k["inliers_located"]) >= 0.98 * len(dense), k
+    assert int(k["orientation_conflicts"]) == 0, k
+    # exact: the true F, exact correspondences (measured: 3e-6 rows)
+    assert float(k["rect_error_max_px"]) <= 1e-3, k
+    assert float(k["rect_error_input_rms_px"]) <= 1e-3, k
+    assert k["epipole0"] == pin["epipole0"] and k["epipole1"] == pin["epipole1"], (k, pin)
+    # the lens ignored: the epipole near the centre, the radial displacement
+    # mostly along the epipolar lines, yet rows off by up to 2.8 (measured)
+    blind = polar(ims[0], ims[1], s["F"], Dp, d)
+    assert float(blind["rect_error_max_px"]) > 1, blind
+
+
 def test_reduced_copies():
     """--source-size0/1: the polar rectification of reduced copies (to_png
     --max-pixels), F and the matches given in the full images' pixels: the
@@ -346,6 +405,12 @@ def test_refusals():
     p = run("rectify_polar", im, im, F, inl, os.path.join(d, "o0.png"),
             os.path.join(d, "o1.png"))
     assert_error(p, "rectify_polar", part="not a fundamental matrix (rank 1")
+    # a lens file that is missing, or not a lens: one line, no output
+    for bad in (os.path.join(d, "absent.txt"), F):
+        p = run("rectify_polar", "--lens", bad, im, im, F, inl, os.path.join(d, "o0.png"),
+                os.path.join(d, "o1.png"))
+        assert_error(p, "rectify_polar")
+        assert not os.path.exists(os.path.join(d, "o0.png"))
 
 
 def test_polar_disparity_and_flow():

@@ -4,7 +4,10 @@
  * for any geometry, epipoles inside the images included (er_polar.h).
  * Resampling as warp_epipolar's (no pixel is compressed: no anti-aliasing
  * needed), every N-th row drawn and the inliers marked; the map of each
- * output image back to its original written on request. */
+ * output image back to its original written on request.  With a lens
+ * (--lens), the rows are the epipolar half-lines of the undistorted images
+ * (F relates undistorted pixels), each sample taken at its recorded pixel,
+ * distort(u): curves in the recorded images. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +21,7 @@
 #include "er_linalg.h"
 #include "er_parallel.h"
 #include "er_io.h"
+#include "er_lens.h"
 #include "er_png.h"
 #include "er_sgbm.h"
 #include "er_polar.h"
@@ -31,12 +35,72 @@
 typedef struct {
     int lines, level, max_rows, source_size[2][2];
     double composite_max, disparity_max;
-    const char *interp, *composite, *disparity, *disparity_preview, *disparity_flow;
+    const char *interp, *composite, *disparity, *disparity_preview, *disparity_flow, *lens;
 } opts_t;
+
+/* The frame the polar rows are built in: for image k the undistorted pixels
+ * u (er_lens.h; u = x without a lens) minus the offset o[k] that puts the
+ * box of the undistorted image at [-0.5, w[k] - 0.5] x [-0.5, h[k] - 0.5]
+ * (er_polar.h's domain).  The recorded pixel of a point q: distort(q + o). */
+typedef struct {
+    int on;          /* a lens is given (not both pinhole) */
+    er_lens L[2];
+    double o[2][2];
+    int w[2], h[2];  /* the domains; without a lens, the images' sizes */
+    int rw[2], rh[2]; /* the recorded images' sizes */
+} polar_frame;
+
+/* The box of image k's undistorted border (256 points a side). */
+static void frame_box(polar_frame *f, int k, int w, int h)
+{
+    double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
+    int i, s;
+    for (s = 0; s < 4; s++)
+        for (i = 0; i <= 256; i++) {
+            double t = i / 256.0, x, y, u, v;
+            x = s == 0 ? -0.5 + t * w : s == 1 ? w - 0.5 : s == 2 ? -0.5 + t * w : -0.5;
+            y = s == 0 ? -0.5 : s == 1 ? -0.5 + t * h : s == 2 ? h - 0.5 : -0.5 + t * h;
+            er_lens_undistort(&u, &v, &f->L[k], x, y);
+            x0 = fmin(x0, u);
+            y0 = fmin(y0, v);
+            x1 = fmax(x1, u);
+            y1 = fmax(y1, v);
+        }
+    f->o[k][0] = x0 + 0.5;
+    f->o[k][1] = y0 + 0.5;
+    f->w[k] = (int)ceil(x1 - x0);
+    f->h[k] = (int)ceil(y1 - y0);
+}
+
+/* The recorded pixel (x, y) of the frame point (qx, qy) of image k; 0 when
+ * it lies outside the recorded image. */
+static int frame_to_image(const polar_frame *f, int k, double qx, double qy, double *x,
+                          double *y)
+{
+    *x = qx;
+    *y = qy;
+    if (f->on && !er_lens_distort(x, y, &f->L[k], qx + f->o[k][0], qy + f->o[k][1]))
+        return 0;
+    return *x >= -0.5 && *y >= -0.5 && *x <= f->rw[k] - 0.5 && *y <= f->rh[k] - 0.5;
+}
+
+/* The frame point of the recorded pixel (x, y) of image k. */
+static void image_to_frame(const polar_frame *f, int k, double x, double y, double *qx,
+                           double *qy)
+{
+    *qx = x;
+    *qy = y;
+    if (f->on) {
+        er_lens_undistort(qx, qy, &f->L[k], x, y);
+        *qx -= f->o[k][0];
+        *qy -= f->o[k][1];
+    }
+}
 
 /* Rows t, t + nt, ... of output image k (one thread's share). */
 typedef struct {
     const er_polar *p;
+    const polar_frame *f;
     const er_image *in;
     er_canvas *cv;
     er_interp interp;
@@ -44,6 +108,30 @@ typedef struct {
     long inside;
     int fail;
 } rows_job;
+
+/* A row through the lens: sample x of the row at distort(A x + o). */
+static long lens_row(const er_warp_target *t, const rows_job *j, const double *A)
+{
+    er_warp_levels one;
+    long inside = 0;
+    int x, c;
+    memset(&one, 0, sizeof one);
+    one.n = 1;
+    one.level[0] = (er_image *)j->in; /* read only: one level, no anti-aliasing */
+    for (x = 0; x < t->W; x++) {
+        double p[3] = {0, 0, 1};
+        float v[3] = {0, 0, 0};
+        unsigned char *o = t->out + (size_t)3 * x;
+        int in = frame_to_image(j->f, j->k, A[0] * x + A[1], A[2] * x + A[3], &p[0], &p[1]) &&
+                 er_warp_levels_sample(v, &one, p, j->interp, t->fill);
+        for (c = 0; c < 3; c++) {
+            float s = (in ? v[j->in->c == 1 ? 0 : c] : t->fill) + 0.5f;
+            o[c] = (unsigned char)(!(s > 0) ? 0 : s >= 255 ? 255 : (int)s);
+        }
+        inside += in;
+    }
+    return inside;
+}
 
 static void *resample_rows(void *arg)
 {
@@ -56,7 +144,8 @@ static void *resample_rows(void *arg)
         int dir = p->dir[j->k];
         const double A[4] = {dir * c, p->e[j->k][0] + r0 * c, dir * s, p->e[j->k][1] + r0 * s};
         const er_warp_target row = {j->cv->rgb + (size_t)3 * W * i, 3, NULL, W, 1, 0, 1};
-        long v = er_warp_line_to_bytes(&row, j->in, A, j->interp);
+        long v = j->f->on ? lens_row(&row, j, A) : er_warp_line_to_bytes(&row, j->in, A,
+                                                                         j->interp);
         if (v < 0)
             j->fail = 1;
         else
@@ -67,9 +156,9 @@ static void *resample_rows(void *arg)
 
 /* The resampled image k, with its overlays, into *out (the caller deletes
  * it). */
-static int resample(er_canvas **out, er_image **plain, er_image *in, const er_polar *p, int k,
-                    const er_match *m, int n, const opts_t *o, er_interp interp, double *valid,
-                    er_error *err)
+static int resample(er_canvas **out, er_image **plain, er_image *in, const er_polar *p,
+                    const polar_frame *f, int k, const er_match *m, int n, const opts_t *o,
+                    er_interp interp, double *valid, er_error *err)
 {
     int W = p->width[k], H = p->rows, i;
     long inside = 0;
@@ -79,6 +168,7 @@ static int resample(er_canvas **out, er_image **plain, er_image *in, const er_po
         return ER_ERR;
     for (i = 0; i < 2; i++) { /* two threads: rows of one parity each */
         jobs[i].p = p;
+        jobs[i].f = f;
         jobs[i].in = in;
         jobs[i].cv = cv;
         jobs[i].interp = interp;
@@ -144,7 +234,8 @@ done:
     return r;
 }
 
-static int write_map(const char *path, const er_polar *p, int k, er_error *err)
+static int write_map(const char *path, const er_polar *p, const polar_frame *fr, int k,
+                     er_error *err)
 {
     er_atomic a;
     FILE *f = er_atomic_open(&a, path, err);
@@ -153,9 +244,11 @@ static int write_map(const char *path, const er_polar *p, int k, er_error *err)
         return ER_ERR;
     fprintf(f, "# polar rectification map of image %d (rectify_polar)\n"
                "# output pixel (row i, column j) <- the point e + (r0_i + j) (cos theta_i, "
-               "sin theta_i) of image %d\n", k, k);
-    fprintf(f, "epipole %.17g %.17g\nrows %d\ncolumns %d\n# theta_i r0_i\n", p->e[k][0],
-            p->e[k][1], p->rows, p->width[k]);
+               "sin theta_i) of image %d%s\n", k, k,
+            fr->on ? ", in its undistorted pixels (--lens: the recorded pixel is distort())"
+                   : "");
+    fprintf(f, "epipole %.17g %.17g\nrows %d\ncolumns %d\n# theta_i r0_i\n",
+            p->e[k][0] + fr->o[k][0], p->e[k][1] + fr->o[k][1], p->rows, p->width[k]);
     for (i = 0; i < p->rows; i++)
         if (p->dir[k] > 0)
             fprintf(f, "%.17g %.17g\n", p->theta[k][i], p->r0[k][i]);
@@ -226,7 +319,7 @@ static void figures(const er_polar *p, const er_match *m, int n, double scale0)
  * pixels to the full image's: F' = S1^T F S0, x' = S^-1 x); *scale0: the
  * size of a pixel of copy 0 in pixels of its image (1 without a copy). */
 static int to_copies(double *F, er_match *m, int n, er_image *const *im, const opts_t *o,
-                     double *scale0, er_error *err)
+                     double *scale0, er_lens *L, er_error *err)
 {
     double S[2][9], Si[9], T[9], U[9];
     int k, i;
@@ -242,6 +335,8 @@ static int to_copies(double *F, er_match *m, int n, er_image *const *im, const o
                            "(%dx%d)", k, sz[0], sz[1], k, im[k]->w, im[k]->h);
         er_reduce_matrix(S[k], sz[0], sz[1], im[k]->w, im[k]->h);
         er_mat3_inverse(Si, S[k]);
+        if (L) /* the full image's lens in the copy's pixels */
+            er_lens_scale(&L[k], Si[0], Si[4], Si[2], Si[5]);
         for (i = 0; i < n; i++) {
             double *x = k ? &m[i].x1 : &m[i].x0, *y = k ? &m[i].y1 : &m[i].y0;
             er_homog_apply(x, y, Si, *x, *y);
@@ -266,7 +361,7 @@ static int to_copies(double *F, er_match *m, int n, er_image *const *im, const o
  * image 0's pixels. */
 #define POLAR_DISPARITY_MAX_PIXELS 8000000L
 static int polar_disparity(const er_polar *p, er_image *const *plain, const er_match *m,
-                           int n, const int *sizes, const opts_t *o, er_error *err)
+                           int n, const polar_frame *fr, const opts_t *o, er_error *err)
 {
     const int Wc = p->width[0] > p->width[1] ? p->width[0] : p->width[1], H = p->rows;
     er_image *g[2] = {NULL, NULL};
@@ -337,11 +432,11 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
             if (in) {
                 *dd = (float)(*dd * sx); /* output columns */
                 er_polar_point(p, 0, row, jf, &x, &y);
-                in = x >= -0.5 && y >= -0.5 && x <= sizes[0] - 0.5 && y <= sizes[1] - 0.5;
+                in = frame_to_image(fr, 0, x, y, &x, &y);
             }
             if (in) {
                 er_polar_point(p, 1, row, jf + *dd, &x, &y);
-                in = x >= -0.5 && y >= -0.5 && x <= sizes[2] - 0.5 && y <= sizes[3] - 0.5;
+                in = frame_to_image(fr, 1, x, y, &x, &y);
             }
             if (!in)
                 *dd = NAN;
@@ -362,6 +457,7 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
             goto done;
     }
     if (o->disparity_flow) {
+        const int sizes[2] = {fr->rw[0], fr->rh[0]};
         const long np = (long)sizes[0] * sizes[1];
         long nf;
         uint16_t *px;
@@ -375,14 +471,17 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
         for (i = 0; i < sizes[1]; i++)
             for (j = 0; j < sizes[0]; j++) {
                 float *f = uv + 2 * ((size_t)i * sizes[0] + j);
-                double row, col, dv = NAN, x1, y1;
+                double row, col, dv = NAN, x1, y1, qx, qy;
                 f[0] = f[1] = NAN;
-                if (er_polar_locate(p, 0, j, i, &row, &col) && row >= 0 && row <= H - 1)
+                image_to_frame(fr, 0, j, i, &qx, &qy);
+                if (er_polar_locate(p, 0, qx, qy, &row, &col) && row >= 0 && row <= H - 1)
                     dv = er_disparity_sample(d, Wm, Hm, (col + 0.5) / sx - 0.5,
                                              (row + 0.5) / sy - 0.5);
                 if (!isfinite(dv))
                     continue;
                 er_polar_point(p, 1, (int)floor(row + 0.5), col + dv, &x1, &y1);
+                if (!frame_to_image(fr, 1, x1, y1, &x1, &y1) && fr->on)
+                    continue; /* (without a lens, as before: the flow as it points) */
                 f[0] = (float)(x1 - j);
                 f[1] = (float)(y1 - i);
             }
@@ -411,18 +510,58 @@ done:
     return r;
 }
 
+/* The frame of the pair (polar_frame): F (x1^T F x0 = 0 in undistorted
+ * pixels with a lens) and the inliers into it, F' = T1^T F T0 (u = T q). */
+static void to_frame(polar_frame *f, double *F, er_match *m, int n, er_image *const *im)
+{
+    int k, i;
+    for (k = 0; k < 2; k++) {
+        f->rw[k] = im[k]->w;
+        f->rh[k] = im[k]->h;
+        f->w[k] = im[k]->w;
+        f->h[k] = im[k]->h;
+        f->o[k][0] = f->o[k][1] = 0;
+    }
+    if (!f->on)
+        return;
+    for (k = 0; k < 2; k++)
+        frame_box(f, k, im[k]->w, im[k]->h);
+    for (i = 0; i < n; i++) {
+        image_to_frame(f, 0, m[i].x0, m[i].y0, &m[i].x0, &m[i].y0);
+        image_to_frame(f, 1, m[i].x1, m[i].y1, &m[i].x1, &m[i].y1);
+    }
+    {
+        double T0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, T1[9], T1t[9], G[9];
+        memcpy(T1, T0, sizeof T1);
+        T0[2] = f->o[0][0];
+        T0[5] = f->o[0][1];
+        T1[2] = f->o[1][0];
+        T1[5] = f->o[1][1];
+        er_mat3_transpose(T1t, T1);
+        er_mat3_mul3(G, T1t, F, T0);
+        memcpy(F, G, sizeof G);
+        er_mat3_normalize(F);
+    }
+}
+
 static int run(char **pos, int npos, void *ctx, er_error *err)
 {
     const opts_t *o = ctx;
+    polar_frame fr;
     er_image *im[2] = {NULL, NULL}, *plain[2] = {NULL, NULL};
     er_match *m = NULL;
     er_canvas *cv[2] = {NULL, NULL};
     er_polar p;
-    int sizes[4];
     double F[9], valid[2], scale0 = 1;
     int n = 0, k, r = ER_ERR;
     er_interp interp = er_interp_named(o->interp);
     memset(&p, 0, sizeof p);
+    memset(&fr, 0, sizeof fr);
+    if (o->lens) {
+        if (er_lens_read(fr.L, o->lens, err) != ER_OK)
+            goto done;
+        fr.on = !er_lens_is_pinhole(&fr.L[0]) || !er_lens_is_pinhole(&fr.L[1]);
+    }
     for (k = 0; k < 2; k++)
         if (er_png_read(&im[k], pos[k], err) != ER_OK)
             goto done;
@@ -431,28 +570,24 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         goto done;
     er_mat3_normalize(F);
     if (er_rect_cli_check_F(F, pos[2], err) != ER_OK ||
-        to_copies(F, m, n, im, o, &scale0, err) != ER_OK)
+        to_copies(F, m, n, im, o, &scale0, fr.on ? fr.L : NULL, err) != ER_OK)
         goto done;
     if ((k = er_matches_check(m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h)) >= 0) {
         er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[3], k + 1);
         goto done;
     }
+    to_frame(&fr, F, m, n, im);
     if (n > 0 && er_rect_check_inliers(F, m, n, err) != ER_OK)
         goto done;
     {
-        const er_polar_input pin = {F, m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h,
-                                    o->max_rows};
+        const er_polar_input pin = {F, m, n, fr.w[0], fr.h[0], fr.w[1], fr.h[1], o->max_rows};
         if (er_polar_build(&p, &pin, err) != ER_OK)
             goto done;
     }
-    sizes[0] = im[0]->w;
-    sizes[1] = im[0]->h;
-    sizes[2] = im[1]->w;
-    sizes[3] = im[1]->h;
     for (k = 0; k < 2; k++) {
         if (er_warp_prepare(im[k], interp, 2, err) != ER_OK ||
-            resample(&cv[k], o->disparity ? &plain[k] : NULL, im[k], &p, k, m, n, o, interp,
-                     &valid[k], err) != ER_OK ||
+            resample(&cv[k], o->disparity ? &plain[k] : NULL, im[k], &p, &fr, k, m, n, o,
+                     interp, &valid[k], err) != ER_OK ||
             er_png_write8(pos[4 + k], cv[k]->rgb, cv[k]->w, cv[k]->h, 3, o->level, err) !=
                 ER_OK)
             goto done;
@@ -465,20 +600,20 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     }
     if (o->composite && write_composite(o->composite, cv, o, err) != ER_OK)
         goto done;
-    if (o->disparity && polar_disparity(&p, plain, m, n, sizes, o, err) != ER_OK) {
+    if (o->disparity && polar_disparity(&p, plain, m, n, &fr, o, err) != ER_OK) {
         /* the rectification stands without it: said, its files not written */
         printf("disparity_error=%s\n", err->msg);
         er_error_clear(err);
     }
-    if (npos == 8 && (write_map(pos[6], &p, 0, err) != ER_OK ||
-                      write_map(pos[7], &p, 1, err) != ER_OK))
+    if (npos == 8 && (write_map(pos[6], &p, &fr, 0, err) != ER_OK ||
+                      write_map(pos[7], &p, &fr, 1, err) != ER_OK))
         goto done;
     printf("output_size0=%d %d\noutput_size1=%d %d\nrows=%d\n", p.width[0], p.rows,
            p.width[1], p.rows, p.rows);
     printf("min_local_scale=%.6g\nvalid_fraction=%.4f %.4f\n", p.min_scale, valid[0],
            valid[1]);
-    printf("epipole0=%.6g %.6g\nepipole1=%.6g %.6g\n", p.e[0][0], p.e[0][1], p.e[1][0],
-           p.e[1][1]);
+    printf("epipole0=%.6g %.6g\nepipole1=%.6g %.6g\n", p.e[0][0] + fr.o[0][0],
+           p.e[0][1] + fr.o[0][1], p.e[1][0] + fr.o[1][0], p.e[1][1] + fr.o[1][1]);
     printf("orientation=%d\norientation_votes=%d\n", p.sign, p.oriented_by);
     figures(&p, m, n, scale0);
     r = ER_OK;
@@ -531,6 +666,11 @@ int main(int argc, char **argv)
         {"composite-max-pixels", ER_OPT_DOUBLE, &o.composite_max, "0", 0, 1e9, NULL, "P",
          "reduce the composite's two images by one factor to at most P pixels (0 = full "
          "size)", 0},
+        {"lens", ER_OPT_STRING, &o.lens, NULL, 0, 0, NULL, "FILE",
+         "the lenses of both images (orsa_fundamental --lens): F relates the undistorted "
+         "pixels, inliers.txt holds the recorded ones; the rows are the undistorted images' epipolar "
+         "half-lines, each sample taken at its recorded pixel (curves in the originals); "
+         "epipoles and maps in undistorted pixels", 'i'},
     };
     const er_cli cli = {
         PROG, "im0.png im1.png F.txt inliers.txt out0.png out1.png [map0.txt map1.txt]",
