@@ -399,3 +399,38 @@ def test_long_names_and_stale_temporaries():
     run("orsa_fundamental", a, b, m, F, inl, check=0)
     assert not any(os.path.exists(p) for p in stale), [p for p in stale if os.path.exists(p)]
     assert all(os.path.exists(p) for p in kept)
+
+
+def test_demo_on_crafted_files():
+    """The demo given each PNG seed of the fuzzers (every kind, interlaced,
+    16-bit, palette, tiny), each truncated to half, an empty file and a text
+    file, as image 0 beside a real image 1: a result, or a failure said in
+    demo_failure.txt and on stderr - exit 1, no traceback; with --ipol,
+    exit 0 and the failure on the page (IPOL's contract)."""
+    import glob
+    import sys
+    from testlib import ROOT
+    seeds = sorted(glob.glob(os.path.join(ROOT, "tests", "fuzz", "corpus_fuzz_png", "*")))
+    assert len(seeds) >= 10, seeds
+    d = tmpdir()
+    for i, f in enumerate(list(seeds)):
+        data = open(f, "rb").read()
+        seeds.append(os.path.join(d, "half%d.png" % i))
+        open(seeds[-1], "wb").write(data[:len(data) // 2])
+    for name, data in (("empty.png", b""), ("text.png", b"not an image\n")):
+        seeds.append(os.path.join(d, name))
+        open(seeds[-1], "wb").write(data)
+    for k, f in enumerate(seeds):
+        for ipol in ([], ["--ipol"]):
+            out = os.path.join(tmpdir(), "o%d" % k)
+            p = subprocess.run([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), f,
+                                LEFT, "--out", out, *ipol], capture_output=True, text=True,
+                               timeout=300)
+            assert "Traceback" not in p.stderr + p.stdout, (f, p.stderr[-500:])
+            assert p.returncode == (0 if ipol else (0, 1)[os.path.exists(
+                os.path.join(out, "demo_failure.txt"))]), (f, ipol, p.returncode, p.stderr)
+            if os.path.exists(os.path.join(out, "demo_failure.txt")):
+                text = open(os.path.join(out, "demo_failure.txt")).read().strip()
+                assert text and "\n" not in text.strip("\n").split("\n")[0], (f, text)
+            else:
+                assert os.path.exists(os.path.join(out, "summary.json")), (f, p.stderr)
