@@ -10,23 +10,22 @@ log10 NFA, the predicted rows error (orsa_fundamental's rows_uncertainty_px)
 and the dense rows error after the rectifier (RMS, 95th percentile, max of
 y0' - y1' over the true matches), then per variant the median and worst RMS
 over the seeds and the CPU time of sift_match + orsa_fundamental (median).
-The truth is also corrected (scripts/truthlib.py: the source pairs'
+The truth is also corrected (demo/epirect/truth.py: the source pairs'
 vertical misalignment, measured photometrically) and the RMS against it
 printed: "corrected", the figure to compare with the prediction.
 Variants: SIFT's keypoints or the sub-pixel matches (sift_match --subpixel),
 the 8-point refit of the inliers or the robust fit (orsa_fundamental --fit).
 """
 import argparse
+import json
 import os
 import sys
 import tempfile
 
-import json
-
 import numpy as np
 
-import truthlib
 from benchlib import apply_h, gt_pairs, timed
+from epirect import truth  # noqa: E402 (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
@@ -56,8 +55,8 @@ def main():
         f = lambda n: os.path.join(d, n)  # noqa: E731
         for name, im0, im1, g in gt_pairs(SHARED):
             T = json.load(open(os.path.join(os.path.dirname(im0), "truth.json")))
-            c = truthlib.source_field(im0, im1, g.tolist(), T["G1"], max_points=len(g))
-            gc = np.array(truthlib.corrected(g.tolist(), T["G1"], c, T["w"], T["h"]))
+            c = truth.source_field(im0, im1, g.tolist(), T["G1"], max_points=len(g))
+            gc = np.array(truth.corrected(g.tolist(), T["G1"], c, T["w"], T["h"]))
             print("== %s (%d dense true matches), rectifier %s; the source pair's vertical "
                   "misalignment c0 %.3f cx %.3f cy %.3f px" % (name, len(g), a.method, *c))
             for label, sopt, fopt in VARIANTS:

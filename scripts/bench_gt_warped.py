@@ -12,23 +12,22 @@ images pooled), for ORSA's robust fit (the default), its 8-point refit and
 the Ceres refinement, and OpenCV's findFundamentalMat (FM_RANSAC 1 px,
 USAC_MAGSAC 1 px) on the same SIFT matches; against the truth as shipped
 and against the truth corrected for its source pairs' vertical
-misalignment (scripts/truthlib.py).
+misalignment (demo/epirect/truth.py).
 For each rectifier (on our F and inliers): the dense vertical error (RMS of
 y0' - y1' over the dense matches, output pixels), orthogonality and aspect
 ratio of both images (rectify_metrics), beside OpenCV's
 stereoRectifyUncalibrated on the same F and inliers.
 """
 import argparse
+import json
 import os
 import sys
 import tempfile
 
-import json
-
 import numpy as np
 
-import truthlib
 from benchlib import dense_vertical, epi_rms, run
+from epirect import truth  # noqa: E402 (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
@@ -50,8 +49,8 @@ def main():
         im0, im1 = os.path.join(pdir, "im0.png"), os.path.join(pdir, "im1.png")
         g = np.loadtxt(os.path.join(pdir, "gt_matches.txt"))
         T = json.load(open(os.path.join(pdir, "truth.json")))
-        c = truthlib.source_field(im0, im1, g.tolist(), T["G1"], max_points=len(g))
-        gc = np.array(truthlib.corrected(g.tolist(), T["G1"], c, T["w"], T["h"]))
+        c = truth.source_field(im0, im1, g.tolist(), T["G1"], max_points=len(g))
+        gc = np.array(truth.corrected(g.tolist(), T["G1"], c, T["w"], T["h"]))
         m = os.path.join(d, name + "_m.txt")
         k = run(os.path.join(BIN, "sift_match"), "--ratio", a.ratio, im0, im1, m)
         print("== %s: %s matches (ratio %.2f), %d dense ground-truth matches"

@@ -250,17 +250,14 @@ def test_uncertainty_against_the_corrected_truth():
     """rows_uncertainty_px (the first-order covariance of F, er_fund_robust.h)
     within a factor 2 of the dense rows error after Loop-Zhang, on both
     gt-warped pairs, seeds 1-4, the demo's settings.  The truth is corrected
-    first: its source pairs are vertically misaligned (scripts/truthlib.py
+    first: its source pairs are vertically misaligned (scripts/truth.py
     measures the affine field photometrically; measured c0 = -0.084 / -0.057
     px), an error of the truth larger than F's own on cones, which the
     uncorrected error would attribute to F (cones / moto: raw 0.074-0.078 /
     0.048-0.051 px, corrected 0.023-0.027 / 0.047-0.057; predicted
     0.022-0.027 / 0.035-0.039)."""
     import json
-    import sys
-    from testlib import ROOT
-    sys.path.insert(0, os.path.join(ROOT, "scripts"))
-    import truthlib
+    from epirect import truth
 
     def rows_rms(H0, H1, g):
         return math.sqrt(sum((apply_h(H0, a, b)[1] - apply_h(H1, c, e)[1]) ** 2
@@ -271,9 +268,9 @@ def test_uncertainty_against_the_corrected_truth():
         T = json.load(open(shared("gt-warped", pair, "truth.json")))
         gt = read_matches(shared("gt-warped", pair, "gt_matches.txt"))
         im0, im1 = shared("gt-warped", pair, "im0.png"), shared("gt-warped", pair, "im1.png")
-        c = truthlib.source_field(im0, im1, gt, T["G1"], max_points=len(gt))
+        c = truth.source_field(im0, im1, gt, T["G1"], max_points=len(gt))
         assert abs(c[0]) > 0.03, (pair, c)  # the truth's own error, the reason to correct
-        gc = truthlib.corrected(gt, T["G1"], c, T["w"], T["h"])
+        gc = truth.corrected(gt, T["G1"], c, T["w"], T["h"])
         run("sift_match", im0, im1, f("m.txt"))
         for seed in (1, 2, 3, 4):
             k = kv(run(PROG, "--distortion", "auto", "--lens", f("l.txt"), "--seed", seed, im0, im1,

@@ -26,7 +26,7 @@ void er_fund_params_default(er_fund_params *p)
     p->degenerate_fraction = 0.9;
     p->distortion = ER_DISTORTION_NONE;
     p->robust = 1; /* measured on gt-warped against its corrected truth
-                      (scripts/truthlib.py): 0.025 / 0.033 px against 0.027 /
+                      (demo/epirect/truth.py): 0.025 / 0.033 px against 0.027 /
                       0.049 for the 8-point refit, the same for every seed */
 }
 

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
-"""truthlib - how true the ground truth of ../shared/data/gt-warped is
-(standard library only: the tests use it too).
+"""epirect.truth - how true the ground truth of ../shared/data/gt-warped is
+(standard library only; for the benchmarks and the tests).
 
 gt-warped's pairs are rectified Middlebury pairs (Cones 2003, Motorcycle
 2014) warped by two known homographies G0, G1; the truth assumes that the
@@ -19,12 +19,8 @@ G1 (u, v + c) over the textured true matches (Lucas-Kanade, bicubic
 sampling); corrected() moves the true matches' x1 by it.
 """
 import math
-import os
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                                "demo"))
-from epirect import apply_h, read_png  # noqa: E402
+from .formats import apply_h, read_png
 
 
 def grey(path):
