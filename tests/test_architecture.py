@@ -85,3 +85,27 @@ def test_constants_named_once():
         for m in re.finditer(r"\n[A-Za-z_][\w \*]*?\b(er_\w+)\s*\(([^;{)]*)\)\s*;", strip(s)):
             args = [a for a in m.group(2).split(",") if a.strip() not in ("", "void")]
             assert len(args) <= 6, (os.path.basename(p), m.group(1), len(args))
+
+
+def test_python_layers():
+    """demo/epirect is the one Python library: tests and scripts import it;
+    no test imports a script (nor puts scripts/ on its path), no script
+    imports a test (nor puts tests/ on its path), and the package imports
+    neither."""
+    def sources(folder):
+        return {p: open(p).read() for p in glob.glob(os.path.join(ROOT, folder, "**", "*.py"),
+                                                    recursive=True)}
+    scripts = {os.path.splitext(os.path.basename(p))[0]
+               for p in glob.glob(os.path.join(ROOT, "scripts", "*.py"))}
+    tests = {os.path.splitext(os.path.basename(p))[0]
+             for p in glob.glob(os.path.join(ROOT, "tests", "*.py"))}
+    imported = lambda s: set(re.findall(r"^\s*(?:from|import)\s+(\w+)", s, re.M))  # noqa: E731
+    for folder, banned, path in (("tests", scripts, "scripts"), ("scripts", tests, "tests"),
+                                 ("demo", scripts | tests, "")):
+        assert sources(folder), folder
+        for p, s in sources(folder).items():
+            bad = imported(s) & banned
+            assert not bad, (os.path.relpath(p, ROOT), sorted(bad))
+            if path:
+                assert not re.search(r"sys\.path\.\w+\([^)]*[\"']%s[\"']" % path, s), \
+                    (os.path.relpath(p, ROOT), "puts %s/ on its path" % path)

@@ -12,14 +12,13 @@ import sys
 
 from testlib import DEMO_DATA, ROOT, tmpdir
 
-sys.path.insert(0, os.path.join(ROOT, "scripts"))
-import bench_framing  # noqa: E402
 import epirect  # noqa: E402
+from epirect.survey import measure  # noqa: E402
 
 
 def test_no_inlier_lost_and_robust_disparity():
     d = tmpdir()
-    rows = bench_framing.measure(epirect.Tools(), d)
+    rows = measure(epirect.Tools(), d)
     shutil.rmtree(d)
     assert len(rows) >= 12
     for r in rows:
