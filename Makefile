@@ -33,7 +33,7 @@ CV_LIBS    = -lopencv_features2d -lopencv_imgcodecs -lopencv_core
 CERES_CFLAGS = $(shell pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/include/eigen3)
 CERES_LIBS = -lceres -lglog
 
-# The layers of src/ (README.txt, ARCHITECTURE): lib (numerics and images,
+# The layers of src/ (src/README.txt, ARCHITECTURE): lib (numerics and images,
 # C99, no I/O, no solver), io (PNG, text formats, output files), cli (option
 # parsing, printing, the mains), glue (the C++ behind C headers: OpenCV,
 # Ceres).  Each layer is compiled seeing only the headers it may include:
@@ -90,7 +90,7 @@ HAVE_DEPS := $(shell pkg-config --exists libpng 2>/dev/null && \
 HAVE_TEST_DEPS := $(shell command -v chromium >/dev/null && \
 	$(PYTHON) -c 'import matplotlib' 2>/dev/null && echo yes)
 
-.PHONY: all deps test-deps fuzz-deps demo test figures clean sanitize fuzz $(PROGS)
+.PHONY: all deps test-deps fuzz-deps demo test figures help clean sanitize fuzz $(PROGS)
 
 all: $(PROGS:%=$(BINDIR)/%)
 
@@ -177,6 +177,10 @@ demo: all
 	    --cameras demo/data/chessboard/P1.txt demo/data/chessboard/P2.txt --out demo_output/chessboard
 	@echo "demo results: $(CURDIR)/demo_output/books/index.html"
 	@echo "              $(CURDIR)/demo_output/chessboard/index.html"
+
+# Every executable's reference, generated from its declaration (its --help)
+help: all
+	@for p in $(PROGS); do echo "==== $$p"; $(BINDIR)/$$p --help || exit 1; echo; done
 
 figures: all | test-deps
 	$(PYTHON) scripts/figures.py --out figures

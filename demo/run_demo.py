@@ -50,7 +50,7 @@ UNCALIBRATED = list(epirect.METHODS) + ["polar"]
 ALL_METHODS = UNCALIBRATED + ["calibrated"]
 LINES = 12
 # SIFT's memory grows by about 0.4 GB per megapixel and image: above this
-# budget per image the matches are found on reduced copies (README.txt, LARGE
+# budget per image the matches are found on reduced copies (src/README.txt, LARGE
 # IMAGES, for what it costs in accuracy).
 MATCH_MAX_PIXELS = 3000000
 # The method chains run two at a time (two cores) on inputs up to this size;
@@ -64,14 +64,14 @@ PARALLEL_MAX_PIXELS = 4000000
 # --max-pixels) from display copies of the inputs of at most
 # SOURCE_MAX_PIXELS (to_png --max-pixels), not decoded again from the
 # full-size files.  Sized so that a 24 Mpx run writes at most 60 MB with its
-# full-size pair (README.txt, LARGE IMAGES).
+# full-size pair (src/README.txt, LARGE IMAGES).
 PREVIEW_MAX_PIXELS = 500000
 COMPOSITE_MAX_PIXELS = 1000000
 SOURCE_MAX_PIXELS = 750000
 # The full-size rectified pair (rectified_0.png, rectified_1.png: the
 # product a user downloads) is written for every method when both inputs are
 # at most this size; above, for the recommended method alone (12 Mpx: 20 MB
-# per pair and 3 CPU s; README.txt, LARGE IMAGES): --full-size all for all.
+# per pair and 3 CPU s; src/README.txt, LARGE IMAGES): --full-size all for all.
 FULL_SIZE_ALL_MAX_PIXELS = 4000000
 # ... at zlib level 4 (the Up filter): the file a user keeps, written once;
 # on the 24 Mpx carcassonne pair 14.1 MB and 1.37 s per image against 16.9

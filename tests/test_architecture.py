@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
-"""The layers of src/ (README.txt, ARCHITECTURE): the algorithm library never
+"""The layers of src/ (src/README.txt, ARCHITECTURE): the algorithm library never
 prints, never exits and needs no C++ (nm); each layer includes only the
 layers below it; a plain C program links the library alone (test_lib_plain,
 built with cc and -lm)."""
@@ -109,3 +109,27 @@ def test_python_layers():
             if path:
                 assert not re.search(r"sys\.path\.\w+\([^)]*[\"']%s[\"']" % path, s), \
                     (os.path.relpath(p, ROOT), "puts %s/ on its path" % path)
+
+
+def test_top_level_and_readme():
+    """The repository's top level holds what the project is made of and
+    nothing else (no stray outputs committed); README.txt stays an overview
+    a reader finishes (at most 300 lines) whose table names every
+    executable, and each reference README it points to exists."""
+    p = subprocess.run(["git", "-C", ROOT, "ls-files"], capture_output=True, text=True)
+    if p.returncode != 0:
+        raise Skip("not a git checkout")
+    top = {f.split("/")[0] for f in p.stdout.split()}
+    allowed = {"Makefile", "src", "demo", "scripts", "tests", "ipol_description.json",
+               "README.txt", ".ci", ".ipol", "LICENSE", ".gitignore", ".dockerignore"}
+    assert top <= allowed, sorted(top - allowed)
+    text = open(os.path.join(ROOT, "README.txt")).read()
+    assert text.count("\n") <= 300, text.count("\n")
+    mains = [os.path.splitext(os.path.basename(f))[0]
+             for f in glob.glob(os.path.join(ROOT, "src", "cli", "*.c"))
+             if "int main(" in open(f).read()]
+    assert len(mains) >= 15, mains
+    for name in mains:
+        assert re.search(r"^    %s\s" % name, text, re.M), name
+    for ref in re.findall(r"\b((?:src|demo|scripts)/README\.txt)", text):
+        assert os.path.exists(os.path.join(ROOT, ref)), ref

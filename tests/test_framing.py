@@ -35,7 +35,7 @@ def test_no_inlier_lost_and_robust_disparity():
             # quasi-Euclidean is off its model on gt-warped (principal points
             # off-centre: 0.8 px dense rows error), its disparities with it
             assert r["true_inside"] >= (0.985 if r["method"] == "quasi_euclidean" else 0.99), r
-            # target 1.3; Gluckman-Nayar on cones measures 1.31 (README.txt)
+            # target 1.3; Gluckman-Nayar on cones measures 1.31 (src/README.txt)
             assert r["width_ratio"] <= 1.32, r
 
 

@@ -185,7 +185,7 @@ def test_one_lens_per_image():
     """--distortion each: one lambda per image (coordinate descent from the
     shared one), written to the lens file; on one camera's pair (the
     committed raw rig) both near each other, and auto keeps a simpler model
-    (here none: the rig determines lambda poorly, README.txt)."""
+    (here none: the rig determines lambda poorly, src/README.txt)."""
     from testlib import committed_pair_matches
     d = tmpdir()
     f = lambda n: os.path.join(d, n)  # noqa: E731

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
-"""epirect.formats - the project's formats from Python (README.txt, FILE
+"""epirect.formats - the project's formats from Python (src/README.txt, FILE
 FORMATS): key=value output, matrices, matches, the PNG header; a small PNG
 reader and writer and the homography of a point, for the tests and the
 scripts."""

@@ -2,7 +2,7 @@
 /* rectify_metrics - figures of any pair of rectifying homographies (ours or
  * OpenCV's): rectification error on the inliers, orthogonality, aspect ratio,
  * area ratio, projective distortion, area term, disparity range.
- * Definitions in er_metrics.h and README.txt. */
+ * Definitions in er_metrics.h and src/README.txt. */
 #include <stdio.h>
 #include <stdlib.h>
 

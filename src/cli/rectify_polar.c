@@ -681,7 +681,7 @@ int main(int argc, char **argv)
         "  out0.png, out1.png the rectified images: row i of both is one pair of\n"
         "                     corresponding epipolar half-lines, column j the radius\n"
         "  map0.txt, map1.txt optional: the map back to the originals (format in\n"
-        "                     README.txt: epipole, then theta_i r0_i per row; output\n"
+        "                     src/README.txt: epipole, then theta_i r0_i per row; output\n"
         "                     pixel (i, j) <- e + (r0_i + j) (cos theta_i, sin theta_i))\n"
         "stdout: output_size0=, output_size1=, rows=, min_local_scale= (>= 1: no pixel\n"
         "  compressed), valid_fraction= (of each canvas covered by its image), epipole0=, epipole1=, orientation=, orientation_votes=,\n"

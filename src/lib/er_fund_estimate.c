@@ -21,7 +21,7 @@ void er_fund_params_default(er_fund_params *p)
     p->precision = 0;
     p->ransac_threshold = 0;
     p->seed = 42;
-    p->refine = NULL; /* measured: no gain on gt-warped (README.txt) */
+    p->refine = NULL; /* measured: no gain on gt-warped (src/README.txt) */
     p->check_degenerate = 1;
     p->degenerate_fraction = 0.9;
     p->distortion = ER_DISTORTION_NONE;

@@ -72,7 +72,7 @@ typedef struct {
     uint64_t seed;           /* random seed */
     er_fund_refiner refine;  /* after the 8-point refit, e.g. the Sampson
                                 refinement of glue/er_fund_refine.h (Ceres);
-                                NULL suggested (no gain measured, README.txt) */
+                                NULL suggested (no gain measured, src/README.txt) */
     int check_degenerate;    /* 1: refuse planar / pure-rotation configurations */
     double degenerate_fraction; /* fraction of inliers explained by one
                                    homography above which F is refused (0.9) */
