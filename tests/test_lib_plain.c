@@ -3,11 +3,13 @@
  * (build/liber.a -lm -pthread: no libpng, OpenCV, Ceres or glog; see the
  * Makefile): synthetic matches -> normalized 8-point F -> Loop-Zhang,
  * checked, oriented and framed in one call (er_rectify_pair) -> equal rows;
+ * the calibrated method through the same call (the cameras in in.data);
  * metrics; a refusal; a warp. */
 #include <math.h>
 #include <string.h>
 
 #include "check.h"
+#include "er_calibrated.h"
 #include "er_fundamental.h"
 #include "er_linalg.h"
 #include "er_loop_zhang.h"
@@ -29,6 +31,7 @@ int main(void)
     er_metrics mt;
     double ang[3] = {0.05, -0.1, 0.03}, t[3] = {1, 0.1, 0.05}, H0[9], H1[9], worst = 0;
     int i;
+    memset(&in, 0, sizeof in);
     er_rng_seed(&r, 1);
     synth_make_rig(&g, 700, 720, 640, 480, ang, t);
     synth_matches(m, 60, &g, 640, 480, &r);
@@ -57,6 +60,33 @@ int main(void)
     }
     check(worst < 1e-6 && pr.frame.inliers_outside == 0, "rows differ by %g, %d outside", worst,
           pr.frame.inliers_outside);
+    {   /* the calibrated method, the same call: F of the cameras, exact rows */
+        er_rect_input c = in;
+        er_calib_cameras cams;
+        double Fc[9], dv = 0;
+        cams.P0 = g.P0;
+        cams.P1 = g.P1;
+        cams.opt.paper_typo = 0;
+        cams.opt.du0 = 0;
+        er_calib_fundamental(Fc, g.P0, g.P1);
+        check(er_rect_input_set_F(&c, Fc), "the cameras' F");
+        c.data = &cams;
+        pp.check_inliers = 0;
+        check(er_rectify_pair(&pr, er_rectify_calibrated, &c, &pp, &err) == ER_OK,
+              "calibrated: %s", err.msg);
+        for (i = 0; i < 60; i++) {
+            double u0, v0, u1, v1;
+            er_homog_apply(&u0, &v0, pr.H0, m[i].x0, m[i].y0);
+            er_homog_apply(&u1, &v1, pr.H1, m[i].x1, m[i].y1);
+            dv = fmax(dv, fabs(v0 - v1));
+        }
+        check(dv < 1e-6 && pr.condition < 1e-9, "calibrated: rows differ by %g, condition %g",
+              dv, pr.condition);
+        c.data = NULL; /* no cameras: refused, not a crash */
+        check(er_rectify_pair(&pr, er_rectify_calibrated, &c, &pp, &err) != ER_OK &&
+              strstr(err.msg, "cameras"), "no cameras: %s", err.msg);
+        pp.check_inliers = 1;
+    }
     {   /* the same call refuses an epipole inside image 0, and says so */
         er_rect_input bad = in;
         double e[3] = {300, 200, 1}, F[9], ex[9];

@@ -19,6 +19,7 @@
 #include "er_png.h"
 #include "er_rect_cli.h"
 #include "er_rectify.h"
+#include "er_rectify_pair.h"
 
 #define PROG "rectify_calibrated"
 
@@ -95,8 +96,9 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     er_match *m = NULL;
     int n = 0, k, r = ER_ERR;
     er_frame mode = er_rect_cli_frame(frame);
-    er_frame_options fo;
     er_frame_result fr;
+    er_calib_cameras cams;
+    char warning[sizeof ((er_pair *)0)->warning];
     memset(&in, 0, sizeof in);
     if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
         er_png_read_size(&in.w1, &in.h1, pos[1], err) != ER_OK)
@@ -132,7 +134,7 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     opt.paper_typo = typo;
     opt.du0 = du0;
     {
-        er_calib_rectification cr;
+        er_calib_rectification cr; /* the paper's T_k and Pn_k: --raw's output */
         if (er_calib_rectify(&cr, Po[0], Po[1], &opt, err) != ER_OK)
             goto done;
         memcpy(T[0], cr.T1, sizeof cr.T1);
@@ -143,20 +145,43 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     {
         double Fc[9];
         er_calib_fundamental(Fc, Po[0], Po[1]);
-        er_rect_input_set_F(&in, Fc);
+        if (!er_rect_input_set_F(&in, Fc)) {
+            er_fail(err, ER_ERR, "the cameras' fundamental matrix has no epipoles");
+            goto done;
+        }
     }
     in.m = m;
     in.n = n;
-    fo.mode = mode;
-    fo.max_area_ratio = 4.0;
-    fo.common_offset = 1; /* the new cameras keep one principal point */
+    cams.P0 = Po[0];
+    cams.P1 = Po[1];
+    cams.opt = opt;
+    in.data = &cams;
     memset(&fr, 0, sizeof fr);
-    if (!raw) {
-        if (er_rect_orient(T[0], T[1], &in, err) != ER_OK ||
-            er_rect_frame(T[0], T[1], &fr, &in, &fo, err) != ER_OK)
+    warning[0] = 0;
+    if (!raw) { /* the checks, orientation and framing of every method */
+        er_pair_params pp;
+        er_pair pr;
+        er_pair_params_default(&pp);
+        pp.check_inliers = 0;              /* --matches are only measured */
+        pp.frame.mode = mode;
+        pp.frame.common_offset = 1;        /* the new cameras keep one principal point */
+        if (er_rectify_pair(&pr, er_rectify_calibrated, &in, &pp, err) != ER_OK)
             goto done;
-        for (k = 0; k < 2; k++)
-            mul34(Pn[k], T[k], Po[k]); /* Pn = H Po: same centre, new image frame */
+        for (k = 0; k < 2; k++) {
+            /* Pn = H Po: same centre, new image frame, at the paper's scale
+             * (H is T up to an affine map of the plane and a factor c, read
+             * on their third rows) */
+            const double *H = k ? pr.H1 : pr.H0;
+            const double c = (H[6] * T[k][6] + H[7] * T[k][7] + H[8] * T[k][8]) /
+                             (T[k][6] * T[k][6] + T[k][7] * T[k][7] + T[k][8] * T[k][8]);
+            int i;
+            mul34(Pn[k], H, Po[k]);
+            for (i = 0; i < 12; i++)
+                Pn[k][i] /= c;
+            memcpy(T[k], H, sizeof T[k]);
+        }
+        fr = pr.frame;
+        memcpy(warning, pr.warning, sizeof warning);
     } else {
         fr.W = in.w0;
         fr.H = in.h0;
@@ -180,6 +205,8 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
             printf("%.17g%s", Fn[k], k < 8 ? " " : "\n");
     }
     printf("condition_residual=%.3g\n", er_rect_condition(in.F, T[0], T[1]));
+    if (warning[0]) /* the check of the result: strong distortions are said */
+        printf("warning=%s\n", warning);
     if (er_fund_epipoles(e0, e1, in.F)) {
         char b0[128], b1[128];
         er_epipole_format(b0, sizeof b0, e0);
@@ -243,6 +270,6 @@ int main(int argc, char **argv)
         ER_KEYS_FRAME
         ER_KEYS_RECT_ERRORS
         ER_KEYS_DISPARITY
-        "camera_F condition_residual epipole0 epipole1"};
+        "camera_F condition_residual warning epipole0 epipole1"};
     return er_cli_run(&cli, argc, argv, body, &o);
 }

@@ -174,3 +174,16 @@ void er_calib_fundamental(double *F, const double *P0, const double *P1)
     er_mat3_mul3(F, E, Q1, Q0i);
 }
 
+
+int er_rectify_calibrated(double *H0, double *H1, const er_rect_input *in, er_error *err)
+{
+    const er_calib_cameras *c = in->data;
+    er_calib_rectification r;
+    if (!c || !c->P0 || !c->P1)
+        return er_fail(err, ER_ERR_USAGE, "er_rectify_calibrated: no cameras (in->data)");
+    if (er_calib_rectify(&r, c->P0, c->P1, &c->opt, err) != ER_OK)
+        return ER_ERR;
+    memcpy(H0, r.T1, sizeof r.T1);
+    memcpy(H1, r.T2, sizeof r.T2);
+    return ER_OK;
+}

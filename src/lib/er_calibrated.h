@@ -30,6 +30,7 @@
 #define ER_CALIBRATED_H
 
 #include "er_error.h"
+#include "er_rectify.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -61,6 +62,19 @@ typedef struct {
  * optical axis. */
 int er_calib_rectify(er_calib_rectification *r, const double *Po1, const double *Po2,
                      const er_calib_options *opt, er_error *err);
+
+/* The cameras of a pair, for er_rectify_calibrated (in->data). */
+typedef struct {
+    const double *P0, *P1;   /* 3x4, row-major, of the (undistorted) images */
+    er_calib_options opt;
+} er_calib_cameras;
+
+/* An er_rectifier (er_rectify.h): (H0, H1) = (T1, T2) of er_calib_rectify
+ * for the cameras in->data (an er_calib_cameras); in->F should be their F
+ * (er_calib_fundamental), which these homographies rectify exactly.  With
+ * er_rectify_pair (check_inliers 0), the calibrated pair gets the checks,
+ * orientation and framing of every method. */
+int er_rectify_calibrated(double *H0, double *H1, const er_rect_input *in, er_error *err);
 
 #ifdef __cplusplus
 }

@@ -40,6 +40,9 @@ typedef struct {
                                are undistorted for the framing */
     char *report;           /* NULL, or ER_REPORT_SIZE chars where a method
                                may write extra key=value lines */
+    const void *data;       /* NULL, or what a method needs besides F and the
+                               inliers (er_rectify_calibrated: the cameras,
+                               an er_calib_cameras of er_calibrated.h) */
 } er_rect_input;
 
 #define ER_REPORT_SIZE 1024

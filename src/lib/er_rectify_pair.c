@@ -9,6 +9,7 @@
 
 void er_pair_params_default(er_pair_params *p)
 {
+    p->check_inliers = 1;
     p->margin = 0.02;
     p->exact = 1;
     p->frame.mode = ER_FRAME_VALID;
@@ -40,7 +41,7 @@ static void distortion_warning(er_pair *out, const er_rect_input *in)
 int er_rectify_pair(er_pair *out, er_rectifier method, const er_rect_input *in,
                     const er_pair_params *p, er_error *err)
 {
-    if (er_rect_check_inliers(in->F, in->m, in->n, err) != ER_OK ||
+    if ((p->check_inliers && er_rect_check_inliers(in->F, in->m, in->n, err) != ER_OK) ||
         er_rect_check_epipoles(in, p->margin, err) != ER_OK ||
         method(out->H0, out->H1, in, err) != ER_OK)
         return ER_ERR;

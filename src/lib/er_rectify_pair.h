@@ -2,9 +2,10 @@
 /* er_rectify_pair.h - the rectification of a pair in one call: from F, the
  * inliers and the image sizes (er_rect_input) to the two framed homographies
  * of a method (er_rectifier: er_rectify_hartley, er_rectify_loop_zhang,
- * er_rectify_gluckman, er_rectify_quasi_euclidean, or any other), with the
+ * er_rectify_gluckman, er_rectify_quasi_euclidean, er_rectify_calibrated -
+ * the cameras in in->data -, or any other), with the
  * checks every rectifier program makes:
- *   1. the inliers fit F (er_rect_check_inliers);
+ *   1. the inliers fit F (er_rect_check_inliers), unless check_inliers is 0;
  *   2. no epipole inside an image or within margin diagonals of it
  *      (er_rect_check_epipoles);
  *   3. the method; when it is exact, its homographies must rectify F
@@ -30,6 +31,9 @@ extern "C" {
 #endif
 
 typedef struct {
+    int check_inliers;      /* step 1 (1); 0 for a method that does not use
+                               them (er_rectify_calibrated: its matches are
+                               only measured) */
     double margin;          /* epipoles refused within margin diagonals (0.02) */
     int exact;              /* the method rectifies F exactly: checked (1) */
     er_frame_options frame; /* the framing (valid, area ratio 4, offset free) */
