@@ -76,7 +76,7 @@ INC_ALL  = -Isrc/lib -Isrc/io -Isrc/glue -Isrc/cli
 # ones that need a solver link its glue.
 TESTS = test_png test_io test_cli test_linalg test_reduce test_fundamental test_orsa test_fund_robust test_lens \
         test_rectify test_quasi_euclidean test_calibrated test_warp test_draw test_compose test_parallel test_nn \
-        test_homography test_rng test_metrics test_lib_plain tool_warp
+        test_homography test_rng test_metrics test_lib_plain test_polar_warp tool_warp
 GLUE_test_quasi_euclidean = $(B)/glue/er_ceres_qe.o
 GLUE_test_fundamental = $(B)/glue/er_ceres_refine.o
 

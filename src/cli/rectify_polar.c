@@ -19,12 +19,12 @@
 #include "er_disparity.h"
 #include "er_draw.h"
 #include "er_linalg.h"
-#include "er_parallel.h"
 #include "er_io.h"
 #include "er_lens.h"
 #include "er_png.h"
 #include "er_sgbm.h"
 #include "er_polar.h"
+#include "er_polar_warp.h"
 #include "er_rect_cli.h"
 #include "er_rectify.h"
 #include "er_reduce.h"
@@ -33,156 +33,25 @@
 #define PROG "rectify_polar"
 
 typedef struct {
-    int lines, level, max_rows, source_size[2][2];
+    int lines, level, max_rows, threads, source_size[2][2];
     double composite_max, disparity_max;
     const char *interp, *composite, *disparity, *disparity_preview, *disparity_flow, *lens;
 } opts_t;
 
-/* The frame the polar rows are built in: for image k the undistorted pixels
- * u (er_lens.h; u = x without a lens) minus the offset o[k] that puts the
- * box of the undistorted image at [-0.5, w[k] - 0.5] x [-0.5, h[k] - 0.5]
- * (er_polar.h's domain).  The recorded pixel of a point q: distort(q + o). */
-typedef struct {
-    int on;          /* a lens is given (not both pinhole) */
-    er_lens L[2];
-    double o[2][2];
-    int w[2], h[2];  /* the domains; without a lens, the images' sizes */
-    int rw[2], rh[2]; /* the recorded images' sizes */
-} polar_frame;
-
-/* The box of image k's undistorted border (256 points a side). */
-static void frame_box(polar_frame *f, int k, int w, int h)
-{
-    double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
-    int i, s;
-    for (s = 0; s < 4; s++)
-        for (i = 0; i <= 256; i++) {
-            double t = i / 256.0, x, y, u, v;
-            x = s == 0 ? -0.5 + t * w : s == 1 ? w - 0.5 : s == 2 ? -0.5 + t * w : -0.5;
-            y = s == 0 ? -0.5 : s == 1 ? -0.5 + t * h : s == 2 ? h - 0.5 : -0.5 + t * h;
-            er_lens_undistort(&u, &v, &f->L[k], x, y);
-            x0 = fmin(x0, u);
-            y0 = fmin(y0, v);
-            x1 = fmax(x1, u);
-            y1 = fmax(y1, v);
-        }
-    f->o[k][0] = x0 + 0.5;
-    f->o[k][1] = y0 + 0.5;
-    f->w[k] = (int)ceil(x1 - x0);
-    f->h[k] = (int)ceil(y1 - y0);
-}
-
-/* The recorded pixel (x, y) of the frame point (qx, qy) of image k; 0 when
- * it lies outside the recorded image. */
-static int frame_to_image(const polar_frame *f, int k, double qx, double qy, double *x,
-                          double *y)
-{
-    *x = qx;
-    *y = qy;
-    if (f->on && !er_lens_distort(x, y, &f->L[k], qx + f->o[k][0], qy + f->o[k][1]))
-        return 0;
-    return *x >= -0.5 && *y >= -0.5 && *x <= f->rw[k] - 0.5 && *y <= f->rh[k] - 0.5;
-}
-
-/* The frame point of the recorded pixel (x, y) of image k. */
-static void image_to_frame(const polar_frame *f, int k, double x, double y, double *qx,
-                           double *qy)
-{
-    *qx = x;
-    *qy = y;
-    if (f->on) {
-        er_lens_undistort(qx, qy, &f->L[k], x, y);
-        *qx -= f->o[k][0];
-        *qy -= f->o[k][1];
-    }
-}
-
-/* Rows t, t + nt, ... of output image k (one thread's share). */
-typedef struct {
-    const er_polar *p;
-    const polar_frame *f;
-    const er_image *in;
-    er_canvas *cv;
-    er_interp interp;
-    int k, t, nt;
-    long inside;
-    int fail;
-} rows_job;
-
-/* A row through the lens: sample x of the row at distort(A x + o). */
-static long lens_row(const er_warp_target *t, const rows_job *j, const double *A)
-{
-    er_warp_levels one;
-    long inside = 0;
-    int x, c;
-    memset(&one, 0, sizeof one);
-    one.n = 1;
-    one.level[0] = (er_image *)j->in; /* read only: one level, no anti-aliasing */
-    for (x = 0; x < t->W; x++) {
-        double p[3] = {0, 0, 1};
-        float v[3] = {0, 0, 0};
-        unsigned char *o = t->out + (size_t)3 * x;
-        int in = frame_to_image(j->f, j->k, A[0] * x + A[1], A[2] * x + A[3], &p[0], &p[1]) &&
-                 er_warp_levels_sample(v, &one, p, j->interp, t->fill);
-        for (c = 0; c < 3; c++) {
-            float s = (in ? v[j->in->c == 1 ? 0 : c] : t->fill) + 0.5f;
-            o[c] = (unsigned char)(!(s > 0) ? 0 : s >= 255 ? 255 : (int)s);
-        }
-        inside += in;
-    }
-    return inside;
-}
-
-static void *resample_rows(void *arg)
-{
-    rows_job *j = arg;
-    const er_polar *p = j->p;
-    int W = p->width[j->k], i;
-    for (i = j->t; i < p->rows; i += j->nt) {
-        /* row i: the half-line e + (r0_i + x) (cos theta_i, sin theta_i) */
-        double c = cos(p->theta[j->k][i]), s = sin(p->theta[j->k][i]), r0 = p->r0[j->k][i];
-        int dir = p->dir[j->k];
-        const double A[4] = {dir * c, p->e[j->k][0] + r0 * c, dir * s, p->e[j->k][1] + r0 * s};
-        const er_warp_target row = {j->cv->rgb + (size_t)3 * W * i, 3, NULL, W, 1, 0, 1};
-        long v = j->f->on ? lens_row(&row, j, A) : er_warp_line_to_bytes(&row, j->in, A,
-                                                                         j->interp);
-        if (v < 0)
-            j->fail = 1;
-        else
-            j->inside += v;
-    }
-    return NULL;
-}
-
 /* The resampled image k, with its overlays, into *out (the caller deletes
  * it). */
 static int resample(er_canvas **out, er_image **plain, er_image *in, const er_polar *p,
-                    const polar_frame *f, int k, const er_match *m, int n, const opts_t *o,
+                    const er_polar_frame *f, int k, const er_match *m, int n, const opts_t *o,
                     er_interp interp, double *valid, er_error *err)
 {
     int W = p->width[k], H = p->rows, i;
-    long inside = 0;
     er_canvas *cv = er_canvas_new(W, H, err);
-    rows_job jobs[2];
+    const er_polar_warp_params q = {k, interp, o->threads};
     if (!cv)
         return ER_ERR;
-    for (i = 0; i < 2; i++) { /* two threads: rows of one parity each */
-        jobs[i].p = p;
-        jobs[i].f = f;
-        jobs[i].in = in;
-        jobs[i].cv = cv;
-        jobs[i].interp = interp;
-        jobs[i].k = k;
-        jobs[i].t = i;
-        jobs[i].nt = 2;
-        jobs[i].inside = 0;
-        jobs[i].fail = 0;
-    }
-    er_parallel(resample_rows, jobs, sizeof *jobs, 2);
-    inside = jobs[0].inside + jobs[1].inside;
-    if (jobs[0].fail || jobs[1].fail) {
+    if ((*valid = er_polar_resample(cv, in, p, f, &q, err)) < 0) {
         er_canvas_delete(cv);
-        return er_fail(err, ER_ERR_ALLOC, "out of memory");
+        return ER_ERR;
     }
     if (plain) { /* the matcher's grey copy, before the overlays */
         long q;
@@ -204,7 +73,6 @@ static int resample(er_canvas **out, er_image **plain, er_image *in, const er_po
         if (er_polar_locate(p, k, k ? m[i].x1 : m[i].x0, k ? m[i].y1 : m[i].y0, &rr, &cc))
             er_canvas_cross(cv, cc, rr, 4, ER_INLIER_COLOUR);
     }
-    *valid = (double)inside / ((double)W * H);
     *out = cv;
     return ER_OK;
 }
@@ -234,7 +102,7 @@ done:
     return r;
 }
 
-static int write_map(const char *path, const er_polar *p, const polar_frame *fr, int k,
+static int write_map(const char *path, const er_polar *p, const er_polar_frame *fr, int k,
                      er_error *err)
 {
     er_atomic a;
@@ -257,61 +125,18 @@ static int write_map(const char *path, const er_polar *p, const polar_frame *fr,
     return er_atomic_commit(&a, err);
 }
 
-/* The angle of image 0 at a fractional row. */
-static double theta_at(const er_polar *p, double row)
+/* The figures of the inliers (er_polar_figures_compute). */
+static int figures(const er_polar *p, const er_match *m, int n, double scale0, er_error *err)
 {
-    int i = (int)floor(row);
-    if (i < 0)
-        i = 0;
-    if (i >= p->rows - 1)
-        i = p->rows - 2;
-    return p->theta[0][i] + (row - i) * (p->theta[0][i + 1] - p->theta[0][i]);
-}
-
-/* The inliers in both outputs.  The rectification error of an inlier: the
- * angle between the half-line of x0 and the line paired with that of x1,
- * taken modulo pi (a point within a few pixels of an epipole can fall on
- * the opposite half-line: counted as an orientation conflict), in output
- * rows at x0's row and in pixels of image 0 at x0's radius; the disparity:
- * column of image 1 minus column of image 0. */
-static void figures(const er_polar *p, const er_match *m, int n, double scale0)
-{
-    double s = 0, worst = 0, si = 0;
-    er_match *cols = malloc(sizeof *cols * (size_t)(n ? n : 1));
-    int i, k = 0, conflicts = 0;
-    er_disparity dr;
-    double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    for (i = 0; i < n && cols; i++) {
-        double r0, c0, r1, c1, a0, dt, step, rows, rad;
-        int i0;
-        if (!er_polar_locate(p, 0, m[i].x0, m[i].y0, &r0, &c0) ||
-            !er_polar_locate(p, 1, m[i].x1, m[i].y1, &r1, &c1))
-            continue;
-        a0 = theta_at(p, r0);
-        dt = remainder(a0 - theta_at(p, r1), 2 * ER_PI);
-        if (fabs(dt) > 0.5 * ER_PI) {
-            conflicts++;
-            dt = remainder(dt, ER_PI);
-        }
-        i0 = (int)floor(r0) < p->rows - 1 ? (int)floor(r0) : p->rows - 2;
-        step = fabs(p->theta[0][i0 + 1] - p->theta[0][i0]);
-        rows = step > 0 ? fabs(dt) / step : 0;
-        rad = hypot(m[i].x0 - p->e[0][0], m[i].y0 - p->e[0][1]);
-        s += rows * rows;
-        worst = fmax(worst, rows);
-        si += (sin(dt) * rad) * (sin(dt) * rad);
-        cols[k].x0 = c0;
-        cols[k].y0 = r0;
-        cols[k].x1 = c1;
-        cols[k].y1 = r1;
-        k++;
-    }
-    printf("inliers_located=%d\norientation_conflicts=%d\n", k, conflicts);
-    printf("rect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n", k ? sqrt(s / k) : 0, worst);
-    printf("rect_error_input_rms_px=%.6g\n", k ? scale0 * sqrt(si / k) : 0);
-    if (k && er_disparity_range(&dr, I, I, cols, k) == ER_OK)
-        er_rect_cli_print_disparity(&dr);
-    free(cols);
+    er_polar_figures g;
+    if (er_polar_figures_compute(&g, p, m, n, scale0, err) != ER_OK)
+        return ER_ERR;
+    printf("inliers_located=%d\norientation_conflicts=%d\n", g.located, g.conflicts);
+    printf("rect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n", g.rms_rows, g.max_rows);
+    printf("rect_error_input_rms_px=%.6g\n", g.input_rms_px);
+    if (g.has_disparity)
+        er_rect_cli_print_disparity(&g.disparity);
+    return ER_OK;
 }
 
 /* Reduced copies (--source-size0/1, er_reduce.h): F and the inliers, given
@@ -361,7 +186,7 @@ static int to_copies(double *F, er_match *m, int n, er_image *const *im, const o
  * image 0's pixels. */
 #define POLAR_DISPARITY_MAX_PIXELS 8000000L
 static int polar_disparity(const er_polar *p, er_image *const *plain, const er_match *m,
-                           int n, const polar_frame *fr, const opts_t *o, er_error *err)
+                           int n, const er_polar_frame *fr, const opts_t *o, er_error *err)
 {
     const int Wc = p->width[0] > p->width[1] ? p->width[0] : p->width[1], H = p->rows;
     er_image *g[2] = {NULL, NULL};
@@ -432,11 +257,11 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
             if (in) {
                 *dd = (float)(*dd * sx); /* output columns */
                 er_polar_point(p, 0, row, jf, &x, &y);
-                in = frame_to_image(fr, 0, x, y, &x, &y);
+                in = er_polar_frame_to_image(fr, 0, x, y, &x, &y);
             }
             if (in) {
                 er_polar_point(p, 1, row, jf + *dd, &x, &y);
-                in = frame_to_image(fr, 1, x, y, &x, &y);
+                in = er_polar_frame_to_image(fr, 1, x, y, &x, &y);
             }
             if (!in)
                 *dd = NAN;
@@ -473,14 +298,14 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
                 float *f = uv + 2 * ((size_t)i * sizes[0] + j);
                 double row, col, dv = NAN, x1, y1, qx, qy;
                 f[0] = f[1] = NAN;
-                image_to_frame(fr, 0, j, i, &qx, &qy);
+                er_polar_image_to_frame(fr, 0, j, i, &qx, &qy);
                 if (er_polar_locate(p, 0, qx, qy, &row, &col) && row >= 0 && row <= H - 1)
                     dv = er_disparity_sample(d, Wm, Hm, (col + 0.5) / sx - 0.5,
                                              (row + 0.5) / sy - 0.5);
                 if (!isfinite(dv))
                     continue;
                 er_polar_point(p, 1, (int)floor(row + 0.5), col + dv, &x1, &y1);
-                if (!frame_to_image(fr, 1, x1, y1, &x1, &y1) && fr->on)
+                if (!er_polar_frame_to_image(fr, 1, x1, y1, &x1, &y1) && fr->on)
                     continue; /* (without a lens, as before: the flow as it points) */
                 f[0] = (float)(x1 - j);
                 f[1] = (float)(y1 - i);
@@ -510,44 +335,12 @@ done:
     return r;
 }
 
-/* The frame of the pair (polar_frame): F (x1^T F x0 = 0 in undistorted
- * pixels with a lens) and the inliers into it, F' = T1^T F T0 (u = T q). */
-static void to_frame(polar_frame *f, double *F, er_match *m, int n, er_image *const *im)
-{
-    int k, i;
-    for (k = 0; k < 2; k++) {
-        f->rw[k] = im[k]->w;
-        f->rh[k] = im[k]->h;
-        f->w[k] = im[k]->w;
-        f->h[k] = im[k]->h;
-        f->o[k][0] = f->o[k][1] = 0;
-    }
-    if (!f->on)
-        return;
-    for (k = 0; k < 2; k++)
-        frame_box(f, k, im[k]->w, im[k]->h);
-    for (i = 0; i < n; i++) {
-        image_to_frame(f, 0, m[i].x0, m[i].y0, &m[i].x0, &m[i].y0);
-        image_to_frame(f, 1, m[i].x1, m[i].y1, &m[i].x1, &m[i].y1);
-    }
-    {
-        double T0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, T1[9], T1t[9], G[9];
-        memcpy(T1, T0, sizeof T1);
-        T0[2] = f->o[0][0];
-        T0[5] = f->o[0][1];
-        T1[2] = f->o[1][0];
-        T1[5] = f->o[1][1];
-        er_mat3_transpose(T1t, T1);
-        er_mat3_mul3(G, T1t, F, T0);
-        memcpy(F, G, sizeof G);
-        er_mat3_normalize(F);
-    }
-}
-
 static int run(char **pos, int npos, void *ctx, er_error *err)
 {
     const opts_t *o = ctx;
-    polar_frame fr;
+    er_polar_frame fr;
+    er_lens L[2];
+    int lens_on = 0;
     er_image *im[2] = {NULL, NULL}, *plain[2] = {NULL, NULL};
     er_match *m = NULL;
     er_canvas *cv[2] = {NULL, NULL};
@@ -558,9 +351,9 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     memset(&p, 0, sizeof p);
     memset(&fr, 0, sizeof fr);
     if (o->lens) {
-        if (er_lens_read(fr.L, o->lens, err) != ER_OK)
+        if (er_lens_read(L, o->lens, err) != ER_OK)
             goto done;
-        fr.on = !er_lens_is_pinhole(&fr.L[0]) || !er_lens_is_pinhole(&fr.L[1]);
+        lens_on = !er_lens_is_pinhole(&L[0]) || !er_lens_is_pinhole(&L[1]);
     }
     for (k = 0; k < 2; k++)
         if (er_png_read(&im[k], pos[k], err) != ER_OK)
@@ -570,13 +363,16 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         goto done;
     er_mat3_normalize(F);
     if (er_rect_cli_check_F(F, pos[2], err) != ER_OK ||
-        to_copies(F, m, n, im, o, &scale0, fr.on ? fr.L : NULL, err) != ER_OK)
+        to_copies(F, m, n, im, o, &scale0, lens_on ? L : NULL, err) != ER_OK)
         goto done;
     if ((k = er_matches_check(m, n, im[0]->w, im[0]->h, im[1]->w, im[1]->h)) >= 0) {
         er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[3], k + 1);
         goto done;
     }
-    to_frame(&fr, F, m, n, im);
+    {
+        const int size[2][2] = {{im[0]->w, im[0]->h}, {im[1]->w, im[1]->h}};
+        er_polar_frame_set(&fr, lens_on ? L : NULL, size, F, m, n);
+    }
     if (n > 0 && er_rect_check_inliers(F, m, n, err) != ER_OK)
         goto done;
     {
@@ -585,7 +381,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
             goto done;
     }
     for (k = 0; k < 2; k++) {
-        if (er_warp_prepare(im[k], interp, 2, err) != ER_OK ||
+        if (er_warp_prepare(im[k], interp, o->threads, err) != ER_OK ||
             resample(&cv[k], o->disparity ? &plain[k] : NULL, im[k], &p, &fr, k, m, n, o,
                      interp, &valid[k], err) != ER_OK ||
             er_png_write8(pos[4 + k], cv[k]->rgb, cv[k]->w, cv[k]->h, 3, o->level, err) !=
@@ -615,7 +411,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     printf("epipole0=%.6g %.6g\nepipole1=%.6g %.6g\n", p.e[0][0] + fr.o[0][0],
            p.e[0][1] + fr.o[0][1], p.e[1][0] + fr.o[1][0], p.e[1][1] + fr.o[1][1]);
     printf("orientation=%d\norientation_votes=%d\n", p.sign, p.oriented_by);
-    figures(&p, m, n, scale0);
+    if (figures(&p, m, n, scale0, err) != ER_OK)
+        goto done;
     r = ER_OK;
 done:
     er_polar_free(&p);
@@ -639,6 +436,8 @@ int main(int argc, char **argv)
          "draw N evenly spaced rows (corresponding epipolar lines)", 0},
         {"max-rows", ER_OPT_INT, &o.max_rows, "40000", 2, 1e7, NULL, "R",
          "refuse an output of more than R rows", 0},
+        {"threads", ER_OPT_INT, &o.threads, "2", 1, 16, NULL, "T",
+         "number of threads of the resampling", 0},
         ER_OPT_COMPRESSION(&o.level),
         {"composite", ER_OPT_STRING, &o.composite, NULL, 0, 0, NULL, "FILE",
          "also write the side-by-side composite of the outputs (compose_pair's, from the "

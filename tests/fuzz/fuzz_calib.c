@@ -2,7 +2,9 @@
 /* fuzz_calib - the calibrated path from any bytes: two 3x4 cameras (any
  * doubles, NaN and infinities included) through the compact rectification
  * of seed 001 (er_calib_rectify, the paper's code and its typo), the
- * optical centres and F of the cameras; then OpenCV's distortion model
+ * optical centres and F of the cameras, the whole rectification of
+ * rectify_calibrated (er_rectify_pair with er_rectify_calibrated: checks,
+ * orientation, framing of a 64 x 48 pair); then OpenCV's distortion model
  * (er_lens_opencv: K and 4 to 14 coefficients from the bytes) through
  * distort and the iterative undistort at points of a 64 x 48 image: a
  * result or one error, never a crash, a hang or undefined behaviour. */
@@ -12,6 +14,7 @@
 
 #include "er_calibrated.h"
 #include "er_lens.h"
+#include "er_rectify_pair.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -33,6 +36,25 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (i = 0; i < 2; i++)
         er_calib_centre(c, P[i]);
     er_calib_fundamental(F, P[0], P[1]);
+    {
+        er_rect_input in;
+        er_calib_cameras cams;
+        er_pair_params pp;
+        er_pair pr;
+        memset(&in, 0, sizeof in);
+        in.w0 = in.w1 = 64;
+        in.h0 = in.h1 = 48;
+        cams.P0 = P[0];
+        cams.P1 = P[1];
+        cams.opt = opt;
+        in.data = &cams;
+        er_pair_params_default(&pp);
+        pp.check_inliers = 0;
+        pp.frame.common_offset = 1;
+        pp.frame.mode = (er_frame)((data[0] >> 2) % 3);
+        if (er_rect_input_set_F(&in, F))
+            er_rectify_pair(&pr, er_rectify_calibrated, &in, &pp, &err);
+    }
     /* the lens: fx fy cx cy, then the coefficients, as floats of the bytes */
     n = ncoef[data[0] % 5];
     data++;
