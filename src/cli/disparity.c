@@ -84,8 +84,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
             goto done;
         er_lens_undistort_matches(inl, n, L);
     }
-    if ((r = er_disparity_range(&range, H0, H1, inl, n)) != ER_OK) {
-        er_fail(err, r, "out of memory computing the disparity range");
+    if (er_disparity_range(&range, H0, H1, inl, n, err) != ER_OK) {
         r = ER_ERR;
         goto done;
     }

@@ -29,6 +29,7 @@ static int run(char **pos, const char *frame, double margin, const char *lens,
     er_match *m = NULL;
     er_pair_params pp;
     er_pair pr;
+    er_rect_errors re;
     int r = ER_ERR, bad;
     char report[ER_REPORT_SIZE] = "";
     memset(&in, 0, sizeof in);
@@ -67,12 +68,13 @@ static int run(char **pos, const char *frame, double margin, const char *lens,
         er_fail(err, ER_ERR, "%.200s: %.300s", pos[3], msg);
         goto done;
     }
-    if (er_rectify_pair(&pr, method, &in, &pp, err) != ER_OK)
+    if (er_rectify_pair(&pr, method, &in, &pp, err) != ER_OK ||
+        (in.n > 0 && er_rect_errors_compute(&re, pr.H0, pr.H1, m, in.n, err) != ER_OK))
         goto done;
     if (er_matrix_write(pos[4], pr.H0, 3, 3, err) != ER_OK ||
         er_matrix_write(pos[5], pr.H1, 3, 3, err) != ER_OK)
         goto done;
-    er_rect_cli_print(&pr.frame, pr.H0, pr.H1, m, in.n);
+    er_rect_cli_print(&pr.frame, in.n > 0 ? &re : NULL);
     printf("condition_residual=%.3g\n", pr.condition);
     print_epipole("epipole0", in.e0);
     print_epipole("epipole1", in.e1);
@@ -160,18 +162,15 @@ void er_rect_cli_print_disparity(const er_disparity *d)
     printf("disparity_inside_fraction=%.6g\n", d->inside_fraction);
 }
 
-void er_rect_cli_print(const er_frame_result *f, const double *H0, const double *H1,
-                       const er_match *m, int n)
+void er_rect_cli_print(const er_frame_result *f, const er_rect_errors *e)
 {
     printf("output_size=%d %d\n", f->W, f->H);
     printf("frame_shift_px=%.6g\nframe_scale=%.6g\n", f->shift, f->scale);
     printf("inliers_outside=%d\n", f->inliers_outside);
     printf("valid_fraction=%.4f %.4f\n", f->valid_fraction[0], f->valid_fraction[1]);
-    if (m && n > 0) {
-        er_rect_errors e;
-        er_rect_errors_compute(&e, H0, H1, m, n);
+    if (e) {
         printf("rect_error_mean_px=%.6g\nrect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n",
-               e.err_mean, e.err_rms, e.err_max);
-        er_rect_cli_print_disparity(&e.disp);
+               e->err_mean, e->err_rms, e->err_max);
+        er_rect_cli_print_disparity(&e->disp);
     }
 }

@@ -30,12 +30,12 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
 /* The frame mode named by --frame (full | valid | input). */
 er_frame er_rect_cli_frame(const char *name);
 
-/* key=value lines of a framing and of the errors (m may be NULL):
+/* key=value lines of a framing and of the errors (e may be NULL: no
+ * matches; er_rect_errors_compute, before the outputs are written):
  * output_size=, frame_shift_px=, frame_scale=, inliers_outside=,
  * valid_fraction=, rect_error_*, disparity_min/max (robust),
  * disparity_raw_min/max, disparity_inside_fraction=. */
-void er_rect_cli_print(const er_frame_result *f, const double *H0, const double *H1,
-                       const er_match *m, int n);
+void er_rect_cli_print(const er_frame_result *f, const er_rect_errors *e);
 
 /* The disparity lines alone. */
 void er_rect_cli_print_disparity(const er_disparity *d);

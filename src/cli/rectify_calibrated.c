@@ -98,6 +98,7 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
     er_frame mode = er_rect_cli_frame(frame);
     er_frame_result fr;
     er_calib_cameras cams;
+    er_rect_errors re;
     char warning[sizeof ((er_pair *)0)->warning];
     memset(&in, 0, sizeof in);
     if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
@@ -187,6 +188,8 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
         fr.H = in.h0;
         fr.scale = 1;
     }
+    if (m && n > 0 && er_rect_errors_compute(&re, T[0], T[1], m, n, err) != ER_OK)
+        goto done;
     if (er_matrix_write(pos[4], T[0], 3, 3, err) != ER_OK)
         goto done;
     if (lens_out && er_lens_write(lens_out, L, err) != ER_OK)
@@ -195,7 +198,7 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
         (npos == 8 && (er_matrix_write(pos[6], Pn[0], 3, 4, err) != ER_OK ||
                        er_matrix_write(pos[7], Pn[1], 3, 4, err) != ER_OK)))
         goto done;
-    er_rect_cli_print(&fr, T[0], T[1], m, n);
+    er_rect_cli_print(&fr, m && n > 0 ? &re : NULL);
     {
         double Fn[9];
         memcpy(Fn, in.F, sizeof Fn);

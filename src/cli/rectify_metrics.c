@@ -64,7 +64,10 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         }
         er_lens_undistort_matches(m, n, L);
     }
-    er_rect_errors_compute(&e, H[0], H[1], m, n);
+    if (er_rect_errors_compute(&e, H[0], H[1], m, n, err) != ER_OK) {
+        free(m);
+        return ER_ERR;
+    }
     free(m);
     printf("inliers=%d\n", n);
     printf("rect_error_mean_px=%.6g\nrect_error_rms_px=%.6g\nrect_error_max_px=%.6g\n",

@@ -237,7 +237,8 @@ int er_polar_figures_compute(er_polar_figures *out, const er_polar *p, const er_
     out->located = k;
     out->rms_rows = k ? sqrt(s / k) : 0;
     out->input_rms_px = k ? scale0 * sqrt(si / k) : 0;
-    out->has_disparity = k && er_disparity_range(&out->disparity, I, I, cols, k) == ER_OK;
+    out->has_disparity = k > 0;
+    i = k ? er_disparity_range(&out->disparity, I, I, cols, k, err) : ER_OK;
     free(cols);
-    return ER_OK;
+    return i == ER_OK ? ER_OK : ER_ERR;
 }

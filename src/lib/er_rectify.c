@@ -216,7 +216,7 @@ void er_disparity_of_values(er_disparity *d, double *v, int k)
 }
 
 int er_disparity_range(er_disparity *d, const double *H0, const double *H1,
-                       const er_match *m, int n)
+                       const er_match *m, int n, er_error *err)
 {
     double *v;
     int i, k = 0;
@@ -225,7 +225,7 @@ int er_disparity_range(er_disparity *d, const double *H0, const double *H1,
         return ER_OK;
     v = malloc(sizeof *v * (size_t)n);
     if (!v)
-        return ER_ERR_ALLOC;
+        return er_fail(err, ER_ERR_ALLOC, "out of memory (the disparities of %d inliers)", n);
     for (i = 0; i < n; i++) {
         double u0, v0, u1, v1;
         if (er_homog_apply(&u0, &v0, H0, m[i].x0, m[i].y0) &&
@@ -300,15 +300,18 @@ static int frame_scale(double *const *Hk, const er_rect_input *in, er_error *err
 
 /* Stage 2: image 1 placed so that the robust disparity range of the
  * inliers is centred on 0 (common_offset: no relative move). */
-static double frame_place(double *const *Hk, const er_rect_input *in,
-                          const er_frame_options *o)
+static int frame_place(double *shift, double *const *Hk, const er_rect_input *in,
+                       const er_frame_options *o, er_error *err)
 {
     er_disparity d;
-    if (o->common_offset || in->n == 0 ||
-        er_disparity_range(&d, Hk[0], Hk[1], in->m, in->n) != ER_OK)
-        return 0;
+    *shift = 0;
+    if (o->common_offset || in->n == 0)
+        return ER_OK;
+    if (er_disparity_range(&d, Hk[0], Hk[1], in->m, in->n, err) != ER_OK)
+        return ER_ERR;
     premul(Hk[1], 1, -d.centre, 0);
-    return -d.centre;
+    *shift = -d.centre;
+    return ER_OK;
 }
 
 /* The largest rectangle inside both images (convex) containing the box
@@ -532,15 +535,16 @@ int er_rect_frame(double *H0, double *H1, er_frame_result *res, const er_rect_in
     memset(res, 0, sizeof *res);
     if (frame_scale(Hk, in, err) != ER_OK)
         return ER_ERR;
-    res->shift = frame_place(Hk, in, opt);
+    if (frame_place(&res->shift, Hk, in, opt, err) != ER_OK)
+        return ER_ERR;
     if (frame_window(Hk, &res->W, &res->H, &res->scale, in, opt, err) != ER_OK)
         return ER_ERR;
     frame_figures(res, Hk, in);
     return ER_OK;
 }
 
-void er_rect_errors_compute(er_rect_errors *e, const double *H0, const double *H1,
-                            const er_match *m, int n)
+int er_rect_errors_compute(er_rect_errors *e, const double *H0, const double *H1,
+                           const er_match *m, int n, er_error *err)
 {
     int i;
     double s = 0, s2 = 0;
@@ -559,7 +563,7 @@ void er_rect_errors_compute(er_rect_errors *e, const double *H0, const double *H
         e->err_mean = s / n;
         e->err_rms = sqrt(s2 / n);
     }
-    er_disparity_range(&e->disp, H0, H1, m, n);
+    return er_disparity_range(&e->disp, H0, H1, m, n, err);
 }
 
 static int cmp_match(const void *a, const void *b)

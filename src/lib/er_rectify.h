@@ -103,8 +103,11 @@ typedef struct {
  * polar rectification's, whose disparities are not a homography's. */
 void er_disparity_of_values(er_disparity *d, double *v, int k);
 
+/* The robust range of the n inliers' disparities u1' - u0' through H0, H1
+ * (an inlier that a homography sends to infinity is left out; n = 0: all
+ * zero).  ER_ERR_ALLOC, err set, when out of memory. */
 int er_disparity_range(er_disparity *d, const double *H0, const double *H1,
-                       const er_match *m, int n);
+                       const er_match *m, int n, er_error *err);
 
 /* Framing (shared by all rectifiers), in four stages:
  *   1. scale: one uniform scale for both, the total area of the originals;
@@ -152,8 +155,8 @@ typedef struct {
     er_disparity disp;
 } er_rect_errors;
 
-void er_rect_errors_compute(er_rect_errors *e, const double *H0, const double *H1,
-                            const er_match *m, int n);
+int er_rect_errors_compute(er_rect_errors *e, const double *H0, const double *H1,
+                           const er_match *m, int n, er_error *err);
 
 #ifdef __cplusplus
 }
