@@ -133,3 +133,62 @@ def test_top_level_and_readme():
         assert re.search(r"^    %s\s" % name, text, re.M), name
     for ref in re.findall(r"\b((?:src|demo|scripts)/README\.txt)", text):
         assert os.path.exists(os.path.join(ROOT, ref)), ref
+
+
+# Numbers written in more than one source file that are not one quantity:
+# each a coincidence of values (what it is in each place), reviewed once.
+# Any other number written in two files must be named once and used by name.
+_COINCIDENT = {
+    "0.01": "the --band minimum, the scale ratio of er_warp, ORSA's epsilon, a QE bound",
+    "0.8": "the ratio test's default, the ZNCC bound, Gauss-Legendre nodes' digits",
+    "10000": "option ranges, ORSA's samples",
+    "11": "bit shifts of the RNG, percentages and digits in comments",
+    "12.0": "the variance of a uniform variable (Loop-Zhang's moments, the area term)",
+    "128": "SIFT's descriptor length against text buffer sizes",
+    "14": "OpenCV's 14 coefficients against a column of the usage text",
+    "15": "tolerances 1e-15 and polynomial coefficients",
+    "160": "the Sport pair's shift against a colour and a framing sample count",
+    "180": "degrees in a half turn",
+    "1e-10": "relative singular-value thresholds of two different solvers",
+    "27": "the cubic's discriminant against an RNG shift",
+    "31": "equation numbers, SGBM's largest block, an RNG shift",
+    "4.0": "the area-ratio limit, a line length, the Cauchy scale's factor",
+    "4096": "read chunks against path buffers",
+    "500": "iteration caps of different solvers, the escapes' half reserve",
+    "512": "message buffers",
+    "54": "the cubic's constant, an offset into a Jacobian, PNG chunk sizes",
+    "60": "sweeps of Jacobi SVD and other iteration caps, seconds of a stale file",
+    "80": "the usage text's width, a search's iterations, milliseconds in a comment",
+    "81": "a 9 x 9 matrix of entries",
+    "8192": "buffer sizes",
+}
+
+
+def test_no_unnamed_shared_numbers():
+    """No number is written in two source files without a name (a #define
+    is a name): the ones that are (outside 0-10 and a few round values) are
+    coincidences of
+    different quantities, listed above with what they are; a new one fails
+    here until it is named once (er_constants.h, or the header of its
+    concept) or listed, and a listed one that is no longer shared fails
+    too."""
+    sources = {p: open(p).read() for p in glob.glob(os.path.join(ROOT, "src", "*", "*.[ch]")) +
+               glob.glob(os.path.join(ROOT, "src", "*", "*.cpp"))}
+    strip = lambda s: re.sub(r'"(?:\\.|[^"\\])*"', '""',  # noqa: E731
+                             re.sub(r"/\*.*?\*/|//[^\n]*", "", s, flags=re.S))
+    round_values = {"0.5", "1.0", "2.0", "0.0", "3.0", "0.25", "0.1", "255", "256", "10", "12", "16",
+                    "20", "24", "30", "32", "64", "100", "1000", "1e6", "1e9", "1e-3", "1e-6",
+                    "1e-9", "1e-12", "1e-300"}
+    where = {}
+    for p, s in sources.items():
+        body = re.sub(r"^\s*#\s*define[^\n]*", "", strip(s), flags=re.M)  # names
+        for m in re.finditer(r"(?<![\w.])(\d+\.\d*(?:e[-+]?\d+)?|\d+e[-+]?\d+|\d{2,})(?![\w.])",
+                             body):
+            v = m.group(1)
+            if v not in round_values:
+                where.setdefault(v, set()).add(os.path.basename(p))
+    shared = {v: sorted(f) for v, f in where.items() if len(f) > 1}
+    unnamed = {v: f for v, f in shared.items() if v not in _COINCIDENT}
+    assert not unnamed, unnamed
+    stale = sorted(v for v in _COINCIDENT if v not in shared)  # the list stays current
+    assert not stale, stale

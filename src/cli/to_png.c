@@ -27,7 +27,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     (void)npos;
     if (er_decode_image(&im, pos[0], err) != ER_OK)
         return ER_ERR;
-    er_reduce_size(im->w, im->h, o->max_pixels > 0 ? o->max_pixels : 1e18, &w, &h);
+    er_reduce_size(im->w, im->h, o->max_pixels > 0 ? o->max_pixels : ER_REDUCE_NO_LIMIT, &w, &h);
     if ((w == im->w && h == im->h) || (red = er_reduce(im, w, h, err)) != NULL)
         rc = er_png_write(pos[1], red ? red : im, o->level, err);
     if (rc == ER_OK)

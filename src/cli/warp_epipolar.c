@@ -33,7 +33,7 @@ typedef struct {
 /* Larger crosses on large images. */
 static int cross_size(const er_canvas *cv)
 {
-    return cv->w > 1200 || cv->h > 1200 ? 6 : 4;
+    return er_canvas_cross_size(cv->w, cv->h);
 }
 
 /* What one run holds, stage to stage. */
@@ -151,7 +151,7 @@ static int stage_warp(warp_run *r, er_error *err)
         const er_image *src = r->in;
         double S[9];
         er_reduce_size(r->in->w, r->in->h, o->original_max_pixels > 0 ? o->original_max_pixels
-                       : 1e18, &w, &h);
+                       : ER_REDUCE_NO_LIMIT, &w, &h);
         er_reduce_matrix(S, r->in->w, r->in->h, w, h);
         er_mat3_inverse(r->Ro, S);
         if ((w != r->in->w || h != r->in->h) && !(src = red = er_reduce(r->in, w, h, err)))
@@ -214,7 +214,7 @@ static int stage_plain(warp_run *r, er_error *err)
     long i, n = (long)r->W * r->Hh;
     if (!o->plain)
         return ER_OK;
-    er_reduce_size(r->W, r->Hh, o->plain_max_pixels > 0 ? o->plain_max_pixels : 1e18, &w, &h);
+    er_reduce_size(r->W, r->Hh, o->plain_max_pixels > 0 ? o->plain_max_pixels : ER_REDUCE_NO_LIMIT, &w, &h);
     if (w == r->W && h == r->Hh)
         return r->cv ? er_png_write8(o->plain, r->cv->rgb, r->W, r->Hh, 3, o->level, err)
                      : er_png_write8(o->plain, r->grey, r->W, r->Hh, 1, o->level, err);

@@ -97,7 +97,7 @@ void er_compose_lines(er_canvas *cv, int n)
 void er_compose_matches(er_canvas *cv, const er_compose_layout *L, const er_match *m, int nm,
                         const er_match *inl, int ni)
 {
-    int k, r = cv->w > 2400 || cv->h > 1200 ? 6 : 4;
+    int k, r = er_canvas_cross_size((cv->w + 1) / 2, cv->h); /* per image: two side by side */
     for (k = 0; k < 2; k++) {
         const double sx = L->sx[k], sy = L->sy[k];
         const double H[9] = {1 / sx, 0, L->x0[k] + 0.5 / sx - 0.5, 0, 1 / sy, 0.5 / sy - 0.5,

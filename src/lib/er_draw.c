@@ -191,3 +191,8 @@ void er_canvas_matches(er_canvas *cv, const double *H, const er_match_list *all,
         er_canvas_cross(cv, u, v, r, is_in ? ER_INLIER_COLOUR : ER_OUTLIER_COLOUR);
     }
 }
+
+int er_canvas_cross_size(int w, int h)
+{
+    return w > ER_DRAW_LARGE_PX || h > ER_DRAW_LARGE_PX ? 6 : 4;
+}

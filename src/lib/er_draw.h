@@ -43,6 +43,11 @@ void er_canvas_line(er_canvas *cv, double x0, double y0, double x1, double y1,
 void er_canvas_hline(er_canvas *cv, double a, double b, double c,
                      const unsigned char *colour);
 
+/* The half-size of the crosses on an image of w x h pixels: 6 above 1200
+ * px a side, else 4 (ER_DRAW_LARGE_PX). */
+#define ER_DRAW_LARGE_PX 1200
+int er_canvas_cross_size(int w, int h);
+
 /* A cross (+) of half-size r pixels centred at (x, y), with a black outline
  * so that it shows on any background. */
 void er_canvas_cross(er_canvas *cv, double x, double y, int r,

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "er_constants.h"
+
 void er_reduce_size(int w, int h, double max_pixels, int *w_out, int *h_out)
 {
     double s;
@@ -87,7 +89,8 @@ static void apply_taps(float *out, long os, const float *p, long ps, int n, cons
 er_image *er_reduce(const er_image *im, int w_out, int h_out, er_error *err)
 {
     double sx = (double)im->w / w_out, sy = (double)im->h / h_out;
-    double gx = sx > 1 ? 0.8 * sqrt(sx * sx - 1) : 0, gy = sy > 1 ? 0.8 * sqrt(sy * sy - 1) : 0;
+    double gx = sx > 1 ? ER_PREFILTER_SIGMA * sqrt(sx * sx - 1) : 0,
+           gy = sy > 1 ? ER_PREFILTER_SIGMA * sqrt(sy * sy - 1) : 0;
     taps_t tx = {0, 0, NULL, NULL}, ty = {0, 0, NULL, NULL};
     er_image *tmp = NULL, *out;
     int y, k, c = im->c, ok;

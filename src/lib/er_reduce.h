@@ -27,6 +27,9 @@ extern "C" {
  * w x h itself when it fits. */
 void er_reduce_size(int w, int h, double max_pixels, int *w_out, int *h_out);
 
+/* A budget no image reaches (ER_IMAGE_MAX_PIXELS is 1e8): no reduction. */
+#define ER_REDUCE_NO_LIMIT 1e18
+
 /* A new image: im reduced to w_out x h_out (each at most im's size).  When the
  * size is im's own, an exact copy.  Owned by the caller. */
 er_image *er_reduce(const er_image *im, int w_out, int h_out, er_error *err);

@@ -413,8 +413,8 @@ static double row_max_scale(const double *Hi, int W, int y)
 {
     double smax = 0;
     int i;
-    for (i = 0; i <= 32; i++) {
-        double ls = local_scale(Hi, (W - 1) * (double)i / 32.0, y);
+    for (i = 0; i <= ER_WARP_SCALE_GRID; i++) {
+        double ls = local_scale(Hi, (W - 1) * (double)i / ER_WARP_SCALE_GRID, y);
         smax = isfinite(ls) ? fmax(smax, ls) : HUGE_VAL;
     }
     return smax;
@@ -777,9 +777,10 @@ void er_warp_scale_range(const double *Hi, int W, int H, double *smin, double *s
     int i, j;
     *smin = HUGE_VAL;
     *smax = 0;
-    for (j = 0; j <= 32; j++)
-        for (i = 0; i <= 32; i++) {
-            double ls = local_scale(Hi, (W - 1) * (double)i / 32.0, (H - 1) * (double)j / 32.0);
+    for (j = 0; j <= ER_WARP_SCALE_GRID; j++)
+        for (i = 0; i <= ER_WARP_SCALE_GRID; i++) {
+            double ls = local_scale(Hi, (W - 1) * (double)i / ER_WARP_SCALE_GRID,
+                                    (H - 1) * (double)j / ER_WARP_SCALE_GRID);
             *smax = isfinite(ls) ? fmax(*smax, ls) : HUGE_VAL;
             *smin = isfinite(ls) ? fmin(*smin, ls) : *smin;
         }

@@ -33,6 +33,10 @@
  * sample, sigma = 0.8 sqrt(s^2 - 1) <= 0.3 px; and the margin under it at
  * which a 33 x 33 grid of an output's local scales lets the whole output,
  * or a row, skip the test (a homography's scale varies smoothly). */
+/* The local scale of a map is sampled on a grid of (ER_WARP_SCALE_GRID +
+ * 1)^2 output points (33 x 33; a row: 33 points): the levels' range and the
+ * anti-aliasing's per-row decision (er_warp.c, er_warp_lens.c). */
+#define ER_WARP_SCALE_GRID 32
 #define ER_WARP_AA_SCALE 1.068
 #define ER_WARP_AA_SKIP_SCALE 1.06
 

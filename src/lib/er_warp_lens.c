@@ -49,9 +49,10 @@ void er_warp_lens_scale_range(const double *Hi, const er_lens *L, int W, int H, 
     int i, j;
     *smin = HUGE_VAL;
     *smax = 0;
-    for (j = 0; j <= 32; j++)
-        for (i = 0; i <= 32; i++) {
-            double s = lens_scale(Hi, L, (W - 1) * i / 32.0, (H - 1) * j / 32.0);
+    for (j = 0; j <= ER_WARP_SCALE_GRID; j++)
+        for (i = 0; i <= ER_WARP_SCALE_GRID; i++) {
+            double s = lens_scale(Hi, L, (W - 1) * i / (double)ER_WARP_SCALE_GRID,
+                                  (H - 1) * j / (double)ER_WARP_SCALE_GRID);
             if (s > 0 && s < *smin)
                 *smin = s;
             if (s > *smax)

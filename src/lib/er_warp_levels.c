@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "er_constants.h"
 #include "er_parallel.h"
 
 /* One thread's part of next_level(): output rows [y0, y1). */
@@ -158,7 +159,7 @@ static er_image *next_level(const er_image *src, double sigma, int step, int nth
 static er_image *pyramid_level(const er_image *src, int k, double *prev, int nthreads,
                                er_error *err)
 {
-    double s = pow(2.0, 0.5 * k), want = 0.8 * sqrt(s * s - 1), f = ldexp(1.0, (k - 1) / 2);
+    double s = pow(2.0, 0.5 * k), want = ER_PREFILTER_SIGMA * sqrt(s * s - 1), f = ldexp(1.0, (k - 1) / 2);
     double add2 = want * want - *prev * *prev;
     int decimate = k / 2 > (k - 1) / 2;
     *prev = want;
@@ -193,7 +194,7 @@ int er_warp_levels_build(er_warp_levels *L, er_image *in, er_interp interp,
     if (max_scale > ER_WARP_AA_SCALE && isfinite(max_scale)) {
         /* the blur of IPOL's rule over the shrunk pixels: nearly uniform
          * (within 0.1 px of octave o's pixels)? */
-        double lo = fmax(min_scale, ER_WARP_AA_SCALE), s_lo = 0.8 * sqrt(lo * lo - 1);
+        double lo = fmax(min_scale, ER_WARP_AA_SCALE), s_lo = ER_PREFILTER_SIGMA * sqrt(lo * lo - 1);
         double s_hi = 0.8 * sqrt(max_scale * max_scale - 1);
         int o = (int)floor(log2(lo));
         o = o < 0 ? 0 : o > ER_WARP_LEVELS / 2 - 1 ? ER_WARP_LEVELS / 2 - 1 : o;
