@@ -3,13 +3,13 @@
 """Large photos: what matching on reduced copies costs in accuracy, and the
 demo's time and memory on a 6000x4000 pair.
 
-    python3 scripts/bench_large.py [--mpx 12 24] [--budget 3e6] [--full-upto 12]
+    python3 scripts/bench_large.py [--mpx 12 24] [--budget 3e6] [--full-upto 7]
                                    [--demo-only | --no-demo]   (numpy)
 
 Accuracy: each pair of ../shared/data/gt-warped is upsampled (bicubic, the
 pixel-centre convention) to about MPX megapixels; its dense ground-truth
-matches are scaled the same way.  sift_match at full size (up to --full-upto
-Mpx: it needs ~0.4 GB per Mpx and image) and with --max-pixels BUDGET, then
+matches are scaled the same way.  sift_match at full size (up to --full-upto,
+at most SIFT's 7 Mpx: 0.25 GB per Mpx and image) and with --max-pixels BUDGET, then
 orsa_fundamental and rectify_loop_zhang: the dense vertical error RMS (in
 pixels of the upsampled image, and divided by the zoom, in pixels of the
 original pair), matches, inliers, sift_match's wall time and peak memory.
@@ -143,7 +143,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--mpx", type=float, nargs="+", default=[12, 24])
     ap.add_argument("--budget", type=float, default=3e6)
-    ap.add_argument("--full-upto", type=float, default=12)
+    ap.add_argument("--full-upto", type=float, default=7)
     ap.add_argument("--demo-only", action="store_true")
     ap.add_argument("--no-demo", action="store_true")
     a = ap.parse_args()

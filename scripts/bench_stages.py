@@ -16,7 +16,7 @@ pixel centres) to each size in Mpx.  For each size:
     0.8, findFundamentalMat (RANSAC, 1 px), stereoRectifyUncalibrated,
     warpPerspective and imwrite twice; its CPU per stage and its peak;
   - both matching at the demo's size (copies of at most 3 Mpx, INTER_AREA
-    for OpenCV) and at full size (up to SIFT's limit, 12 Mpx per image);
+    for OpenCV) and at full size (up to SIFT's limit, 7 Mpx per image);
     the ratios ours / OpenCV of CPU and peak.
 
 Medians over --repeat runs.
@@ -38,7 +38,7 @@ BOOKS = [os.path.join(ROOT, "demo", "data", "books", n) for n in ("left.png", "r
 CARC = [os.path.join(ROOT, "..", "shared", "data", "ipol-orsa", "carcassonne%d.jpg" % k)
         for k in (1, 2)]
 MATCH_MAX_PIXELS = 3000000   # run_demo.py's
-SIFT_MAX_PIXELS = 12000000   # er_sift.h's
+SIFT_MAX_PIXELS = 7000000   # er_sift.h's
 
 CV_SCRIPT = r'''
 import resource, sys, time

@@ -320,11 +320,14 @@ def test_hostile_images():
     run("warp_epipolar", bombs, I, os.path.join(d, "o.png"), check=0)
     assert time.time() - t < 0.5, time.time() - t
     os.remove(os.path.join(d, "o.png"))
-    # a header declaring 6000x4000: sift_match refuses before decoding
-    huge = os.path.join(d, "huge.png")
-    write_png(huge, 2, 2, [0] * 4, declared=(6000, 4000))
-    p = run("sift_match", huge, huge, os.path.join(d, "m.txt"))
-    assert_error(p, "sift_match", part="use --max-pixels")
+    # headers declaring 6000x4000 and 3000x2400 (7.2 Mpx, over SIFT's 7 Mpx:
+    # its scale space would take over 2 GB): sift_match refuses before
+    # decoding
+    for wh in ((6000, 4000), (3000, 2400)):
+        huge = os.path.join(d, "huge.png")
+        write_png(huge, 2, 2, [0] * 4, declared=wh)
+        p = run("sift_match", huge, huge, os.path.join(d, "m.txt"))
+        assert_error(p, "sift_match", part="use --max-pixels")
 
 
 def test_stdout_write_error_fails_the_run():

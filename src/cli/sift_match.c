@@ -130,8 +130,9 @@ static int run(const char *in0, const char *in1, const char *out, double ratio,
         er_reduce_size(w, h, max_pixels, &wr, &hr);
         if ((double)wr * hr > ER_SIFT_MAX_PIXELS)
             return er_fail(err, ER_ERR, "%s: %dx%d is %.1f Mpx; SIFT runs on at most %.0f Mpx "
-                           "per image (about 0.4 GB per Mpx): use --max-pixels", in[k], wr, hr,
-                           (double)wr * hr / 1e6, ER_SIFT_MAX_PIXELS / 1e6);
+                           "per image (its scale space takes 0.25 GB per Mpx): use "
+                           "--max-pixels", in[k], wr, hr, (double)wr * hr / 1e6,
+                           ER_SIFT_MAX_PIXELS / 1e6);
     }
     for (k = 0; k < 2; k++)
         if (!(g[k] = load_grey(in[k], max_pixels, &sx[k], &sy[k], err)))

@@ -19,11 +19,13 @@
 extern "C" {
 #endif
 
-/* Largest image SIFT is run on, in pixels: OpenCV's SIFT needs about 0.4 GB
- * per megapixel (its scale space in float), so 12 Mpx per image is about
- * 5 GB for a pair.  Larger images are matched on reduced copies
- * (sift_match --max-pixels, er_reduce.h). */
-#define ER_SIFT_MAX_PIXELS 12000000L
+/* Largest image SIFT is run on, in pixels: OpenCV's SIFT takes about 0.25
+ * GB per megapixel (its scale space in float, from the doubled image; the
+ * two images detected one after the other), so that sift_match stays under
+ * 2 GB for any input at this size (measured: 1.82 GB at 7 Mpx, 2.93 GB at
+ * 12).  Larger images are matched on reduced copies (sift_match
+ * --max-pixels, er_reduce.h). */
+#define ER_SIFT_MAX_PIXELS 7000000L
 
 /* Detect SIFT keypoints of a grey image (1 channel, values in [0, 255]) and
  * compute their descriptors.  max_features: 0 for all, else the strongest
