@@ -201,13 +201,14 @@ sanitize: | test-deps
 # libFuzzer harnesses (tests/fuzz/, clang) over the PNG reader, the text
 # readers, the option parser, the warp (any homography and size) and the
 # rectifiers and the F pipeline (any F and matches), the calibrated path
-# (any cameras, OpenCV lenses), each for FUZZ_SECONDS
+# (any cameras, OpenCV lenses), the output checks and commit (aliasing
+# paths, with oracles), each for FUZZ_SECONDS
 # from its seed corpus; the coverage reached is printed.
 FUZZ_SECONDS ?= 20
 FUZZ_CC ?= clang-14
 FUZZ_LIB_SRC = $(wildcard src/lib/*.c) src/io/er_io.c src/io/er_png.c src/io/er_outputs.c \
                src/cli/er_cli.c
-FUZZERS = fuzz_png fuzz_text fuzz_cli fuzz_warp fuzz_rect fuzz_calib
+FUZZERS = fuzz_png fuzz_text fuzz_cli fuzz_warp fuzz_rect fuzz_calib fuzz_outputs
 HAVE_FUZZ_DEPS := $(shell test -f /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a && command -v $(FUZZ_CC) >/dev/null && echo yes)
 fuzz-deps:
 ifneq ($(HAVE_FUZZ_DEPS),yes)
