@@ -228,10 +228,23 @@ fuzz: $(FUZZERS:%=build/fuzz/%)
 	        tail -1 | sed 's/cov: \([0-9]*\) ft: \([0-9]*\)/\1 edges, \2 features/')"; \
 	done
 
-build/fuzz/%: tests/fuzz/%.c tests/fuzz/fuzz_common.h $(FUZZ_LIB_SRC) src/*/*.h | fuzz-deps
+# libpng from its source with the fuzzer's coverage (tests/fuzz/build_libpng.sh:
+# Debian 12's 1.6.39 from the Debian archive, checked by SHA-256); without it
+# (no network), the system's libpng, uninstrumented
+FUZZ_PNG_URL = http://deb.debian.org/debian/pool/main/libp/libpng1.6/libpng1.6_1.6.39.orig.tar.gz
+FUZZ_PNG_SHA256 = a00e9d2f2f664186e4202db9299397f851aea71b36a35e74910b8820e380d441
+FUZZ_PNG = build/fuzz/libpng
+$(FUZZ_PNG)/stamp: tests/fuzz/build_libpng.sh | fuzz-deps
+	sh tests/fuzz/build_libpng.sh $(FUZZ_PNG) $(FUZZ_PNG_URL) $(FUZZ_PNG_SHA256) $(FUZZ_CC)
+	touch $@
+
+build/fuzz/%: tests/fuzz/%.c tests/fuzz/fuzz_common.h $(FUZZ_LIB_SRC) src/*/*.h $(FUZZ_PNG)/stamp \
+              | fuzz-deps
 	@mkdir -p build/fuzz
-	$(FUZZ_CC) -g -O1 -fsanitize=fuzzer,address,undefined $(PNG_CFLAGS) $(INC_ALL) $< \
-	    $(FUZZ_LIB_SRC) $(PNG_LIBS) -lz -pthread -o $@
+	if [ -f $(FUZZ_PNG)/libpng.a ]; then png_i="-I$(FUZZ_PNG)/src"; png_l="$(FUZZ_PNG)/libpng.a -lm"; \
+	else png_i="$(PNG_CFLAGS)"; png_l="$(PNG_LIBS)"; fi; \
+	$(FUZZ_CC) -g -O1 -fsanitize=fuzzer,address,undefined $$png_i $(INC_ALL) $< \
+	    $(FUZZ_LIB_SRC) $$png_l -lz -pthread -o $@
 
 clean:
 	rm -rf build bin
