@@ -5,7 +5,7 @@ lens distortion not removed; ../shared and tests/data carry only 01 and 06):
 rows error of the 54 chessboard corners after each pipeline, on pairs the
 project was not tuned on.
 
-    /tmp/cvenv/bin/python scripts/bench_raw_rig.py [--data DIR] [--seed S]
+    /tmp/cvenv/bin/python scripts/bench_raw_rig.py [--data DIR] [--demo]
 
 DIR holds leftNN.jpg / rightNN.jpg (default: Debian's opencv-doc,
 /usr/share/doc/opencv-doc/examples/data: `apt-get install opencv-doc`).
@@ -15,7 +15,8 @@ rectify_loop_zhang), the lens estimated with F (--distortion auto, shared,
 each, with --lens through the rectifier), F's predicted rows error at the
 corners (what the demo's verdict reads), and the calibrated ones with the
 rig's calibration (tests/data/chess-raw/intrinsics.yml, extrinsics.yml):
-rectify_calibrated and OpenCV's stereoRectify + undistortPoints.
+rectify_calibrated and OpenCV's stereoRectify + undistortPoints; with
+--demo, the demo's recommendation and its verdict on the pair.
 """
 import argparse
 import os
@@ -49,9 +50,30 @@ def rms(text):
     return text.split()[1] if text.startswith("RMS") else "failed"
 
 
+def demo_verdict(ims, d):
+    """The demo's recommendation on the pair (uncalibrated): method and level."""
+    import json
+    import shutil
+    import subprocess
+    out = os.path.join(d, "demo")
+    shutil.rmtree(out, ignore_errors=True)
+    subprocess.run([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), ims[0], ims[1],
+                    "--out", out], capture_output=True, text=True)
+    try:
+        s = json.load(open(os.path.join(out, "summary.json")))
+    except (OSError, ValueError):
+        return "demo failed"
+    rec = s.get("recommendation") or {}
+    if not rec.get("method"):
+        return "none recommended"
+    return "%s (%s)" % (rec["method"], s["methods"][rec["method"]]["verdict"]["level"])
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--data", default="/usr/share/doc/opencv-doc/examples/data")
+    ap.add_argument("--demo", action="store_true",
+                    help="also the demo's verdict: its recommended method and level")
     a = ap.parse_args()
     try:
         import cv2
@@ -63,8 +85,9 @@ def main():
         return 1
     print("corner rows RMS (px) after Loop-Zhang; lambda of the shared lens; F's predicted "
           "rows error at the image corners")
-    print("%-4s %8s %8s %8s %8s %9s %8s %9s %9s" % ("pair", "pinhole", "auto", "shared", "each",
-                                                  "lambda", "pred.", "calib.", "OpenCV"))
+    print("%-4s %8s %8s %8s %8s %9s %8s %9s %9s%s" % ("pair", "pinhole", "auto", "shared", "each",
+                                                    "lambda", "pred.", "calib.", "OpenCV",
+                                                    "  demo's verdict" if a.demo else ""))
     with tempfile.TemporaryDirectory() as d:
         f = lambda n: os.path.join(d, n)  # noqa: E731
         for k in PAIRS:
@@ -94,9 +117,10 @@ def main():
                 f("C0.txt"), f("C1.txt"))
             cal = calibrated_rows(g, f("C0.txt"), f("C1.txt"), f("CL.txt"), ims[0], ims[1])
             ocv = opencv_calibrated(CALIB, g)
-            print("%-4s %8s %8s %8s %8s %9.4f %8.2f %9s %9s" % (
-                k, row[0], row[1], row[2], row[3], float(lam), float(pred), rms(cal), rms(ocv)),
-                flush=True)
+            verdict = "  " + demo_verdict(ims, d) if a.demo else ""
+            print("%-4s %8s %8s %8s %8s %9.4f %8.2f %9s %9s%s" % (
+                k, row[0], row[1], row[2], row[3], float(lam), float(pred), rms(cal), rms(ocv),
+                verdict), flush=True)
     return 0
 
 
