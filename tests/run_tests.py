@@ -59,7 +59,13 @@ def run_all(only):
         name = os.path.splitext(os.path.basename(path))[0]
         spec = importlib.util.spec_from_file_location(name, path)
         mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
+        try:
+            spec.loader.exec_module(mod)
+        except ImportError as e:  # a module this Python lacks: the file's tests skip
+            def missing(e=e):
+                raise testlib.Skip("needs the Python module %s (%s)" % (e.name, e))
+            tests.append(("%s.*" % name, missing))
+            continue
         for fname in sorted(dir(mod)):
             if fname.startswith("test_") and callable(getattr(mod, fname)):
                 tests.append(("%s.%s" % (name, fname), getattr(mod, fname)))

@@ -1,13 +1,17 @@
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
-"""The layers of src/ (src/README.txt, ARCHITECTURE): the algorithm library never
-prints, never exits and needs no C++ (nm); each layer includes only the
-layers below it; a plain C program links the library alone (test_lib_plain,
-built with cc and -lm)."""
+"""The architecture (src/README.txt, ARCHITECTURE): the algorithm library
+never prints, never exits and needs no C++ (nm); each layer includes only
+the layers below it; a plain C program links the library alone
+(test_lib_plain, built with cc and -lm); numbers are named once and public
+calls take at most 6 parameters; the Python layers (tests and scripts use
+demo/epirect, never each other); the top level and README.txt; the test
+runner's skip of a missing module."""
 import glob
 import os
 import re
 import shutil
 import subprocess
+import sys
 
 from testlib import BUILD, ROOT, Skip
 
@@ -192,3 +196,26 @@ def test_no_unnamed_shared_numbers():
     assert not unnamed, unnamed
     stale = sorted(v for v in _COINCIDENT if v not in shared)  # the list stays current
     assert not stale, stale
+
+
+def test_runner_skips_a_missing_module():
+    """A test file that needs a module this Python lacks (numpy on a bare
+    python3) makes its tests skip with the module's name; the runner does
+    not crash, and the suite still passes."""
+    from testlib import tmpdir
+    d = tmpdir()
+    os.makedirs(os.path.join(d, "tests"))
+    for f in ("run_tests.py", "testlib.py"):
+        shutil.copy(os.path.join(ROOT, "tests", f), os.path.join(d, "tests", f))
+    os.symlink(os.path.join(ROOT, "demo"), os.path.join(d, "demo"))
+    with open(os.path.join(d, "tests", "test_fake.py"), "w") as fh:
+        fh.write("import no_such_module_of_er\n\n\ndef test_x():\n    pass\n")
+    with open(os.path.join(d, "tests", "test_fine.py"), "w") as fh:
+        fh.write("def test_y():\n    assert 1 + 1 == 2\n")
+    env = dict(os.environ, ER_BUILD=os.path.join(d, "build"))
+    p = subprocess.run([sys.executable, os.path.join(d, "tests", "run_tests.py")],
+                       capture_output=True, text=True, env=env, timeout=120)
+    shutil.rmtree(d)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "SKIP test_fake.*" in p.stdout and "no_such_module_of_er" in p.stdout, p.stdout
+    assert "PASS test_fine.test_y" in p.stdout and "1 passed, 0 failed" in p.stdout, p.stdout

@@ -59,7 +59,7 @@ void er_polar_image_to_frame(const er_polar_frame *f, int k, double x, double y,
 typedef struct {
     int k;            /* which image: 0 or 1 */
     er_interp interp; /* the warp's kernels (er_warp.h); in prepared for it */
-    int threads;      /* rows shared among this many threads (rectify_polar: 2) */
+    int threads;      /* rows shared among this many threads, 1 to 16 (rectify_polar: 2) */
 } er_polar_warp_params;
 
 /* Output image q->k of p (p->width[k] x p->rows, RGB bytes, cv of that size)
