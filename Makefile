@@ -215,11 +215,14 @@ ifneq ($(HAVE_FUZZ_DEPS),yes)
 	sh scripts/install_deps.sh --fuzz
 endif
 
+# (ASan's quarantine of freed memory at 64 MB: the harnesses free large
+# images at every run, and the fuzzer's RSS limit counts the quarantine)
 fuzz: $(FUZZERS:%=build/fuzz/%)
 	@for f in $(FUZZERS); do \
 	    mkdir -p build/fuzz/corpus_$$f; \
 	    echo "fuzz: $$f for $(FUZZ_SECONDS) s"; \
-	    if ! build/fuzz/$$f -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	    if ! ASAN_OPTIONS=quarantine_size_mb=64 build/fuzz/$$f -max_total_time=$(FUZZ_SECONDS) \
+	        -timeout=10 -rss_limit_mb=2048 \
 	        -print_final_stats=1 -artifact_prefix=build/fuzz/$$f- \
 	        build/fuzz/corpus_$$f tests/fuzz/corpus_$$f > build/fuzz/$$f.log 2>&1; then \
 	        tail -40 build/fuzz/$$f.log; echo "fuzz: $$f FAILED"; exit 1; fi; \

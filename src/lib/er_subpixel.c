@@ -86,22 +86,21 @@ int er_subpixel_frames(er_keypoint *k0, er_keypoint *k1, const er_match *m, int 
 
 /* Keys' cubic convolution kernel, a = -0.5 (R. Keys, IEEE TASSP 29(6),
  * 1981): the weights of the taps -1, 0, 1, 2 at the fraction t in [0, 1),
- * and their derivatives in t. */
+ * and their derivatives in t.  The taps lie at distances t + 1, t, 1 - t and
+ * 2 - t: the outer piece (1 <= |s| < 2) for the first and last, the inner
+ * one (|s| <= 1) for the middle two, the derivative's sign that of s. */
 static void keys(double *w, double *dw, double t)
 {
     const double a = -0.5;
+    const double s[4] = {t + 1, t, 1 - t, 2 - t};
     int k;
-    for (k = 0; k < 4; k++) {
-        double s = t - (k - 1), as = fabs(s), sg = s < 0 ? -1 : 1;
-        if (as <= 1) {
-            w[k] = ((a + 2) * as - (a + 3)) * as * as + 1;
-            dw[k] = sg * (3 * (a + 2) * as - 2 * (a + 3)) * as;
-        } else if (as < 2) {
-            w[k] = ((a * as - 5 * a) * as + 8 * a) * as - 4 * a;
-            dw[k] = sg * ((3 * a * as - 10 * a) * as + 8 * a);
-        } else {
-            w[k] = dw[k] = 0;
-        }
+    for (k = 0; k < 4; k += 3) { /* outer: ((a s - 5 a) s + 8 a) s - 4 a */
+        w[k] = ((a * s[k] - 5 * a) * s[k] + 8 * a) * s[k] - 4 * a;
+        dw[k] = (k ? -1 : 1) * ((3 * a * s[k] - 10 * a) * s[k] + 8 * a);
+    }
+    for (k = 1; k < 3; k++) { /* inner: ((a + 2) s - (a + 3)) s^2 + 1 */
+        w[k] = ((a + 2) * s[k] - (a + 3)) * s[k] * s[k] + 1;
+        dw[k] = (k == 1 ? 1 : -1) * (3 * (a + 2) * s[k] - 2 * (a + 3)) * s[k];
     }
 }
 
