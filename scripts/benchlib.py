@@ -25,12 +25,8 @@ def _tools():
 
 
 def as_png(src, dst):
-    """src at dst as a PNG: copied when it is one, else converted by to_png."""
-    if src.endswith(".png"):
-        shutil.copyfile(src, dst)
-    else:
-        _tools().to_png(src, dst)
-    return dst
+    """src at dst as a PNG (epirect.Tools.as_png)."""
+    return _tools().as_png(src, dst)
 
 
 def run(*args):

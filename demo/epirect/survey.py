@@ -8,7 +8,6 @@ of the true disparities inside the range and the ratio of its width to their
 tests/test_framing.py pins what is stable."""
 import math
 import os
-import shutil
 
 from .formats import apply_h, floats, read_matches, read_matrix
 from .tools import METHODS, ROOT, ToolError
@@ -44,14 +43,6 @@ def quantile(v, q):
     return v[-1] if i >= len(v) - 1 else v[i] + (r - i) * (v[i + 1] - v[i])
 
 
-def _as_png(t, src, dst):
-    if src.endswith(".png"):
-        shutil.copyfile(src, dst)
-    else:
-        t.to_png(src, dst)
-    return dst
-
-
 def _dense(row, H0, H1, dense):
     A, B = read_matrix(H0), read_matrix(H1)
     dv, disp = 0, []
@@ -70,7 +61,7 @@ def measure(t, d):
     """One row (a dict) per pair x method x framing; t an epirect.Tools, d a work folder."""
     rows = []
     for name, a, b, ratio, gt in pairs():
-        ims = [_as_png(t, src, os.path.join(d, "in%d.png" % k)) for k, src in enumerate((a, b))]
+        ims = [t.as_png(src, os.path.join(d, "in%d.png" % k)) for k, src in enumerate((a, b))]
         m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "i.txt"))
         t.sift_match(ims[0], ims[1], m, ratio=ratio)
         try:

@@ -181,3 +181,12 @@ class Tools:
 
     def to_png(self, src, out, **options):
         return self.call("to_png", src, out, **options)
+
+    def as_png(self, src, dst):
+        """src at dst as a PNG: copied when it is one, else converted by to_png."""
+        if src.endswith(".png"):
+            import shutil
+            shutil.copyfile(src, dst)
+        else:
+            self.to_png(src, dst)
+        return dst

@@ -241,7 +241,8 @@ int main(int argc, char **argv)
          "with --guided: the band around the epipolar line, pixels", 0},
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
          "match on copies reduced to at most P pixels (Gaussian prefilter), the match "
-         "coordinates taken back to the full images (0 = full size)", 0},
+         "coordinates taken back to the full images (0 = full size, at most 7 Mpx per image: "
+         "SIFT's memory, ER_SIFT_MAX_PIXELS)", 0},
     };
     const er_cli cli = {
         PROG, "im0.png im1.png matches.txt",
