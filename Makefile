@@ -114,7 +114,7 @@ $(B)/lib/%.o: src/lib/%.c | deps
 # coordinate, prefilter and blur loops (scripts/bench_warp.py: bicubic 0.22
 # -> 0.18 s at 12 Mpx); the same IEEE arithmetic (no -ffast-math, no
 # contraction under -std=c99)
-$(B)/lib/er_warp.o $(B)/lib/er_warp_levels.o: CFLAGS += -O3
+$(B)/lib/er_warp.o $(B)/lib/er_warp_levels.o $(B)/lib/er_subpixel.o: CFLAGS += -O3
 
 $(B)/io/%.o: src/io/%.c | deps
 	@mkdir -p $(@D)

@@ -135,6 +135,16 @@ static void roundtrip(int ctype, int depth, int interlace, int trns)
         unsigned v = (unsigned)lround(im->data[5] * 257.0);
         check(v == val(5, 0, 0, 16), "16-bit exact %u", v);
     }
+    {   /* er_png_read_grey: er_image_grey of the image, bit for bit */
+        er_image *g = er_image_grey(im, &err), *gr = NULL;
+        check(er_png_read_grey(&gr, p, &err) == ER_OK, "read grey: %s", err.msg);
+        check(g && gr && gr->w == w && gr->h == h && gr->c == 1 &&
+                  memcmp(g->data, gr->data, sizeof *g->data * w * h) == 0,
+              "ctype %d depth %d interlace %d: er_png_read_grey differs", ctype, depth,
+              interlace);
+        er_image_delete(g);
+        er_image_delete(gr);
+    }
     er_image_delete(im);
 }
 

@@ -117,6 +117,67 @@ static void test_wide(void)
         }
 }
 
+/* A colour image resampled gives, byte for byte, its three channels
+ * resampled as grey images: the colour kernels (three sums in the lanes of
+ * one vector, er_warp.c) do each channel's operations in the grey kernels'
+ * order; with and without the levels' anti-aliasing (a rotation with a
+ * zoom-out), every interpolation. */
+static void test_colour_is_three_greys(void)
+{
+    er_error err;
+    const int w = 131, h = 57;
+    const double Hinv[9] = {1.2 * 0.96, -1.2 * 0.28, 30.3, 1.2 * 0.28, 1.2 * 0.96, -12.7,
+                            1e-4, -2e-4, 1};
+    int k, aa;
+    for (k = 0; k < 3; k++)
+        for (aa = 0; aa < 2; aa++) {
+            er_interp it = k == 0 ? ER_INTERP_BILINEAR : k == 1 ? ER_INTERP_BICUBIC : ER_INTERP_SPLINE;
+            er_image *rgb = er_image_new(w, h, 3, &err), *g[3];
+            unsigned char *out = malloc((size_t)w * h * 3), *go = malloc((size_t)w * h);
+            er_warp_levels L, Lg;
+            size_t i;
+            int q, bad = 0;
+            for (i = 0; i < (size_t)w * h * 3; i++) /* channels unlike each other */
+                rgb->data[i] = (float)(((i * 40503u) >> (i % 3)) % 251) + 0.25f * (float)(i % 3);
+            check(!aa || er_warp_levels_build(&L, rgb, it, (const double[2]){1.0, 1.6}, 2,
+                                              &err) == ER_OK, "levels");
+            er_warp_prepare(rgb, it, 2, &err);
+            if (aa)
+                er_warp_levels_to_bytes(&(er_warp_target){out, 3, NULL, w, h, 7, 2}, &L, Hinv,
+                                        it, NULL);
+            else
+                er_warp_to_bytes(&(er_warp_target){out, 3, NULL, w, h, 7, 2}, rgb, Hinv, it, 0,
+                                 NULL);
+            for (q = 0; q < 3; q++) {
+                g[q] = er_image_new(w, h, 1, &err);
+                for (i = 0; i < (size_t)w * h; i++) /* the colour image before its prefilter */
+                    g[q]->data[i] = (float)((((3 * i + q) * 40503u) >> ((3 * i + q) % 3)) % 251) +
+                                    0.25f * (float)q;
+                check(!aa || er_warp_levels_build(&Lg, g[q], it, (const double[2]){1.0, 1.6}, 2,
+                                                  &err) == ER_OK, "levels");
+                er_warp_prepare(g[q], it, 2, &err);
+                if (aa)
+                    er_warp_levels_to_bytes(&(er_warp_target){go, 1, NULL, w, h, 7, 2}, &Lg,
+                                            Hinv, it, NULL);
+                else
+                    er_warp_to_bytes(&(er_warp_target){go, 1, NULL, w, h, 7, 2}, g[q], Hinv, it,
+                                     0, NULL);
+                for (i = 0; i < (size_t)w * h; i++)
+                    bad += out[3 * i + q] != go[i];
+                if (aa)
+                    er_warp_levels_free(&Lg);
+                er_image_delete(g[q]);
+            }
+            check(bad == 0, "interp %d, levels %d: the colour image differs from its channels "
+                  "resampled alone in %d samples", k, aa, bad);
+            if (aa)
+                er_warp_levels_free(&L);
+            er_image_delete(rgb);
+            free(out);
+            free(go);
+        }
+}
+
 /* The choice of er_warp_levels_build: one level, blurred by the mean of
  * the blurs needed, for a nearly uniform zoom-out (by 1.30 to 1.31: 0.66
  * px, within 0.1 px; by 2.5: at the resolution of octave 1), the pyramid for
@@ -279,6 +340,7 @@ int main(void)
               mx[0]);
         er_image_delete(im);
     }
+    test_colour_is_three_greys();
     test_spline_threads();
     test_wide();
     test_level_choice();

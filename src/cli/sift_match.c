@@ -28,13 +28,9 @@
 static er_image *load_grey(const char *path, double max_pixels, double *sx, double *sy,
                            er_error *err)
 {
-    er_image *im = NULL, *g, *r;
+    er_image *g = NULL, *r;
     int w, h;
-    if (er_png_read(&im, path, err) != ER_OK)
-        return NULL;
-    g = er_image_grey(im, err);
-    er_image_delete(im);
-    if (!g)
+    if (er_png_read_grey(&g, path, err) != ER_OK)
         return NULL;
     er_reduce_size(g->w, g->h, max_pixels, &w, &h);
     *sx = (double)g->w / w;

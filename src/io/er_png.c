@@ -124,7 +124,39 @@ int er_png_read_size(int *w, int *h, const char *path, er_error *err)
     return ER_OK;
 }
 
-int er_png_read(er_image **out, const char *path, er_error *err)
+/* One decoded row r (depth 8 or 16, c samples per pixel) into d: the
+ * samples on the 8-bit scale, or with grey their grey level as
+ * er_image_grey computes it (the same float operations). */
+static void convert_row(float *d, const png_byte *r, png_uint_32 w, int c, int depth, int grey)
+{
+    png_uint_32 x, n = w * (png_uint_32)c;
+    if (grey && c == 3) {
+        for (x = 0; x < w; x++, r += 3 * (depth / 8)) {
+            float p0, p1, p2;
+            if (depth == 8) {
+                p0 = (float)r[0];
+                p1 = (float)r[1];
+                p2 = (float)r[2];
+            } else {
+                p0 = (float)((r[0] << 8) | r[1]) / 257.0f;
+                p1 = (float)((r[2] << 8) | r[3]) / 257.0f;
+                p2 = (float)((r[4] << 8) | r[5]) / 257.0f;
+            }
+            d[x] = 0.299f * p0 + 0.587f * p1 + 0.114f * p2;
+        }
+    } else if (depth == 8) {
+        for (x = 0; x < n; x++)
+            d[x] = (float)r[x];
+    } else {
+        for (x = 0; x < n; x++)
+            d[x] = (float)((r[2 * x] << 8) | r[2 * x + 1]) / 257.0f;
+    }
+}
+
+/* er_png_read and er_png_read_grey.  A progressive (non-interlaced) file
+ * is decoded row by row into the image, without a copy of the whole file's
+ * samples; an interlaced one needs them all (its passes). */
+static int read_png(er_image **out, const char *path, int grey, er_error *err)
 {
     png_structp png;
     png_infop info;
@@ -134,8 +166,8 @@ int er_png_read(er_image **out, const char *path, er_error *err)
     png_bytep volatile pix = NULL;
     er_image *volatile im = NULL;
     FILE *f;
-    png_uint_32 w, h, x, y;
-    int depth, ctype, nc, c;
+    png_uint_32 w, h, y;
+    int depth, ctype, nc, c, interlaced;
     size_t rowbytes;
 
     *out = NULL;
@@ -160,7 +192,7 @@ int er_png_read(er_image **out, const char *path, er_error *err)
     /* Normalise to 8 or 16 bits, grey or RGB, without alpha. */
     png_set_expand(png); /* palette -> RGB, grey < 8 bits -> 8, tRNS -> alpha */
     png_set_strip_alpha(png);
-    png_set_interlace_handling(png);
+    interlaced = png_set_interlace_handling(png) > 1;
     png_read_update_info(png, info);
     depth = png_get_bit_depth(png, info);
     ctype = png_get_color_type(png, info);
@@ -170,11 +202,11 @@ int er_png_read(er_image **out, const char *path, er_error *err)
         end_read(&png, &info, f);
         return er_fail(err, ER_ERR, "%s: unsupported PNG layout", path);
     }
-    im = er_image_new((int)w, (int)h, c, err);
+    im = er_image_new((int)w, (int)h, grey ? 1 : c, err);
     rowbytes = png_get_rowbytes(png, info);
     if (im) {
-        pix = malloc(rowbytes * h);
-        rows = malloc(h * sizeof *rows);
+        pix = malloc(rowbytes * (interlaced ? h : 1));
+        rows = malloc((interlaced ? h : 1) * sizeof *rows);
     }
     if (!im || !pix || !rows) {
         end_read(&png, &info, f);
@@ -183,26 +215,33 @@ int er_png_read(er_image **out, const char *path, er_error *err)
         er_image_delete(im);
         return er_fail(err, ER_ERR_ALLOC, "%s: out of memory", path);
     }
-    for (y = 0; y < h; y++)
-        rows[y] = pix + y * rowbytes;
-    png_read_image(png, rows);
-    png_read_end(png, NULL);
-    for (y = 0; y < h; y++) {
-        const png_byte *r = rows[y];
-        float *d = im->data + (size_t)y * w * c;
-        if (depth == 8) {
-            for (x = 0; x < w * (png_uint_32)c; x++)
-                d[x] = (float)r[x];
-        } else {
-            for (x = 0; x < w * (png_uint_32)c; x++)
-                d[x] = (float)((r[2 * x] << 8) | r[2 * x + 1]) / 257.0f;
-        }
+    if (interlaced) {
+        for (y = 0; y < h; y++)
+            rows[y] = pix + y * rowbytes;
+        png_read_image(png, rows);
     }
+    for (y = 0; y < h; y++) {
+        if (!interlaced)
+            png_read_row(png, pix, NULL);
+        convert_row(im->data + (size_t)y * w * im->c, interlaced ? rows[y] : pix, w, c,
+                    depth, grey);
+    }
+    png_read_end(png, NULL);
     end_read(&png, &info, f);
     free(rows);
     free(pix);
     *out = im;
     return ER_OK;
+}
+
+int er_png_read(er_image **out, const char *path, er_error *err)
+{
+    return read_png(out, path, 0, err);
+}
+
+int er_png_read_grey(er_image **out, const char *path, er_error *err)
+{
+    return read_png(out, path, 1, err);
 }
 
 /* Write w x h x c (1 or 3) samples of 'depth' bits (8 or 16, then

@@ -26,6 +26,11 @@
 /* Read path into a new image (*out, owned by the caller). */
 int er_png_read(er_image **out, const char *path, er_error *err);
 
+/* Read path as er_png_read does, then er_image_grey, without the colour
+ * image: the same grey image (the same float operations), a third of the
+ * memory. */
+int er_png_read_grey(er_image **out, const char *path, er_error *err);
+
 /* Read only the header: width and height (checked against the limit). */
 int er_png_read_size(int *w, int *h, const char *path, er_error *err);
 

@@ -89,7 +89,7 @@ int er_subpixel_frames(er_keypoint *k0, er_keypoint *k1, const er_match *m, int 
  * and their derivatives in t.  The taps lie at distances t + 1, t, 1 - t and
  * 2 - t: the outer piece (1 <= |s| < 2) for the first and last, the inner
  * one (|s| <= 1) for the middle two, the derivative's sign that of s. */
-static void keys(double *w, double *dw, double t)
+static inline void keys(double *w, double *dw, double t)
 {
     const double a = -0.5;
     const double s[4] = {t + 1, t, 1 - t, 2 - t};
@@ -105,9 +105,15 @@ static void keys(double *w, double *dw, double t)
 }
 
 /* The value of a grey image at (u, v) and its gradient (gu, gv). */
-static double sample(const er_image *im, double u, double v, double *gu, double *gv)
+static inline int ifloor(double u) /* floor, |u| < 2^31; no libm call */
 {
-    int iu = (int)floor(u), iv = (int)floor(v), i, j;
+    int i = (int)u;
+    return i - (u < i);
+}
+
+static inline double sample(const er_image *im, double u, double v, double *gu, double *gv)
+{
+    int iu = ifloor(u), iv = ifloor(v), i, j;
     double wu[4], dwu[4], wv[4], dwv[4], val = 0, du = 0, dv = 0;
     const int inside = iu >= 1 && iv >= 1 && iu + 2 < im->w && iv + 2 < im->h;
     keys(wu, dwu, u - iu);

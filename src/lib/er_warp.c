@@ -19,6 +19,17 @@
 #define ER_SPECIALISE static inline
 #endif
 
+/* GCC's and Clang's vector extension: four floats, one per lane.  The
+ * three-channel kernels below run their three sums in three lanes; each
+ * lane does the scalar code's operations in the scalar code's order (ISO C
+ * mode: no contraction into FMA), so the values are the same, bit for bit. */
+#if defined(__GNUC__)
+#define ER_WARP_V4 1
+typedef float er_v4 __attribute__((vector_size(16)));
+#else
+#define ER_WARP_V4 0
+#endif
+
 /* B-spline prefilter (causal + anticausal recursions, for each pole z, with
  * mirror boundaries; Unser 1999, Box 2) of m lines of n samples side by
  * side: sample i of line j at p[i * stride + j].  A row of c channels is c
@@ -436,10 +447,12 @@ ER_SPECIALISE void tap_weights(float *wu, float *wv, double tu, double tv,
     }
 }
 
-/* The interpolated value from the taps at p (rows rs apart) into a[0 .. 2]. */
+/* The interpolated value from the taps at p (rows rs apart) into a[0 .. 2].
+ * lane_safe: one float may be read past the last tap (not the image's
+ * last sample). */
 ER_SPECIALISE void accumulate(float *a, const float *p, size_t rs, const float *wu,
                               const float *wv, double tu, double tv, const er_interp interp,
-                              const int c)
+                              const int c, int lane_safe)
 {
     const int n = interp == ER_INTERP_BILINEAR ? 2 : interp == ER_INTERP_BICUBIC ? 4 : 6;
     float a0 = 0, a1 = 0, a2 = 0;
@@ -455,6 +468,21 @@ ER_SPECIALISE void accumulate(float *a, const float *p, size_t rs, const float *
             a1 = t1 + fv * (b1 - t1);
             a2 = t2 + fv * (b2 - t2);
         }
+    } else if (ER_WARP_V4 && c == 3 && lane_safe) {
+#if ER_WARP_V4
+        er_v4 acc = {0, 0, 0, 0};
+        for (j = 0; j < n; j++, p += rs) {
+            er_v4 r = {0, 0, 0, 0}, q;
+            for (i = 0; i < n; i++) {
+                memcpy(&q, p + 3 * i, sizeof q); /* lane 3: the next sample, unused */
+                r += wu[i] * q;
+            }
+            acc += wv[j] * r;
+        }
+        a0 = acc[0];
+        a1 = acc[1];
+        a2 = acc[2];
+#endif
     } else {
         for (j = 0; j < n; j++, p += rs) {
             float r0 = 0, r1 = 0, r2 = 0;
@@ -487,6 +515,15 @@ ER_SPECIALISE int taps_inside(int iu, int iv, int w, int h, const er_interp inte
     return iu + off >= 0 && iu + off + n <= w && iv + off >= 0 && iv + off + n <= h;
 }
 
+/* Whether the last tap of (iu, iv) (inside) is not the image's last pixel:
+ * then a read of one float past its last sample stays in the image. */
+ER_SPECIALISE int taps_not_last(int iu, int iv, int w, int h, const er_interp interp)
+{
+    const int n = interp == ER_INTERP_BILINEAR ? 2 : interp == ER_INTERP_BICUBIC ? 4 : 6;
+    const int off = interp == ER_INTERP_BILINEAR ? 0 : interp == ER_INTERP_BICUBIC ? -1 : -2;
+    return iu + off + n < w || iv + off + n < h;
+}
+
 /* The first tap of (iu, iv) in an image of c channels. */
 ER_SPECIALISE const float *first_tap(const er_image *in, int iu, int iv,
                                      const er_interp interp, const int c)
@@ -508,7 +545,7 @@ ER_SPECIALISE void kernel_at(float *a, const er_image *in, double u, double v, i
     }
     tap_weights(wu, wv, tu, tv, interp);
     accumulate(a, first_tap(in, iu, iv, interp, c), (size_t)c * in->w, wu, wv, tu, tv, interp,
-               c);
+               c, taps_not_last(iu, iv, in->w, in->h, interp));
 }
 
 ER_SPECIALISE void kernel(float *a, const er_image *in, double u, double v,
@@ -533,9 +570,9 @@ ER_SPECIALISE void kernel_pair(float *a, float *b, const er_image *in0, const er
     }
     tap_weights(wu, wv, tu, tv, interp);
     accumulate(a, first_tap(in0, iu, iv, interp, c), (size_t)c * in0->w, wu, wv, tu, tv, interp,
-               c);
+               c, taps_not_last(iu, iv, in0->w, in0->h, interp));
     accumulate(b, first_tap(in1, iu, iv, interp, c), (size_t)c * in1->w, wu, wv, tu, tv, interp,
-               c);
+               c, taps_not_last(iu, iv, in1->w, in1->h, interp));
 }
 
 /* Output pixels x0 .. x1 - 1 of row y (x1 - x0 <= ER_TILE), straight to
