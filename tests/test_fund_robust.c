@@ -2,7 +2,9 @@
 /* test_fund_robust - er_fund_robust.h on synthetic rigs: the robust fit
  * beats the 8-point fit of noisy matches, one match 20 px off moves F by
  * less than the noise does, and the predicted rows error agrees with the
- * measured one within a factor 3 (the noise model holds here). */
+ * measured one within a factor 3 (the noise model holds here); with lenses
+ * free, the joint fit finds the division lenses the matches were recorded
+ * through (one shared lambda, or one per image) from a wrong start. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -10,6 +12,7 @@
 #include "check.h"
 #include "er_fund_robust.h"
 #include "er_fundamental.h"
+#include "er_lens.h"
 #include "er_linalg.h"
 #include "er_rng.h"
 #include "synth.h"
@@ -31,6 +34,61 @@ static double line_gap(const double *F, const synth_rig *g, er_rng *rng)
         s += d1 * d1;
     }
     return sqrt(s / 441);
+}
+
+/* Matches of a rig recorded through division lenses of lambdas l0, l1
+ * (er_lens_distort of the pinhole projections), noise SIGMA; the joint fit
+ * from lambda = 0 and the pinhole 8-point F (shared: one lambda, l0 = l1)
+ * recovers them within 0.01 and F's rows within the noise. */
+static void test_joint_lens(er_rng *rng, double l0, double l1, int shared_lambda)
+{
+    synth_rig g;
+    double ang[3] = {0.05, -0.08, 0.02}, t[3] = {1, 0.1, 0.05}, F[9];
+    er_match m[N];
+    unsigned char inl[N];
+    er_lens L[2], T[2];
+    er_fund_robust_params p;
+    er_fund_robust_result r;
+    er_error err;
+    int n = 0;
+    synth_make_rig(&g, 700, 700, 640, 480, ang, t);
+    er_lens_init(&T[0], 640, 480, l0);
+    er_lens_init(&T[1], 640, 480, l1);
+    er_lens_init(&L[0], 640, 480, 0);
+    er_lens_init(&L[1], 640, 480, 0);
+    while (n < N) {
+        er_match q;
+        synth_matches(&q, 1, &g, 640, 480, rng);
+        if (!er_lens_distort(&m[n].x0, &m[n].y0, &T[0], q.x0, q.y0) ||
+            !er_lens_distort(&m[n].x1, &m[n].y1, &T[1], q.x1, q.y1))
+            continue;
+        m[n].x0 += SIGMA * er_rng_normal(rng);
+        m[n].y0 += SIGMA * er_rng_normal(rng);
+        m[n].x1 += SIGMA * er_rng_normal(rng);
+        m[n].y1 += SIGMA * er_rng_normal(rng);
+        inl[n++] = 1;
+    }
+    check(er_fund_8point(F, m, N, 1, NULL) == ER_OK, "8-point");
+    er_fund_robust_params_default(&p);
+    p.iterations = 50;
+    {
+        const er_fund_robust_data data = {m, N, inl, 640, 480, L, shared_lambda ? 1 : 2};
+        check(er_fund_robust(F, &r, &data, &p, &err) == ER_OK, "joint fit: %s", err.msg);
+    }
+    check(fabs(r.lambda[0] - l0) < 0.01 && fabs(r.lambda[1] - l1) < 0.01,
+          "lambdas %g %g found, %g %g true (%s)", r.lambda[0], r.lambda[1], l0, l1,
+          shared_lambda ? "shared" : "each");
+    check(!shared_lambda || r.lambda[0] == r.lambda[1], "one lambda shared");
+    check(fabs(r.sigma - SIGMA) < 0.5 * SIGMA, "sigma %g of the noise %g", r.sigma, SIGMA);
+    {   /* F of the undistorted points: the true rig's within the noise */
+        double gap = line_gap(F, &g, rng);
+        check(gap < SIGMA, "rows %g px off the true F", gap);
+    }
+    {   /* fixed lenses (lens_free 0): the lambdas are not moved */
+        const er_fund_robust_data data = {m, N, inl, 640, 480, T, 0};
+        check(er_fund_robust(F, &r, &data, &p, &err) == ER_OK &&
+                  r.lambda[0] == l0 && r.lambda[1] == l1, "fixed lenses kept");
+    }
 }
 
 int main(void)
@@ -65,7 +123,7 @@ int main(void)
         er_fund_robust_params_default(&p);
         check(er_fund_8point(F8, m, N, 1, NULL) == ER_OK, "8-point");
         memcpy(F, F8, sizeof F);
-        const er_fund_robust_data data = {m, N, inl, 640, 480};
+        const er_fund_robust_data data = {m, N, inl, 640, 480, NULL, 0};
         check(er_fund_robust(F, &r, &data, &p, &err) == ER_OK, "robust: %s",
               err.msg);
         check(fabs(er_mat3_det(F)) < 1e-12 * er_mat3_norm(F), "rank 2 kept");
@@ -109,5 +167,8 @@ int main(void)
     check(fabs(ratio_sum / 10) < log(3.0), "mean log ratio %g", ratio_sum / 10);
     printf("mean predicted / measured rows error: %.2f; robust / 8-point: %.3f\n",
            exp(ratio_sum / 10), sum_e / sum_e8);
+    test_joint_lens(&rng, -0.12, -0.12, 1);
+    test_joint_lens(&rng, -0.15, -0.08, 0);
+    test_joint_lens(&rng, 0.1, 0.1, 1);
     return check_report("test_fund_robust");
 }

@@ -200,3 +200,35 @@ def test_one_lens_per_image():
     a, b = out["each"]
     assert a != 0 and b != 0 and abs(a - b) < 0.05, out
     assert out["auto"][0] == out["auto"][1], out
+
+
+def test_raw_rig_lens_estimated():
+    """The raw rig (tests/data/chess-raw, a public clone carries it): the
+    lens estimated from the matches (the search, then the joint robust fit
+    of F and lambda) brings the 54 chessboard corners, which no match
+    covers (the ratio test removes the board's repeated corners), from
+    1.4-2.9 px to the limits below; lambda near the rig's (about -0.15: k1
+    = -0.27 at focal 535).  Measured: 06 0.289 (shared) / 0.238 (each), 01
+    0.605 / 0.415 px - on 01 the matches' own optimum is lambda = -0.06 to
+    -0.07 (the issue's 0.4 px is not reached there)."""
+    for pair, mode, limit in (("06", "shared", 0.4), ("06", "each", 0.4),
+                              ("01", "shared", 0.7), ("01", "each", 0.5)):
+        d = tmpdir()
+        f = lambda n: os.path.join(d, n)  # noqa: E731
+        ims = [f("left.png"), f("right.png")]
+        for side, im in zip(("left", "right"), ims):
+            run("to_png", shared("chess-raw", "%s%s.jpg" % (side, pair)), im, check=0)
+        corners = shared("chess-raw", "corners%s.txt" % pair)
+        run("sift_match", ims[0], ims[1], f("m.txt"), check=0)
+        rms = {}
+        for m in ("none", mode):
+            k = kv(run("orsa_fundamental", "--distortion", m, "--lens", f("L.txt"), *ims,
+                       f("m.txt"), f("F.txt"), f("i.txt"), check=0).stdout)
+            run("rectify_loop_zhang", "--lens", f("L.txt"), *ims, f("F.txt"), f("i.txt"),
+                f("H0.txt"), f("H1.txt"), check=0)
+            km = kv(run("rectify_metrics", "--lens", f("L.txt"), *ims, f("H0.txt"), f("H1.txt"),
+                        corners, check=0).stdout)
+            rms[m] = float(km["rect_error_rms_px"])
+        lam = [float(v) for v in k["lens_lambda"].split()]
+        assert all(-0.2 < v < -0.04 for v in lam), (pair, mode, k)
+        assert rms["none"] > 1.0 and rms[mode] <= limit, (pair, mode, rms)

@@ -311,7 +311,7 @@ static int robust_fit(fund_work *w, er_fund_result *res, const er_fund_params *p
     if (!p->robust)
         rp.iterations = 0;
     {
-        const er_fund_robust_data data = {g, ng, gin, w->w0, w->h0};
+        const er_fund_robust_data data = {g, ng, gin, w->w0, w->h0, NULL, 0};
         r = er_fund_robust(res->F, &rr, &data, &rp, err);
     }
     free(g);
@@ -525,63 +525,157 @@ typedef struct {
     int n;
     const unsigned char *inl; /* the pinhole inliers */
     er_match *u, *ui;       /* scratch: n undistorted, and their inliers */
-    int w0, h0, w1, h1, evaluations;
+    unsigned char *set, *prev; /* scratch: a set; the last evaluation's inliers */
+    float *e;               /* scratch: n errors */
+    unsigned char *side;
+    int w0, h0, w1, h1, evaluations, have_prev;
     double fixed[2];        /* the per-image search: the other image's lambda */
     int which;              /* -1: one lambda for both; 0, 1: this image's */
 } lens_search;
 
-/* log10 NFA of the shared lambda: from the loose pinhole set (the matches
- * within ER_LENS_LOOSE_PX of the pinhole F: the distortion puts the good
- * matches of the periphery there), ER_LENS_ROUNDS rounds of the 8-point F of
- * the set undistorted, judged over every undistorted match by ORSA's
- * criterion, the set becoming the inliers of its best cut (a local
- * optimisation, as ORSA's); the best NFA of the rounds. */
-#define ER_LENS_LOOSE_PX 4.0
+/* The local optimisation of one lambda from a set of matches (flags over
+ * ls->u, undistorted): the 8-point F of the set, then the robust fit
+ * (er_fund_robust.h) over every undistorted match from it, the set's flags
+ * its starting inliers (the fit follows the basin that the set defines,
+ * where an 8-point fit of a set with outliers does not); then
+ * ER_LENS_ROUNDS rounds of the 8-point F of the inliers of the best cut,
+ * judged by ORSA's criterion.  Returns the best log10 NFA; its inliers into
+ * out (flags). */
 #define ER_LENS_ROUNDS 4
+static double lens_local(lens_search *ls, const unsigned char *set, unsigned char *out,
+                         const er_orsa_problem *pb, fprob *fp)
+{
+    er_orsa_result ev;
+    er_fund_robust_params rp;
+    er_fund_robust_result rr;
+    double F[9], nfa, best = HUGE_VAL;
+    int i, k = 0, round;
+    for (i = 0; i < ls->n; i++)
+        if (set[i])
+            ls->ui[k++] = ls->u[i];
+    if (er_fund_8point(F, ls->ui, k, 1, NULL) != ER_OK)
+        return HUGE_VAL;
+    er_fund_robust_params_default(&rp);
+    {
+        const er_fund_robust_data data = {ls->u, ls->n, set, ls->w0, ls->h0, NULL, 0};
+        double Fr[9];
+        memcpy(Fr, F, sizeof Fr);
+        if (er_fund_robust(Fr, &rr, &data, &rp, NULL) == ER_OK)
+            memcpy(F, Fr, sizeof F);
+    }
+    for (round = 0; round < ER_LENS_ROUNDS; round++) {
+        if (er_orsa_evaluate(&ev, pb, F, 0, NULL) != ER_OK || ev.ninliers < 8)
+            break;
+        nfa = ev.log10_nfa;
+        if (!(nfa < best - 1e-9))
+            break;
+        best = nfa;
+        f_errors(fp, F, ls->e, ls->side);
+        for (i = 0, k = 0; i < ls->n; i++) {
+            out[i] = ls->e[i] <= ev.precision;
+            if (out[i])
+                ls->ui[k++] = ls->u[i];
+        }
+        if (er_fund_8point(F, ls->ui, k, 1, NULL) != ER_OK)
+            break;
+    }
+    return best;
+}
+
+/* log10 NFA of lambda: the better of two local optimisations
+ * (lens_local), from the loose pinhole set (the matches within
+ * ER_LENS_LOOSE_PX of the pinhole F: the distortion puts the good matches of
+ * the periphery there) and from the inliers of the previous evaluation (a
+ * continuation: the search's neighbouring lambdas share their basin). */
+#define ER_LENS_LOOSE_PX 4.0
 static double lens_nfa(double lambda, void *ctx)
 {
     lens_search *ls = ctx;
     er_lens L0, L1;
     er_orsa_problem pb;
     fprob fp;
-    er_orsa_result ev;
-    double F[9], nfa, best = HUGE_VAL;
-    int i, k = 0, round;
+    double nfa, nfa2;
     er_lens_init(&L0, ls->w0, ls->h0, ls->which == 1 ? ls->fixed[0] : lambda);
     er_lens_init(&L1, ls->w1, ls->h1, ls->which == 0 ? ls->fixed[1] : lambda);
     undistort_all(ls->u, ls->m, ls->n, &L0, &L1);
-    for (i = 0; i < ls->n; i++)
-        if (ls->inl[i])
-            ls->ui[k++] = ls->u[i];
     ls->evaluations++;
     fp.m = ls->u;
     fp.n = ls->n;
     orsa_problem(&pb, &fp, ls->w0, ls->h0, ls->w1, ls->h1);
-    for (round = 0; round < ER_LENS_ROUNDS; round++) {
-        if (er_fund_8point(F, ls->ui, k, 1, NULL) != ER_OK ||
-            er_orsa_evaluate(&ev, &pb, F, 0, NULL) != ER_OK || ev.ninliers < 8)
-            break;
-        nfa = ev.log10_nfa;
-        if (!(nfa < best - 1e-9))
-            break;
-        best = nfa;
-        {
-            float *e = malloc((size_t)ls->n * sizeof *e);
-            unsigned char *side = malloc((size_t)ls->n);
-            if (!e || !side) {
-                free(e);
-                free(side);
-                break;
-            }
-            f_errors(&fp, F, e, side);
-            for (i = 0, k = 0; i < ls->n; i++)
-                if (e[i] <= ev.precision)
-                    ls->ui[k++] = ls->u[i];
-            free(e);
-            free(side);
+    nfa = lens_local(ls, ls->inl, ls->set, &pb, &fp);
+    if (ls->have_prev) {
+        nfa2 = lens_local(ls, ls->prev, ls->prev, &pb, &fp);
+        if (nfa2 < nfa) {
+            nfa = nfa2;
+            memcpy(ls->set, ls->prev, (size_t)ls->n);
         }
     }
-    return best;
+    if (nfa < HUGE_VAL) {
+        memcpy(ls->prev, ls->set, (size_t)ls->n);
+        ls->have_prev = 1;
+    }
+    return nfa;
+}
+
+/* The lenses and F refined together (er_fund_robust.h with lens_free):
+ * the robust fit over the matches within ER_FUND_ROBUST_GATE x the
+ * precision of F (r: its estimate from the matches undistorted by L0, L1;
+ * inlier: its inliers), one lambda when L0 and L1 share theirs, else one
+ * per image; then F estimated again (estimate, its inliers into inlier)
+ * from the matches undistorted by the refined lenses.  The search judges
+ * lambda by the NFA, a count whose value hardly moves over a range of
+ * lambdas when the matches leave part of the image bare (measured on the
+ * raw chessboard rig: 1 order between -0.05 and -0.15); the fit's cost has
+ * one minimum there, reached from 0 as from the search's value.  Nothing
+ * changes when the fit or the estimate fails (u: scratch). */
+static void refine_lenses(er_fund_result *r, unsigned char *inlier, er_lens *L0, er_lens *L1,
+                          er_match *u, const er_match *m, int n, int w0, int h0, int w1,
+                          int h1, const er_fund_params *p)
+{
+    er_fund_robust_params rp;
+    er_fund_robust_result rr;
+    er_fund_result r3;
+    er_match *g = malloc((size_t)n * sizeof *g);
+    unsigned char *gin = malloc((size_t)n), *in3 = malloc((size_t)n);
+    const double gate = ER_FUND_ROBUST_GATE * r->precision;
+    double F[9];
+    er_lens L[2], N0, N1;
+    int i, ng = 0;
+    if (!g || !gin || !in3)
+        goto done;
+    undistort_all(u, m, n, L0, L1);
+    for (i = 0; i < n; i++) {
+        double d0, d1;
+        er_fund_distances(&d0, &d1, r->F, &u[i]);
+        if (inlier[i] || (d0 <= gate && d1 <= gate)) {
+            g[ng] = m[i];
+            gin[ng++] = inlier[i];
+        }
+    }
+    L[0] = *L0;
+    L[1] = *L1;
+    memcpy(F, r->F, sizeof F);
+    er_fund_robust_params_default(&rp);
+    {
+        const er_fund_robust_data data = {g, ng, gin, w0, h0, L,
+                                          L0->lambda == L1->lambda ? 1 : 2};
+        if (er_fund_robust(F, &rr, &data, &rp, NULL) != ER_OK ||
+            !(fabs(rr.lambda[0]) < ER_LENS_LAMBDA_MAX && fabs(rr.lambda[1]) < ER_LENS_LAMBDA_MAX))
+            goto done;
+    }
+    er_lens_init(&N0, w0, h0, rr.lambda[0]);
+    er_lens_init(&N1, w1, h1, rr.lambda[1]);
+    undistort_all(u, m, n, &N0, &N1);
+    if (estimate(&r3, in3, u, n, w0, h0, w1, h1, p, NULL) != ER_OK)
+        goto done;
+    *r = r3;
+    memcpy(inlier, in3, (size_t)n);
+    *L0 = N0;
+    *L1 = N1;
+done:
+    free(g);
+    free(gin);
+    free(in3);
 }
 
 int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_data *d,
@@ -637,18 +731,60 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
     ls.h1 = h1;
     ls.u = malloc((size_t)n * sizeof *ls.u);
     ls.ui = malloc((size_t)n * sizeof *ls.ui);
-    if (!ls.u || !ls.ui) {
+    ls.set = malloc((size_t)n);
+    ls.prev = malloc((size_t)n);
+    ls.side = malloc((size_t)n);
+    ls.e = malloc((size_t)n * sizeof *ls.e);
+    if (!ls.u || !ls.ui || !ls.set || !ls.prev || !ls.side || !ls.e) {
         free(ls.u);
         free(ls.ui);
+        free(ls.set);
+        free(ls.prev);
+        free(ls.side);
+        free(ls.e);
         free(loose);
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
     }
     ls.which = -1;
     nfa0 = lens_nfa(0, &ls);
     {
-        const er_minimize_search grid = {0, -ER_LENS_LAMBDA_MAX, ER_LENS_LAMBDA_MAX,
-                                         ER_LENS_GRID, 0, 30};
-        lambda = er_minimize_1d(lens_nfa, &ls, &grid, &nfa1);
+        /* the grid walked from 0 outwards, each side continuing from its
+         * neighbour (lens_nfa), then golden section around the best from
+         * the best's inliers */
+        unsigned char *at0 = malloc((size_t)n), *atbest = malloc((size_t)n);
+        double step = 2 * ER_LENS_LAMBDA_MAX / ER_LENS_GRID, v;
+        int side, j;
+        if (!at0 || !atbest) {
+            free(at0);
+            free(atbest);
+            return er_fail(err, ER_ERR_ALLOC, "out of memory");
+        }
+        memcpy(at0, ls.prev, (size_t)n);
+        memcpy(atbest, ls.prev, (size_t)n);
+        lambda = 0;
+        nfa1 = nfa0;
+        for (side = -1; side <= 1; side += 2) {
+            memcpy(ls.prev, at0, (size_t)n);
+            for (j = 1; j <= ER_LENS_GRID / 2; j++) {
+                v = lens_nfa(side * j * step, &ls);
+                if (v < nfa1) {
+                    nfa1 = v;
+                    lambda = side * j * step;
+                    memcpy(atbest, ls.prev, (size_t)n);
+                }
+            }
+        }
+        memcpy(ls.prev, atbest, (size_t)n);
+        {
+            const er_minimize_search around = {lambda, lambda - step, lambda + step, 2, 0, 20};
+            double l2 = er_minimize_1d(lens_nfa, &ls, &around, &v);
+            if (v < nfa1) {
+                nfa1 = v;
+                lambda = l2;
+            }
+        }
+        free(at0);
+        free(atbest);
     }
     lam[0] = lam[1] = lambda;
     tests_shared = ls.evaluations;
@@ -676,6 +812,10 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
         nfa_each = v;
     }
     free(ls.ui);
+    free(ls.set);
+    free(ls.prev);
+    free(ls.side);
+    free(ls.e);
     free(loose);
     u = ls.u;
     res->lens_tests = ls.evaluations;
@@ -713,6 +853,8 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
         er_lens_init(&L1, w1, h1, lam[1]);
         undistort_all(u, m, n, &L0, &L1);
         r = estimate(&r2, in2, u, n, w0, h0, w1, h1, p, err);
+        if (r == ER_OK)
+            refine_lenses(&r2, in2, &L0, &L1, u, m, n, w0, h0, w1, h1, p);
         if (r == ER_OK) {
             *res = r2;
             memcpy(inlier, in2, (size_t)n);

@@ -42,10 +42,15 @@ typedef enum {
 
 /* The search of lambda: a grid of ER_LENS_GRID + 1 values over [-MAX, MAX]
  * (lambda = -0.6 scales the corners' radius by 1 / (1 - 0.6) = 2.5, +0.6 by
- * 1 / 1.6: beyond real lenses short of fisheyes), refined by golden section.
- * Each lambda is judged by ORSA's criterion, the NFA (er_orsa.h) over every
- * undistorted match, of the 8-point F locally optimised from the matches
- * within a few pixels of the pinhole F (er_fund_estimate.c, lens_nfa). */
+ * 1 / 1.6: beyond real lenses short of fisheyes), walked from 0 outwards,
+ * then golden section around the best.  Each lambda is judged by ORSA's
+ * criterion, the NFA (er_orsa.h) over every undistorted match, of an F
+ * locally optimised (er_fund_estimate.c, lens_nfa: the robust fit of
+ * er_fund_robust.h, then ORSA's refits) from the matches within a few pixels
+ * of the pinhole F and from the previous lambda's inliers (a continuation).
+ * The lambda kept (one, or one per image) is then refined together with F
+ * by the robust fit (er_fund_robust.h, lens_free), the NFA being nearly flat
+ * over a range of lambdas where the matches leave part of the images bare. */
 #define ER_LENS_LAMBDA_MAX 0.6
 #define ER_LENS_GRID 48
 /* The a contrario model choice: the lens is kept when log10 NFA(lambda) +

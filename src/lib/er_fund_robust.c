@@ -10,6 +10,7 @@
 #include "er_linalg.h"
 
 #define NP 7 /* a (3), b (3), s: Bartoli-Sturm's orthonormal representation */
+#define NPMAX (NP + 2) /* and the lenses' lambdas refined with F (0, 1 or 2) */
 
 void er_fund_robust_params_default(er_fund_robust_params *p)
 {
@@ -101,43 +102,109 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Robust cost sum rho(r_i) of F over the matches. */
-static double cost_of(const double *F, const er_match *m, int n, double c)
+/* The problem: n matches, recorded through the division lenses L (when
+ * lensed; F relates the undistorted points), nl of whose lambdas are
+ * refined with F (1: one shared by both images, 2: one per image); u the
+ * matches undistorted at the current lambdas. */
+typedef struct {
+    const er_match *m;
+    int n, lensed, nl;
+    er_lens L[2];
+    er_match *u;
+} prob;
+
+/* The matches undistorted by the lenses of lambdas lam (pinhole: copied). */
+static void undistort_at(er_match *u, const prob *P, const double *lam)
+{
+    er_lens L[2];
+    int i;
+    memcpy(u, P->m, (size_t)P->n * sizeof *u);
+    if (!P->lensed)
+        return;
+    L[0] = P->L[0];
+    L[1] = P->L[1];
+    L[0].lambda = lam[0];
+    L[1].lambda = lam[1];
+    for (i = 0; i < P->n; i++) {
+        er_lens_undistort(&u[i].x0, &u[i].y0, &L[0], P->m[i].x0, P->m[i].y0);
+        er_lens_undistort(&u[i].x1, &u[i].y1, &L[1], P->m[i].x1, P->m[i].y1);
+    }
+}
+
+/* The lambdas moved by the lens parameters d (after the NP of F). */
+static void lambdas_moved(double *out, const prob *P, const double *lam, const double *d)
+{
+    out[0] = lam[0] + (P->nl >= 1 ? d[NP] : 0);
+    out[1] = lam[1] + (P->nl == 2 ? d[NP + 1] : P->nl == 1 ? d[NP] : 0);
+}
+
+/* Robust cost sum rho(r_i) of F over the matches undistorted at lam. */
+static double cost_of(const double *F, const prob *P, const double *lam, double c)
 {
     double s = 0, r;
     int i;
-    for (i = 0; i < n; i++)
-        if (er_fund_sampson(&r, NULL, F, &m[i]))
+    undistort_at(P->u, P, lam);
+    for (i = 0; i < P->n; i++)
+        if (er_fund_sampson(&r, NULL, F, &P->u[i]))
             s += 0.5 * c * c * log1p((r / c) * (r / c));
     return s;
 }
 
-/* The normal equations N = sum w g g^T, b = sum w r g (g = dr/dp) at the
- * representation o; returns the cost. */
-static double normal_eq(double *N, double *b, const orep *o, const er_match *m, int n,
+/* The Sampson residual of match i at F with lambdas lam (one match
+ * undistorted). */
+static int residual_at(double *r, const double *F, const prob *P, int i, const double *lam)
+{
+    er_lens L[2];
+    er_match u;
+    L[0] = P->L[0];
+    L[1] = P->L[1];
+    L[0].lambda = lam[0];
+    L[1].lambda = lam[1];
+    er_lens_undistort(&u.x0, &u.y0, &L[0], P->m[i].x0, P->m[i].y0);
+    er_lens_undistort(&u.x1, &u.y1, &L[1], P->m[i].x1, P->m[i].y1);
+    return er_fund_sampson(r, NULL, F, &u);
+}
+
+/* The normal equations N = sum w g g^T, b = sum w r g (g = dr/dp, np =
+ * NP + nl parameters: F's by the chain rule, the lambdas' by central
+ * differences) at the representation o and lambdas lam; returns the
+ * cost.  P->u is left undistorted at lam. */
+static double normal_eq(double *N, double *b, const orep *o, const prob *P, const double *lam,
                         double c)
 {
+    const int np = NP + P->nl;
+    const double h = 1e-6;
     double D[9 * NP], F[9], cost = 0;
     int i, j, k, l;
     rep_F(F, o, NULL);
     rep_jacobian(D, o);
-    memset(N, 0, NP * NP * sizeof *N);
-    memset(b, 0, NP * sizeof *b);
-    for (i = 0; i < n; i++) {
-        double r, dF[9], g[NP], w;
-        if (!er_fund_sampson(&r, dF, F, &m[i]))
+    undistort_at(P->u, P, lam);
+    memset(N, 0, (size_t)np * np * sizeof *N);
+    memset(b, 0, (size_t)np * sizeof *b);
+    for (i = 0; i < P->n; i++) {
+        double r, dF[9], g[NPMAX], w;
+        if (!er_fund_sampson(&r, dF, F, &P->u[i]))
             continue;
         for (j = 0; j < NP; j++) {
             g[j] = 0;
             for (k = 0; k < 9; k++)
                 g[j] += dF[k] * D[k * NP + j];
         }
+        for (j = NP; j < np; j++) {
+            double d[NPMAX] = {0}, lp[2], lm[2], rp, rm;
+            d[j] = h;
+            lambdas_moved(lp, P, lam, d);
+            d[j] = -h;
+            lambdas_moved(lm, P, lam, d);
+            g[j] = residual_at(&rp, F, P, i, lp) && residual_at(&rm, F, P, i, lm)
+                       ? (rp - rm) / (2 * h) : 0;
+        }
         w = 1 / (1 + (r / c) * (r / c));
         cost += 0.5 * c * c * log1p((r / c) * (r / c));
-        for (j = 0; j < NP; j++) {
+        for (j = 0; j < np; j++) {
             b[j] += w * r * g[j];
-            for (l = 0; l < NP; l++)
-                N[j * NP + l] += w * g[j] * g[l];
+            for (l = 0; l < np; l++)
+                N[j * np + l] += w * g[j] * g[l];
         }
     }
     return cost;
@@ -201,91 +268,144 @@ static void carry(double *x1, double *y1, const double *F, double x0, double y0,
     *y1 = v - e * l[1];
 }
 
+/* 1.4826 x the median |r| of the flagged matches, undistorted in P->u (0
+ * for fewer than 8 or out of memory). */
+static double noise_of(const double *F, const prob *P, const unsigned char *flag)
+{
+    double *r = malloc((size_t)(P->n > 0 ? P->n : 1) * sizeof *r), s;
+    int i, k = 0;
+    if (!r)
+        return 0;
+    for (i = 0; i < P->n; i++) {
+        double ri;
+        if (flag[i] && er_fund_sampson(&ri, NULL, F, &P->u[i]))
+            r[k++] = fabs(ri);
+    }
+    if (k < 8) {
+        free(r);
+        return 0;
+    }
+    qsort(r, (size_t)k, sizeof *r, cmp_double);
+    s = 1.4826 * r[k / 2];
+    free(r);
+    return s;
+}
+
 int er_fund_robust(double *F, er_fund_robust_result *res, const er_fund_robust_data *d,
                    const er_fund_robust_params *p, er_error *err)
 {
-    const er_match *m = d->m;
     const unsigned char *inlier = d->inlier;
     const int n = d->n, w0 = d->w0, h0 = d->h0;
+    prob P;
     orep o;
-    double N[NP * NP], b[NP], c, lambda = 1e-3, cost, *r;
-    int i, k = 0, it;
+    double N[NPMAX * NPMAX], b[NPMAX], c, lambda = 1e-3, cost, lam[2] = {0, 0};
+    int i, k = 0, it, np;
     memset(res, 0, sizeof *res);
     /* check parameters */
     if (p->iterations < 0 || !(p->cauchy_k > 0))
         return er_fail(err, ER_ERR, "er_fund_robust: 'iterations' must be >= 0 and "
                        "'cauchy_k' positive");
-    r = malloc((size_t)(n > 0 ? n : 1) * sizeof *r);
-    if (!r)
+    if (d->lens && (d->lens[0].kind != ER_LENS_DIVISION || d->lens[1].kind != ER_LENS_DIVISION))
+        return er_fail(err, ER_ERR, "er_fund_robust: the lenses must be division lenses");
+    if (d->lens_free < 0 || d->lens_free > 2 || (d->lens_free && !d->lens))
+        return er_fail(err, ER_ERR, "er_fund_robust: 'lens_free' must be 0, 1 or 2, with lenses");
+    P.m = d->m;
+    P.n = n;
+    P.lensed = d->lens != NULL;
+    P.nl = d->lens_free;
+    if (P.lensed) {
+        P.L[0] = d->lens[0];
+        P.L[1] = d->lens[1];
+        lam[0] = P.L[0].lambda;
+        lam[1] = P.nl == 1 ? lam[0] : P.L[1].lambda;
+    }
+    np = NP + P.nl;
+    P.u = malloc((size_t)(n > 0 ? n : 1) * sizeof *P.u);
+    if (!P.u)
         return er_fail(err, ER_ERR_ALLOC, "er_fund_robust: out of memory");
+    undistort_at(P.u, &P, lam);
     for (i = 0; i < n; i++) {
         double ri;
-        if (inlier[i] && er_fund_sampson(&ri, NULL, F, &m[i]))
-            r[k++] = fabs(ri);
+        k += inlier[i] && er_fund_sampson(&ri, NULL, F, &P.u[i]);
     }
     if (k < 8) {
-        free(r);
+        free(P.u);
         return er_fail(err, ER_ERR, "er_fund_robust: %d inliers, at least 8 needed", k);
     }
-    qsort(r, (size_t)k, sizeof *r, cmp_double);
-    res->sigma = 1.4826 * r[k / 2];
-    free(r);
+    res->sigma = noise_of(F, &P, inlier);
     if (!(res->sigma > 0))
         res->sigma = 1e-3; /* exact data: keep a positive scale */
     c = p->cauchy_k * res->sigma;
-    if (!rep_init(&o, F))
+    if (!rep_init(&o, F)) {
+        free(P.u);
         return er_fail(err, ER_ERR, "er_fund_robust: SVD of F failed");
-    cost = res->cost0 = normal_eq(N, b, &o, m, n, c);
+    }
+    cost = res->cost0 = normal_eq(N, b, &o, &P, lam, c);
     for (it = 0; it < p->iterations; it++) {
-        double A[NP * NP], d[NP], Ft[9], ct;
+        double A[NPMAX * NPMAX], dp[NPMAX], Ft[9], lt[2], ct;
         int j, tries;
         for (tries = 0; tries < 10; tries++) {
-            memcpy(A, N, sizeof A);
-            for (j = 0; j < NP; j++) {
-                A[j * NP + j] += lambda * (N[j * NP + j] > 0 ? N[j * NP + j] : 1);
-                d[j] = -b[j];
+            memcpy(A, N, (size_t)np * np * sizeof *A);
+            for (j = 0; j < np; j++) {
+                A[j * np + j] += lambda * (N[j * np + j] > 0 ? N[j * np + j] : 1);
+                dp[j] = -b[j];
             }
-            if (!er_solve(A, d, NP)) {
+            if (!er_solve(A, dp, np)) {
                 lambda *= 10;
                 continue;
             }
-            rep_F(Ft, &o, d);
-            ct = cost_of(Ft, m, n, c);
+            rep_F(Ft, &o, dp);
+            lambdas_moved(lt, &P, lam, dp);
+            ct = cost_of(Ft, &P, lt, c);
             if (ct < cost)
                 break;
             lambda *= 10;
         }
         if (tries == 10)
             break;
-        rep_move(&o, d);
+        rep_move(&o, dp);
+        lambdas_moved(lam, &P, lam, dp);
         lambda = fmax(lambda / 10, 1e-9);
         {
             double prev = cost;
-            cost = normal_eq(N, b, &o, m, n, c);
+            cost = normal_eq(N, b, &o, &P, lam, c);
             res->iterations = it + 1;
             if (prev - cost < 1e-9 * prev)
                 break;
         }
     }
     res->cost = cost;
+    res->lambda[0] = lam[0];
+    res->lambda[1] = lam[1];
     rep_F(F, &o, NULL);
+    if (P.nl > 0) {
+        /* the lenses moved: the noise again, from the final residuals (the
+         * start's included the distortion), for the covariance below */
+        double s2 = noise_of(F, &P, inlier);
+        if (s2 > 0)
+            res->sigma = s2;
+    }
     {
-        /* the covariance sigma^2 (J^T W J)^-1, column by column */
+        /* the covariance sigma^2 (J^T W J)^-1, column by column; its block
+         * of F's parameters (the lambdas marginalised) for the prediction,
+         * over the matches undistorted at the final lambdas (normal_eq) */
         double C[NP * NP], s2 = res->sigma * res->sigma, e2 = 0;
         int j, l, gx, gy, cnt = 0;
         for (j = 0; j < NP; j++) {
-            double A[NP * NP], col[NP] = {0};
-            memcpy(A, N, sizeof A);
+            double A[NPMAX * NPMAX], col[NPMAX] = {0};
+            memcpy(A, N, (size_t)np * np * sizeof *A);
             col[j] = 1;
-            if (!er_solve(A, col, NP))
+            if (!er_solve(A, col, np)) {
+                free(P.u);
                 return er_fail(err, ER_ERR, "er_fund_robust: singular normal equations");
+            }
             for (l = 0; l < NP; l++)
                 C[l * NP + j] = s2 * col[l];
         }
         for (gy = 0; gy < 5; gy++)
             for (gx = 0; gx < 5; gx++) {
                 double x0 = (w0 - 1) * gx / 4.0, y0 = (h0 - 1) * gy / 4.0, x1, y1, sd;
-                carry(&x1, &y1, F, x0, y0, m, n, inlier);
+                carry(&x1, &y1, F, x0, y0, P.u, n, inlier);
                 sd = d1_std(&o, C, x0, y0, x1, y1);
                 e2 += sd * sd;
                 cnt++;
@@ -294,6 +414,7 @@ int er_fund_robust(double *F, er_fund_robust_result *res, const er_fund_robust_d
             }
         res->rows_std_rms = sqrt(e2 / cnt);
     }
+    free(P.u);
     er_mat3_normalize(F);
     return ER_OK;
 }

@@ -35,6 +35,7 @@
 #define ER_FUND_ROBUST_H
 
 #include "er_error.h"
+#include "er_lens.h"
 #include "er_match.h"
 
 #ifdef __cplusplus
@@ -54,6 +55,7 @@ typedef struct {
     int iterations;
     double rows_std_rms;   /* predicted rows error over image 0's 5x5 grid, RMS, px */
     double rows_std_corner;/* the largest of it at the 4 corners, px */
+    double lambda[2];      /* with lenses: their lambdas after the fit */
 } er_fund_robust_result;
 
 /* The matches of a fit: n matches m; inlier[i] (n flags) marks the
@@ -64,6 +66,14 @@ typedef struct {
     int n;
     const unsigned char *inlier;
     int w0, h0;
+    /* lens (may be NULL: pinhole): two division lenses (er_lens.h), the
+     * matches recorded through lens[0] and lens[1], F of the undistorted
+     * points; lens_free: 0 the lenses fixed, 1 one lambda shared by both
+     * images fitted with F (from lens[0]'s), 2 one per image.  The joint
+     * fit minimises the same cost over F and the lambdas: the Sampson
+     * residuals of the matches undistorted (er_fund_estimate.h's model). */
+    const er_lens *lens;
+    int lens_free;
 } er_fund_robust_data;
 
 /* Refine F (in: a rank-2 estimate, e.g. the 8-point fit of the inliers;
