@@ -76,6 +76,27 @@ def test_pinhole_pairs_keep_no_lens():
         assert open(f("F.txt")).read() == open(f("F0.txt")).read(), (k, k0)
 
 
+def test_auto_refuses_a_spurious_pincushion():
+    """The undistorted, nearly planar chessboard pair 03 (committed): the
+    search finds a spurious pincushion (lambda +0.44 to +0.62) that beats the
+    pinhole by up to 26 orders under some seeds; auto keeps no lens beyond
+    the range of real ones (ER_LENS_AUTO_MAX = 0.25), under every seed."""
+    from testlib import DEMO_DATA
+    d = tmpdir()
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    im0, im1 = (os.path.join(DEMO_DATA, "chessboard", n) for n in ("left03.png", "right03.png"))
+    run("sift_match", im0, im1, f("m.txt"), check=0)
+    spurious = 0
+    for seed in (1, 2, 3, 4, 42):
+        ks = kv(run("orsa_fundamental", "--seed", seed, "--distortion", "shared", "--lens",
+                    f("L.txt"), im0, im1, f("m.txt"), f("F.txt"), f("i.txt"), check=0).stdout)
+        spurious += float(ks["lens_lambda"].split()[0]) > 0.25
+        k = kv(run("orsa_fundamental", "--seed", seed, "--distortion", "auto", "--lens",
+                   f("L.txt"), im0, im1, f("m.txt"), f("F.txt"), f("i.txt"), check=0).stdout)
+        assert k["lens_lambda"] == "0 0", (seed, k)
+    assert spurious >= 3, spurious  # what the bound guards against
+
+
 def test_distorted_pairs_rectified_through_the_lens():
     for name in ("cones_distorted", "moto_distorted"):
         pdir = shared("gt-distorted", name)

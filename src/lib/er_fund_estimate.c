@@ -776,7 +776,7 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
         }
         memcpy(ls.prev, atbest, (size_t)n);
         {
-            const er_minimize_search around = {lambda, lambda - step, lambda + step, 2, 0, 20};
+            const er_minimize_search around = {lambda, lambda - step, lambda + step, 2, 0, 8};
             double l2 = er_minimize_1d(lens_nfa, &ls, &around, &v);
             if (v < nfa1) {
                 nfa1 = v;
@@ -800,7 +800,7 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
         for (sweep = 0; sweep < ER_LENS_SWEEPS; sweep++)
             for (k = 0; k < 2; k++) {
                 const er_minimize_search around = {lam[k], lam[k] - ER_LENS_EACH_SPAN,
-                                                   lam[k] + ER_LENS_EACH_SPAN, 12, 0, 20};
+                                                   lam[k] + ER_LENS_EACH_SPAN, 12, 0, 8};
                 double vk;
                 ls.which = k;
                 ls.fixed[0] = lam[0];
@@ -829,11 +829,11 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
         const double sh = nfa1 + log10((double)tests_shared) + ER_LENS_MIN_GAIN;
         const double ea = nfa_each + log10((double)ls.evaluations) + ER_LENS_MIN_GAIN;
         if (p->distortion == ER_DISTORTION_AUTO) {
-            if (!(sh < nfa0)) {
+            if (!(sh < nfa0) || !(lambda <= ER_LENS_AUTO_MAX)) {
                 free(u);
                 return ER_OK;
             }
-            if (!(ea < nfa1))
+            if (!(ea < nfa1) || !(lam[0] <= ER_LENS_AUTO_MAX && lam[1] <= ER_LENS_AUTO_MAX))
                 lam[0] = lam[1] = lambda;
         } else if (p->distortion == ER_DISTORTION_SHARED) {
             lam[0] = lam[1] = lambda;

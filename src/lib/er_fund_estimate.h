@@ -52,7 +52,7 @@ typedef enum {
  * by the robust fit (er_fund_robust.h, lens_free), the NFA being nearly flat
  * over a range of lambdas where the matches leave part of the images bare. */
 #define ER_LENS_LAMBDA_MAX 0.6
-#define ER_LENS_GRID 48
+#define ER_LENS_GRID 24
 /* The a contrario model choice: the lens is kept when log10 NFA(lambda) +
  * log10(lambdas tried) + ER_LENS_MIN_GAIN < log10 NFA(0): the search's own
  * tests counted (Moisan-Stival's NFA is a number of tests times a
@@ -62,6 +62,13 @@ typedef enum {
  * rectified chess-raw rig 13-16 with a lambda it determines poorly (rows
  * along the baseline: the distortion's vertical shifts nearly cancel). */
 #define ER_LENS_MIN_GAIN 20.0
+/* and only a lens within the range of real ones: lambda <= ER_LENS_AUTO_MAX,
+ * a pincushion that brings the corners' radius to 1 / 1.25 of the pinhole's
+ * at most (real pincushion lenses stay within a few percent); the
+ * undistorted, nearly planar chessboard-calibrated pair 03 gains 13-26
+ * orders with a spurious lambda of +0.44 to +0.62 (seeds 1-4, 42),
+ * barrel lenses being negative (the raw rig: -0.17 to -0.14). */
+#define ER_LENS_AUTO_MAX 0.25
 
 /* The most matches er_fund_estimate takes: ORSA's cost grows with their
  * number times its iterations (20,000 random matches: 8 s; 100,000: 100 s),
