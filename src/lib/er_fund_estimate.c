@@ -533,6 +533,18 @@ typedef struct {
     int which;              /* -1: one lambda for both; 0, 1: this image's */
 } lens_search;
 
+/* The search's scratch freed (with_u: ls->u too). */
+static void lens_search_free(lens_search *ls, int with_u)
+{
+    if (with_u)
+        free(ls->u);
+    free(ls->ui);
+    free(ls->set);
+    free(ls->prev);
+    free(ls->side);
+    free(ls->e);
+}
+
 /* The local optimisation of one lambda from a set of matches (flags over
  * ls->u, undistorted): the 8-point F of the set, then the robust fit
  * (er_fund_robust.h) over every undistorted match from it, the set's flags
@@ -736,16 +748,12 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
     ls.side = malloc((size_t)n);
     ls.e = malloc((size_t)n * sizeof *ls.e);
     if (!ls.u || !ls.ui || !ls.set || !ls.prev || !ls.side || !ls.e) {
-        free(ls.u);
-        free(ls.ui);
-        free(ls.set);
-        free(ls.prev);
-        free(ls.side);
-        free(ls.e);
+        lens_search_free(&ls, 1);
         free(loose);
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
     }
     ls.which = -1;
+    memcpy(ls.prev, loose, (size_t)n); /* defined even when lambda 0 fails */
     nfa0 = lens_nfa(0, &ls);
     {
         /* the grid walked from 0 outwards, each side continuing from its
@@ -757,6 +765,8 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
         if (!at0 || !atbest) {
             free(at0);
             free(atbest);
+            lens_search_free(&ls, 1);
+            free(loose);
             return er_fail(err, ER_ERR_ALLOC, "out of memory");
         }
         memcpy(at0, ls.prev, (size_t)n);
@@ -811,11 +821,7 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
             }
         nfa_each = v;
     }
-    free(ls.ui);
-    free(ls.set);
-    free(ls.prev);
-    free(ls.side);
-    free(ls.e);
+    lens_search_free(&ls, 0);
     free(loose);
     u = ls.u;
     res->lens_tests = ls.evaluations;
