@@ -558,7 +558,9 @@ def match_and_fit(t, prog, a, out, summary, need_f):
         lam = lams[0] if lams[0] != 0 else lams[-1]
         summary["lens"] = {"lambda": lam, "lambdas": lams, "displacement_px": epirect.floats(
             k.get("lens_displacement_px", "0 0")), "log10_nfa": epirect.floats(
-            k.get("lens_log10_nfa", "nan nan"))} if est else None
+            k.get("lens_log10_nfa", "nan nan")),
+            "search_lambda": epirect.floats(k.get("lens_search_lambda", "0"))[0],
+            "min_gain": epirect.floats(k.get("lens_min_gain", "nan"))[0]} if est else None
         if est and lam == 0:
             os.remove(f("lens.txt"))  # pinhole: today's files, no lens to pass on
         return k

@@ -27,6 +27,24 @@ def summary(**kw):
     return s
 
 
+def lens(search_lambda, gain, kept=0):
+    """summary["lens"] of run_demo.py: the search's best lambda, its gain in
+    orders over the pinhole, the lens kept (0: refused by auto's test)."""
+    return {"lambda": kept, "lambdas": [kept, kept], "search_lambda": search_lambda,
+            "log10_nfa": [-400.0, -400.0 - gain], "min_gain": 21.7}
+
+
+def test_likely_lens_refused():
+    """The reason names the lens, its displacement at the corners (lambda
+    -0.15 on 640x480: 0.15 / 0.85 x 400 = 71 px) and the way out; a kept
+    lens, or no lens estimated (None), gives no such reason."""
+    s = verdict.judge(copy.deepcopy(summary(lens=lens(-0.15, 12))))
+    why = " ".join(s["methods"]["loop_zhang"]["verdict"]["reasons"])
+    assert "lambda -0.15" in why and "71 px" in why and "--distortion shared" in why, why
+    assert level(summary(lens=lens(-0.15, 30, kept=-0.15))) == "good"
+    assert level(summary(lens=None)) == "good"
+
+
 def level(s, name="loop_zhang"):
     return verdict.judge(copy.deepcopy(s))["methods"][name]["verdict"]["level"]
 
@@ -68,6 +86,10 @@ def test_every_threshold_both_sides():
          "unusable"),
         (with_method(disparity={"valid_fraction": 0.1}),
          with_method(disparity={"valid_fraction": 0.09}), "usable"),
+        # a lens likely but refused by auto: |lambda| 0.05, a gain of 5 orders
+        (summary(lens=lens(-0.049, 12)), summary(lens=lens(-0.05, 12)), "usable"),
+        (summary(lens=lens(-0.15, 4.9)), summary(lens=lens(-0.15, 5.0)), "usable"),
+        (summary(lens=lens(0.251, 12)), summary(lens=lens(0.25, 12)), "usable"),
     ]
     for inside, outside, lv in cases:
         li, lo = level(inside), level(outside)
@@ -140,7 +162,7 @@ def test_demo_recommends():
 
 def test_verdicts_on_real_pairs():
     """Pairs the rule was not tuned on: the corridor (forward motion: every
-    homography refused, polar good and recommended), the cones of gt-warped
+    homography refused, polar recommended, usable for a likely lens), the cones of gt-warped
     (projective methods good, Loop-Zhang recommended), the ramparts (a
     planar wall: no F, said plainly)."""
     import subprocess
@@ -161,7 +183,14 @@ def test_verdicts_on_real_pairs():
         assert p.returncode == 0, p.stderr
         s = json.load(open(os.path.join(out, "summary.json")))
         assert s["recommendation"]["method"] == want, s["recommendation"]
-        assert s["methods"][want]["verdict"]["level"] == "good", s["methods"][want]["verdict"]
+        v = s["methods"][want]["verdict"]
+        if want == "polar":
+            # the corridor's matches hint at a lens (lambda -0.05, 7.5 orders
+            # over the pinhole; forced, -0.094): usable for that reason alone
+            assert v["level"] == "usable" and len(v["reasons"]) == 1, v
+            assert v["reasons"][0].startswith("a lens distortion is likely"), v
+        else:
+            assert v["level"] == "good", v
         if want == "polar":
             for n in ("hartley", "loop_zhang", "gluckman", "quasi_euclidean"):
                 assert s["methods"][n]["verdict"]["level"] == "unusable", n

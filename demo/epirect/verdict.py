@@ -10,6 +10,15 @@ test below gives a reason and a level; the verdict is the worst level.
     inliers < 15, or ORSA precision > 3 px                    -> unusable
     inliers < 40, inlier fraction < 0.3, precision > 1.5 px,
     or predicted rows error at the corners > 1 px             -> usable
+    a lens likely but not proven (lens estimated, none kept: the search's
+    best |lambda| >= 0.05 and <= 0.25, its NFA >= 5 orders better than the
+    pinhole's, short of the model test's 20 + log10 of the lambdas tried) -> usable
+    (measured: the raw chessboard rig's pairs 01, 06, 09, 13, which auto
+    leaves pinhole with 1.4-2.9 px of rows error at the board, gain 6-19
+    orders at lambda -0.06 to -0.15; the pinhole pairs gt-warped, books,
+    the undistorted chessboard have |lambda| < 0.05 or gains of 1-8; the
+    corridor of polarect is flagged, -0.05 and 7.5 orders - forced, its
+    lens is -0.094 -, its truth unknown)
   rows error on the inliers (RMS, rectified pixels; polar: in image 0's
   pixels, its rows being angles), e = max(0.3, precision):
     > min(3 e, 2 px)                                          -> unusable
@@ -40,6 +49,9 @@ polar.  No good or usable result: no recommendation, with the reason.
 import math
 
 GOOD, USABLE, UNUSABLE = "good", "usable", "unusable"
+LENS_LIKELY_LAMBDA = 0.05   # |lambda| of a likely lens: 5% of the half-diagonal at the corners
+LENS_LIKELY_GAIN = 5.0      # orders of NFA over the pinhole
+LENS_AUTO_MAX = 0.25        # er_fund_estimate.h's ER_LENS_AUTO_MAX
 _RANK = {GOOD: 0, USABLE: 1, UNUSABLE: 2}
 PREFERENCE = ["calibrated", "loop_zhang", "gluckman", "hartley", "quasi_euclidean", "polar"]
 
@@ -79,6 +91,20 @@ def f_reasons(summary):
     unc = summary.get("rows_uncertainty_corner_px")
     if _finite(unc) and unc > 1 * s:
         out.append((USABLE, "F's predicted rows error reaches %.1f px at the corners" % unc))
+    lens = summary.get("lens") or {}
+    cand, nfa = lens.get("search_lambda"), lens.get("log10_nfa") or []
+    if (lens and lens.get("lambda") == 0 and _finite(cand) and
+            LENS_LIKELY_LAMBDA <= abs(cand) and cand <= LENS_AUTO_MAX and len(nfa) == 2 and
+            _finite(nfa[0]) and _finite(nfa[1]) and nfa[0] - nfa[1] >= LENS_LIKELY_GAIN):
+        # its displacement at the corners: the division model at r = r0
+        d = max(abs(cand) / (1 + cand) * 0.5 * math.hypot(summary[i]["w"], summary[i]["h"])
+                for i in ("image0", "image1") if summary.get(i))
+        out.append((USABLE, "a lens distortion is likely (lambda %.2f, up to %.0f px at the "
+                    "corners) but not proven (%.0f orders of evidence, the model test asks "
+                    "%.0f): away from the matches the rows may be off by pixels; calibrate "
+                    "the rig (OpenCV's files) or force the lens (orsa_fundamental "
+                    "--distortion shared)" % (cand, d, nfa[0] - nfa[1],
+                                               lens.get("min_gain", float("nan")))))
     return out
 
 

@@ -121,13 +121,16 @@ static int run(char **pos, const er_fund_params *p, const char *lens, const char
            res.homography_fraction);
     printf("sigma_px=%.6g\nrows_uncertainty_px=%.6g\nrows_uncertainty_corner_px=%.6g\n",
                res.sigma, res.rows_std_rms, res.rows_std_corner);
-    if (p->distortion != ER_DISTORTION_NONE)
+    if (p->distortion != ER_DISTORTION_NONE) {
         printf("lens_lambda=%.6g %.6g\nlens_displacement_px=%.4g %.4g\n"
                "lens_log10_nfa=%.4g %.4g\nlens_tests=%d\n", res.lens[0].lambda,
                res.lens[1].lambda,
                er_lens_max_displacement(&res.lens[0], w0, h0),
                er_lens_max_displacement(&res.lens[1], w1, h1), res.lens_log10_nfa[0],
                res.lens_log10_nfa[1], res.lens_tests);
+        printf("lens_search_lambda=%.6g\nlens_min_gain=%.4g\n", res.lens_search_lambda,
+               res.lens_min_gain);
+    }
     if (p->distortion != ER_DISTORTION_NONE && (res.lens[0].lambda != 0 ||
                                                 res.lens[1].lambda != 0)) {
         int k;
@@ -240,7 +243,9 @@ int main(int argc, char **argv)
         "  rows_uncertainty_corner_px= (its largest at im0's corners); with --distortion\n"
         "  shared|each|auto: lens_lambda= (of each image), lens_displacement_px= (largest\n"
         "  in each image),\n"
-        "  lens_log10_nfa= (pinhole, best lambda), lens_tests=; with a lens found,\n"
+        "  lens_log10_nfa= (pinhole, best lambda), lens_tests=, lens_search_lambda= (the\n"
+        "  shared search's best, kept or refused), lens_min_gain= (the orders auto's test\n"
+        "  asks of it); with a lens found,\n"
         "  lens_opencv0=, lens_opencv1= (fx fy cx cy k1 k2 p1 p2 k3: the lens in OpenCV's\n"
         "  terms, for cv2.undistort) and lens_opencv0_error_px=, lens_opencv1_error_px=\n",
         opts, (int)(sizeof opts / sizeof *opts), 5, 5, "iiioo",
@@ -248,7 +253,7 @@ int main(int argc, char **argv)
         "precision_px rms_error_px max_error_px sampled_log10_nfa "
         "final_log10_nfa final_inliers final_precision_px iterations "
         "homography_fraction sigma_px rows_uncertainty_px "
-        "rows_uncertainty_corner_px lens_lambda lens_displacement_px "
+        "rows_uncertainty_corner_px lens_search_lambda lens_min_gain lens_lambda lens_displacement_px "
         "lens_log10_nfa lens_tests lens_opencv0 lens_opencv0_error_px "
         "lens_opencv1 lens_opencv1_error_px epipole0 epipole1"};
     return er_cli_run(&cli, argc, argv, body, &o);

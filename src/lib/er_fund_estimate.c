@@ -827,6 +827,8 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
     res->lens_tests = ls.evaluations;
     res->lens_log10_nfa[0] = nfa0;
     res->lens_log10_nfa[1] = nfa1;
+    res->lens_search_lambda = lambda;
+    res->lens_min_gain = ER_LENS_MIN_GAIN + log10((double)tests_shared);
     /* a contrario model choice: each model's NFA multiplied by the number of
      * models its search tried; a lens is kept when it beats the pinhole's by
      * ER_LENS_MIN_GAIN orders, two lenses when they beat the shared one by
@@ -869,6 +871,8 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
             res->lens_tests = tests;
             res->lens_log10_nfa[0] = nfa_pin;
             res->lens_log10_nfa[1] = nfa_sh;
+            res->lens_search_lambda = lambda;
+            res->lens_min_gain = ER_LENS_MIN_GAIN + log10((double)tests_shared);
         }
         free(in2);
     }

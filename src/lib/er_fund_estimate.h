@@ -129,6 +129,10 @@ typedef struct {
     er_lens lens[2];
     int lens_tests;              /* lambdas evaluated by the search */
     double lens_log10_nfa[2];    /* of lambda = 0 and of the best lambda */
+    double lens_search_lambda;   /* the shared search's best lambda, kept or
+                                    not (a candidate the model test refused) */
+    double lens_min_gain;        /* the orders the model test asked of it:
+                                    ER_LENS_MIN_GAIN + log10(its lambdas) */
 } er_fund_result;
 
 /* Estimate F from n matches between images of sizes (w0, h0) and (w1, h1).
