@@ -269,13 +269,13 @@ static void carry(double *x1, double *y1, const double *F, double x0, double y0,
 }
 
 /* 1.4826 x the median |r| of the flagged matches, undistorted in P->u (0
- * for fewer than 8 or out of memory). */
+ * for fewer than 8; -1 out of memory). */
 static double noise_of(const double *F, const prob *P, const unsigned char *flag)
 {
     double *r = malloc((size_t)(P->n > 0 ? P->n : 1) * sizeof *r), s;
     int i, k = 0;
     if (!r)
-        return 0;
+        return -1;
     for (i = 0; i < P->n; i++) {
         double ri;
         if (flag[i] && er_fund_sampson(&ri, NULL, F, &P->u[i]))
@@ -333,6 +333,10 @@ int er_fund_robust(double *F, er_fund_robust_result *res, const er_fund_robust_d
         return er_fail(err, ER_ERR, "er_fund_robust: %d inliers, at least 8 needed", k);
     }
     res->sigma = noise_of(F, &P, inlier);
+    if (res->sigma < 0) {
+        free(P.u);
+        return er_fail(err, ER_ERR_ALLOC, "er_fund_robust: out of memory");
+    }
     if (!(res->sigma > 0))
         res->sigma = 1e-3; /* exact data: keep a positive scale */
     c = p->cauchy_k * res->sigma;
