@@ -5,6 +5,8 @@ import html
 import os
 import string
 
+from . import verdict
+
 TITLES = {"hartley": "Hartley", "loop_zhang": "Loop-Zhang", "gluckman": "Gluckman-Nayar",
           "quasi_euclidean": "Quasi-Euclidean", "calibrated": "Calibrated (Fusiello-Trucco-Verri)",
           "polar": "Polar (Pollefeys-Koch-Van Gool)"}
@@ -119,6 +121,9 @@ def render(out, summary, lines):
                          else "%.4f and %.4f (one per image)" % tuple(lams),
                          lens["displacement_px"][0], lens["displacement_px"][1],
                          lens["log10_nfa"][1], lens["log10_nfa"][0]))
+    elif lens and verdict.likely_lens(s):
+        overview += (" No lens distortion kept (pinhole model kept by the NFA test), though "
+                     "one is likely: lambda %.2f, see the verdict." % verdict.likely_lens(s)[0])
     elif lens:
         overview += " No lens distortion found (pinhole model kept by the NFA test)."
     if s.get("matched_size0") and s["matched_size0"] != [s["image0"]["w"], s["image0"]["h"]]:

@@ -91,21 +91,31 @@ def f_reasons(summary):
     unc = summary.get("rows_uncertainty_corner_px")
     if _finite(unc) and unc > 1 * s:
         out.append((USABLE, "F's predicted rows error reaches %.1f px at the corners" % unc))
-    lens = summary.get("lens") or {}
-    cand, nfa = lens.get("search_lambda"), lens.get("log10_nfa") or []
-    if (lens and lens.get("lambda") == 0 and _finite(cand) and
-            LENS_LIKELY_LAMBDA <= abs(cand) and cand <= LENS_AUTO_MAX and len(nfa) == 2 and
-            _finite(nfa[0]) and _finite(nfa[1]) and nfa[0] - nfa[1] >= LENS_LIKELY_GAIN):
-        # its displacement at the corners: the division model at r = r0
-        d = max(abs(cand) / (1 + cand) * 0.5 * math.hypot(summary[i]["w"], summary[i]["h"])
-                for i in ("image0", "image1") if summary.get(i))
+    likely = likely_lens(summary)
+    if likely:
+        cand, d, gain, need = likely
         out.append((USABLE, "a lens distortion is likely (lambda %.2f, up to %.0f px at the "
                     "corners) but not proven (%.0f orders of evidence, the model test asks "
                     "%.0f): away from the matches the rows may be off by pixels; calibrate "
                     "the rig (OpenCV's files) or force the lens (orsa_fundamental "
-                    "--distortion shared)" % (cand, d, nfa[0] - nfa[1],
-                                               lens.get("min_gain", float("nan")))))
+                    "--distortion shared)" % (cand, d, gain, need)))
     return out
+
+
+def likely_lens(summary):
+    """A lens that auto refused but the search found (the rule above):
+    (lambda, its displacement at the corners in px, its gain in orders, the
+    orders the test asked), or None."""
+    lens = summary.get("lens") or {}
+    cand, nfa = lens.get("search_lambda"), lens.get("log10_nfa") or []
+    if not (lens and lens.get("lambda") == 0 and _finite(cand) and
+            LENS_LIKELY_LAMBDA <= abs(cand) and cand <= LENS_AUTO_MAX and len(nfa) == 2 and
+            _finite(nfa[0]) and _finite(nfa[1]) and nfa[0] - nfa[1] >= LENS_LIKELY_GAIN):
+        return None
+    # its displacement at the corners: the division model at r = r0
+    d = max(abs(cand) / (1 + cand) * 0.5 * math.hypot(summary[i]["w"], summary[i]["h"])
+            for i in ("image0", "image1") if summary.get(i))
+    return cand, d, nfa[0] - nfa[1], lens.get("min_gain", float("nan"))
 
 
 def method_reasons(summary, name, m):
