@@ -285,6 +285,26 @@ static int stage_orsa(fund_work *w, er_fund_result *res, unsigned char *inlier, 
  * beyond the threshold, which a hard refit ignores, count with their
  * weight. */
 #define ER_FUND_ROBUST_GATE 3.0
+
+/* The matches of a robust fit: keep[i] (with its inlier flag into gin)
+ * for every inlier and every match whose test[i] lies within gate pixels
+ * of F in both images (test: keep itself, or keep undistorted).  Returns
+ * their number. */
+static int gate_matches(er_match *g, unsigned char *gin, const er_match *keep,
+                        const er_match *test, const unsigned char *inlier, int n,
+                        const double *F, double gate)
+{
+    int i, ng = 0;
+    for (i = 0; i < n; i++) {
+        double d0, d1;
+        er_fund_distances(&d0, &d1, F, &test[i]);
+        if (inlier[i] || (d0 <= gate && d1 <= gate)) {
+            g[ng] = keep[i];
+            gin[ng++] = inlier[i];
+        }
+    }
+    return ng;
+}
 static int robust_fit(fund_work *w, er_fund_result *res, const er_fund_params *p,
                       er_error *err)
 {
@@ -293,20 +313,13 @@ static int robust_fit(fund_work *w, er_fund_result *res, const er_fund_params *p
     er_match *g = malloc((size_t)w->nd * sizeof *g);
     unsigned char *gin = malloc((size_t)w->nd);
     double gate = ER_FUND_ROBUST_GATE * res->precision;
-    int i, ng = 0, r;
+    int ng, r;
     if (!g || !gin) {
         free(g);
         free(gin);
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
     }
-    for (i = 0; i < w->nd; i++) {
-        double d0, d1;
-        er_fund_distances(&d0, &d1, res->F, &w->d[i]);
-        if (w->din[i] || (d0 <= gate && d1 <= gate)) {
-            g[ng] = w->d[i];
-            gin[ng++] = w->din[i];
-        }
-    }
+    ng = gate_matches(g, gin, w->d, w->d, w->din, w->nd, res->F, gate);
     er_fund_robust_params_default(&rp);
     if (!p->robust)
         rp.iterations = 0;
@@ -652,18 +665,11 @@ static void refine_lenses(er_fund_result *r, unsigned char *inlier, er_lens *L0,
     const double gate = ER_FUND_ROBUST_GATE * r->precision;
     double F[9];
     er_lens L[2], N0, N1;
-    int i, ng = 0;
+    int ng;
     if (!g || !gin || !in3)
         goto done;
     undistort_all(u, m, n, L0, L1);
-    for (i = 0; i < n; i++) {
-        double d0, d1;
-        er_fund_distances(&d0, &d1, r->F, &u[i]);
-        if (inlier[i] || (d0 <= gate && d1 <= gate)) {
-            g[ng] = m[i];
-            gin[ng++] = inlier[i];
-        }
-    }
+    ng = gate_matches(g, gin, m, u, inlier, n, r->F, gate);
     L[0] = *L0;
     L[1] = *L1;
     memcpy(F, r->F, sizeof F);
