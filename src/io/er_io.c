@@ -27,14 +27,13 @@ FILE *er_atomic_open(er_atomic *a, const char *path, er_error *err)
     }
     memcpy(a->path, path, len + 1);
     er_temp_name(a->tmp, len + 16, path);
-    fd = mkstemp(a->tmp);
+    fd = er_cleanup_mkstemp(a->tmp);
     if (fd < 0) {
         er_fail(err, ER_ERR_IO, "cannot write %s: %s", path, strerror(errno));
         free(a->tmp);
         free(a->path);
         return NULL;
     }
-    er_cleanup_add(a->tmp);
     fchmod(fd, er_output_mode(path));
     a->f = fdopen(fd, "wb");
     if (!a->f) {

@@ -67,6 +67,19 @@ void er_cleanup_remove(const char *path)
         }
 }
 
+int er_cleanup_mkstemp(char *tmpl)
+{
+    sigset_t all, old;
+    int fd;
+    sigfillset(&all);
+    sigprocmask(SIG_BLOCK, &all, &old);
+    fd = mkstemp(tmpl);
+    if (fd >= 0)
+        er_cleanup_add(tmpl);
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    return fd;
+}
+
 /* ---- checks */
 
 /* The folder of path into dir (size bytes; "." without one); returns its
@@ -237,7 +250,7 @@ int er_outputs_begin(er_outputs *o, char **paths, int n, er_error *err)
         memcpy(o->target[k], paths[k], len + 1);
         remove_stale(paths[k]);
         er_temp_name(o->tmp[k], len + 16, paths[k]);
-        fd = mkstemp(o->tmp[k]);
+        fd = er_cleanup_mkstemp(o->tmp[k]);
         if (fd < 0) {
             int e = errno;
             free(o->tmp[k]);
@@ -245,7 +258,6 @@ int er_outputs_begin(er_outputs *o, char **paths, int n, er_error *err)
             er_outputs_abort(o);
             return er_fail(err, ER_ERR_IO, "cannot write %s: %s", paths[k], strerror(e));
         }
-        er_cleanup_add(o->tmp[k]);
         fstat(fd, &st);
         o->ino[k] = (unsigned long)st.st_ino;
         o->dev[k] = (unsigned long)st.st_dev;

@@ -79,6 +79,11 @@ void er_cleanup_install(void);
 void er_cleanup_add(const char *path);
 void er_cleanup_remove(const char *path);
 
+/* mkstemp(tmpl) and er_cleanup_add of the name it made, with the signals
+ * blocked in between: a signal can no longer find the file created and not
+ * yet registered (a temporary left behind).  Returns mkstemp's descriptor. */
+int er_cleanup_mkstemp(char *tmpl);
+
 #ifdef __cplusplus
 }
 #endif
