@@ -17,12 +17,16 @@ pixel centres) to each size in Mpx.  For each size:
     warpPerspective and imwrite twice; its CPU per stage and its peak;
   - both matching at the demo's size (copies of at most 3 Mpx, INTER_AREA
     for OpenCV) and at full size (up to SIFT's limit, 7 Mpx per image);
-    the ratios ours / OpenCV of CPU and peak.
+    the ratios ours / OpenCV of CPU and peak;
+  - with --settings, our chain again with OpenCV's choices added one by one
+    (sift_match --subpixel none, then warp_epipolar --no-antialias, then
+    --interp bilinear): what each of our defaults costs.
 
 Medians over --repeat runs.
 
     python3 scripts/bench_stages.py [--mpx 1 4 12 24] [--repeat 3]
                                     [--cv-python /path/to/venv/bin/python]
+                                    [--no-demo] [--settings]
 """
 import argparse
 import os
@@ -141,18 +145,27 @@ def make_pair(d, mpx):
     return ims, W, H, os.path.basename(srcs[0]).split(".")[0].rstrip("0123456789")
 
 
-def ours(d, ims, W, H, mp):
+# The cost of our defaults: the chain again with OpenCV's choices, one by one
+# (label, sift_match options, warp_epipolar options).
+SETTINGS = [("no sub-pixel refinement", ["--subpixel", "none"], []),
+            ("and no anti-aliasing", ["--subpixel", "none"], ["--no-antialias"]),
+            ("and bilinear (OpenCV's settings)", ["--subpixel", "none"],
+             ["--no-antialias", "--interp", "bilinear"])]
+
+
+def ours(d, ims, W, H, mp, sift_opts=(), warp_opts=()):
     """The one-method chain, stage by stage: {stage: (CPU, peak)}."""
     f = lambda n: os.path.join(d, n)  # noqa: E731
     b = lambda n: os.path.join(BIN, n)  # noqa: E731
     st = {}
-    st["match"] = measured([b("sift_match"), "--max-pixels", str(mp), ims[0], ims[1],
+    st["match"] = measured([b("sift_match"), "--max-pixels", str(mp), *sift_opts, ims[0], ims[1],
                             f("m.txt")])
     st["F"] = measured([b("orsa_fundamental"), ims[0], ims[1], f("m.txt"), f("F.txt"),
                         f("i.txt")])
     st["rectify"] = measured([b("rectify_hartley"), "--frame", "input", ims[0], ims[1],
                               f("F.txt"), f("i.txt"), f("H0.txt"), f("H1.txt")])
-    w = [measured([b("warp_epipolar"), ims[k], f("H%d.txt" % k), f("r%d.png" % k)])
+    w = [measured([b("warp_epipolar"), *warp_opts, ims[k], f("H%d.txt" % k),
+                   f("r%d.png" % k)])
          for k in (0, 1)]
     st["warp"] = (w[0][0] + w[1][0], max(w[0][1], w[1][1]), 0, max(w[0][3], w[1][3]), "")
     bad = [k for k, v in st.items() if v[3] != 0]
@@ -190,6 +203,8 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--cv-python", help="a Python with cv2 for the OpenCV script")
     ap.add_argument("--no-demo", action="store_true", help="the chains alone")
+    ap.add_argument("--settings", action="store_true",
+                    help="also our chain with OpenCV's choices, one by one (the cost of ours)")
     a = ap.parse_args()
     d = tempfile.mkdtemp(prefix="bench_stages_")
     try:
@@ -234,6 +249,12 @@ def main():
                               for s, k in zip(stages, ("match", "F", "rectify", "warp"))]
                 print(line)
                 print("     stages (CPU / peak): " + "; ".join(stages))
+                if a.settings:
+                    for name, so_, wo in SETTINGS:
+                        v = [ours(d, ims, W, H, mp, so_, wo)[0] for _ in range(a.repeat)]
+                        t = statistics.median(sum(x[0] for x in r.values()) for r in v)
+                        print("     %s: ours CPU %.2f s%s" % (
+                            name, t, "; ratio %.2f" % (t / ctot) if a.cv_python else ""))
             sys.stdout.flush()
     finally:
         shutil.rmtree(d, ignore_errors=True)
