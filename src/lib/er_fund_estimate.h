@@ -57,10 +57,17 @@ typedef enum {
  * log10(lambdas tried) + ER_LENS_MIN_GAIN < log10 NFA(0): the search's own
  * tests counted (Moisan-Stival's NFA is a number of tests times a
  * probability), and a margin of orders of magnitude that pinhole pairs do
- * not reach: measured (scripts/bench_lens.py), the pinhole gt-warped pairs
- * gain 1-2 orders, the distorted gt-distorted ones 150-270, the nearly
- * rectified chess-raw rig 13-16 with a lambda it determines poorly (rows
- * along the baseline: the distortion's vertical shifts nearly cancel). */
+ * not reach.  Measured (sift_match's defaults, then --distortion auto;
+ * 2026-12-20): the pinhole gt-warped pairs gain 7.0 and 4.0 orders, books
+ * 1.6, carcassonne 6.0, the corridor 7.5, the undistorted chessboard pair
+ * 01 2.4, OpenCV's aloe (Middlebury, rectified: 5,701 inliers) 20.0 at
+ * lambda +0.012 (forced, it moves the rows error of its dense truth from
+ * 0.102 to 0.150 px, quasi-Euclidean); the distorted gt-distorted pairs
+ * 133 and 245; the nearly rectified raw rig 6-42 (01 6.5, 06 11.9), with a
+ * lambda it determines poorly (rows along the baseline: the distortion's
+ * vertical shifts nearly cancel) - where auto refuses it, the verdict says
+ * that a lens is likely (demo/epirect/verdict.py).  Spurious pincushions
+ * gain more (below). */
 #define ER_LENS_MIN_GAIN 20.0
 /* and only a lens within the range of real ones: lambda <= ER_LENS_AUTO_MAX,
  * a pincushion that brings the corners' radius to 1 / 1.25 of the pinhole's
