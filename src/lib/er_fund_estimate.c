@@ -539,6 +539,7 @@ typedef struct {
     const unsigned char *inl; /* the pinhole inliers */
     er_match *u, *ui;       /* scratch: n undistorted, and their inliers */
     unsigned char *set, *prev; /* scratch: a set; the last evaluation's inliers */
+    unsigned char *at0, *atbest; /* scratch: the inliers at lambda 0, at the best */
     float *e;               /* scratch: n errors */
     unsigned char *side;
     int w0, h0, w1, h1, evaluations, have_prev;
@@ -556,6 +557,8 @@ static void lens_search_free(lens_search *ls, int with_u)
     free(ls->prev);
     free(ls->side);
     free(ls->e);
+    free(ls->at0);
+    free(ls->atbest);
 }
 
 /* The local optimisation of one lambda from a set of matches (flags over
@@ -640,6 +643,43 @@ static double lens_nfa(double lambda, void *ctx)
         ls->have_prev = 1;
     }
     return nfa;
+}
+
+/* The shared lambda's search, after lambda 0 (its log10 NFA nfa0; ls->prev
+ * its inliers): the grid of ER_LENS_GRID steps walked from 0 outwards, each
+ * side continuing from its neighbour (lens_nfa), then golden section
+ * around the best from the best's inliers.  Returns the best lambda (0 if
+ * none beats nfa0), its log10 NFA into *nfa1. */
+static double search_shared(lens_search *ls, double nfa0, double *nfa1)
+{
+    const size_t n = (size_t)ls->n;
+    const double step = 2 * ER_LENS_LAMBDA_MAX / ER_LENS_GRID;
+    double lambda = 0, v;
+    int side, j;
+    memcpy(ls->at0, ls->prev, n);
+    memcpy(ls->atbest, ls->prev, n);
+    *nfa1 = nfa0;
+    for (side = -1; side <= 1; side += 2) {
+        memcpy(ls->prev, ls->at0, n);
+        for (j = 1; j <= ER_LENS_GRID / 2; j++) {
+            v = lens_nfa(side * j * step, ls);
+            if (v < *nfa1) {
+                *nfa1 = v;
+                lambda = side * j * step;
+                memcpy(ls->atbest, ls->prev, n);
+            }
+        }
+    }
+    memcpy(ls->prev, ls->atbest, n);
+    {
+        const er_minimize_search around = {lambda, lambda - step, lambda + step, 2, 0, 8};
+        double l2 = er_minimize_1d(lens_nfa, ls, &around, &v);
+        if (v < *nfa1) {
+            *nfa1 = v;
+            lambda = l2;
+        }
+    }
+    return lambda;
 }
 
 /* The lenses and F refined together (er_fund_robust.h with lens_free):
@@ -753,7 +793,9 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
     ls.prev = malloc((size_t)n);
     ls.side = malloc((size_t)n);
     ls.e = malloc((size_t)n * sizeof *ls.e);
-    if (!ls.u || !ls.ui || !ls.set || !ls.prev || !ls.side || !ls.e) {
+    ls.at0 = malloc((size_t)n);
+    ls.atbest = malloc((size_t)n);
+    if (!ls.u || !ls.ui || !ls.set || !ls.prev || !ls.side || !ls.e || !ls.at0 || !ls.atbest) {
         lens_search_free(&ls, 1);
         free(loose);
         return er_fail(err, ER_ERR_ALLOC, "out of memory");
@@ -761,47 +803,7 @@ int er_fund_estimate(er_fund_result *res, unsigned char *inlier, const er_fund_d
     ls.which = -1;
     memcpy(ls.prev, loose, (size_t)n); /* defined even when lambda 0 fails */
     nfa0 = lens_nfa(0, &ls);
-    {
-        /* the grid walked from 0 outwards, each side continuing from its
-         * neighbour (lens_nfa), then golden section around the best from
-         * the best's inliers */
-        unsigned char *at0 = malloc((size_t)n), *atbest = malloc((size_t)n);
-        double step = 2 * ER_LENS_LAMBDA_MAX / ER_LENS_GRID, v;
-        int side, j;
-        if (!at0 || !atbest) {
-            free(at0);
-            free(atbest);
-            lens_search_free(&ls, 1);
-            free(loose);
-            return er_fail(err, ER_ERR_ALLOC, "out of memory");
-        }
-        memcpy(at0, ls.prev, (size_t)n);
-        memcpy(atbest, ls.prev, (size_t)n);
-        lambda = 0;
-        nfa1 = nfa0;
-        for (side = -1; side <= 1; side += 2) {
-            memcpy(ls.prev, at0, (size_t)n);
-            for (j = 1; j <= ER_LENS_GRID / 2; j++) {
-                v = lens_nfa(side * j * step, &ls);
-                if (v < nfa1) {
-                    nfa1 = v;
-                    lambda = side * j * step;
-                    memcpy(atbest, ls.prev, (size_t)n);
-                }
-            }
-        }
-        memcpy(ls.prev, atbest, (size_t)n);
-        {
-            const er_minimize_search around = {lambda, lambda - step, lambda + step, 2, 0, 8};
-            double l2 = er_minimize_1d(lens_nfa, &ls, &around, &v);
-            if (v < nfa1) {
-                nfa1 = v;
-                lambda = l2;
-            }
-        }
-        free(at0);
-        free(atbest);
-    }
+    lambda = search_shared(&ls, nfa0, &nfa1);
     lam[0] = lam[1] = lambda;
     tests_shared = ls.evaluations;
     nfa_each = nfa1;

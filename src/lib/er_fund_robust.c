@@ -113,22 +113,19 @@ typedef struct {
     er_match *u;
 } prob;
 
-/* The matches undistorted by the lenses of lambdas lam (pinhole: copied). */
-static void undistort_at(er_match *u, const prob *P, const double *lam)
+/* Matches i0 .. i0 + n - 1 undistorted into u by the lenses of lambdas
+ * lam (pinhole: copied). */
+static void undistort_at(er_match *u, const prob *P, int i0, int n, const double *lam)
 {
     er_lens L[2];
-    int i;
-    memcpy(u, P->m, (size_t)P->n * sizeof *u);
+    memcpy(u, P->m + i0, (size_t)n * sizeof *u);
     if (!P->lensed)
         return;
     L[0] = P->L[0];
     L[1] = P->L[1];
     L[0].lambda = lam[0];
     L[1].lambda = lam[1];
-    for (i = 0; i < P->n; i++) {
-        er_lens_undistort(&u[i].x0, &u[i].y0, &L[0], P->m[i].x0, P->m[i].y0);
-        er_lens_undistort(&u[i].x1, &u[i].y1, &L[1], P->m[i].x1, P->m[i].y1);
-    }
+    er_lens_undistort_matches(u, n, L);
 }
 
 /* The lambdas moved by the lens parameters d (after the NP of F). */
@@ -143,7 +140,7 @@ static double cost_of(const double *F, const prob *P, const double *lam, double 
 {
     double s = 0, r;
     int i;
-    undistort_at(P->u, P, lam);
+    undistort_at(P->u, P, 0, P->n, lam);
     for (i = 0; i < P->n; i++)
         if (er_fund_sampson(&r, NULL, F, &P->u[i]))
             s += 0.5 * c * c * log1p((r / c) * (r / c));
@@ -154,14 +151,8 @@ static double cost_of(const double *F, const prob *P, const double *lam, double 
  * undistorted). */
 static int residual_at(double *r, const double *F, const prob *P, int i, const double *lam)
 {
-    er_lens L[2];
     er_match u;
-    L[0] = P->L[0];
-    L[1] = P->L[1];
-    L[0].lambda = lam[0];
-    L[1].lambda = lam[1];
-    er_lens_undistort(&u.x0, &u.y0, &L[0], P->m[i].x0, P->m[i].y0);
-    er_lens_undistort(&u.x1, &u.y1, &L[1], P->m[i].x1, P->m[i].y1);
+    undistort_at(&u, P, i, 1, lam);
     return er_fund_sampson(r, NULL, F, &u);
 }
 
@@ -178,7 +169,7 @@ static double normal_eq(double *N, double *b, const orep *o, const prob *P, cons
     int i, j, k, l;
     rep_F(F, o, NULL);
     rep_jacobian(D, o);
-    undistort_at(P->u, P, lam);
+    undistort_at(P->u, P, 0, P->n, lam);
     memset(N, 0, (size_t)np * np * sizeof *N);
     memset(b, 0, (size_t)np * sizeof *b);
     for (i = 0; i < P->n; i++) {
@@ -323,7 +314,7 @@ int er_fund_robust(double *F, er_fund_robust_result *res, const er_fund_robust_d
     P.u = malloc((size_t)(n > 0 ? n : 1) * sizeof *P.u);
     if (!P.u)
         return er_fail(err, ER_ERR_ALLOC, "er_fund_robust: out of memory");
-    undistort_at(P.u, &P, lam);
+    undistort_at(P.u, &P, 0, n, lam);
     for (i = 0; i < n; i++) {
         double ri;
         k += inlier[i] && er_fund_sampson(&ri, NULL, F, &P.u[i]);
