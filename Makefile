@@ -74,7 +74,7 @@ INC_ALL  = -Isrc/lib -Isrc/io -Isrc/glue -Isrc/cli
 
 # C test programs: one per library module, and those of io and cli; the
 # ones that need a solver link its glue.
-TESTS = test_png test_io test_cli test_linalg test_reduce test_fundamental test_orsa test_fund_robust test_lens \
+TESTS = test_png test_io test_rectfile test_cli test_linalg test_reduce test_fundamental test_orsa test_fund_robust test_lens \
         test_rectify test_quasi_euclidean test_calibrated test_warp test_draw test_compose test_parallel test_nn \
         test_homography test_rng test_metrics test_lib_plain test_polar_warp tool_warp
 GLUE_test_quasi_euclidean = $(B)/glue/er_ceres_qe.o

@@ -9,14 +9,43 @@
 #include "er_compose.h"
 #include "er_io.h"
 #include "er_png.h"
+#include "er_rectfile.h"
 
 #define PROG "compose_pair"
 
 typedef struct {
     int lines, gap, level, size[2][2];
     double max_pixels;
-    const char *matches, *inliers;
+    const char *matches, *inliers, *rect;
 } opts_t;
+
+/* With --rect: the images are its rectified pair (their sizes, or those of
+ * --size0/1, are its canvases) and the matches, recorded pixels of the
+ * originals, are drawn where the rectification takes them. */
+static int apply_rect(const opts_t *o, char **pos, const int *w, const int *h, er_match *m,
+                      int nm, er_match *inl, int ni, er_error *err)
+{
+    er_rectification rf;
+    int k;
+    if (!o->rect)
+        return ER_OK;
+    if (er_rectfile_read(&rf, o->rect, err) != ER_OK)
+        return ER_ERR;
+    for (k = 0; k < 2; k++) {
+        int W = o->size[k][0] > 0 ? o->size[k][0] : w[k];
+        int H = o->size[k][0] > 0 ? o->size[k][1] : h[k];
+        if (W != rf.canvas[k][0] || H != rf.canvas[k][1])
+            return er_fail(err, ER_ERR, "%s is %dx%d but the rectified image %d of %s is "
+                           "%dx%d", o->size[k][0] > 0 ? (k ? "--size1" : "--size0") : pos[k],
+                           W, H, k, o->rect, rf.canvas[k][0], rf.canvas[k][1]);
+    }
+    if (!rf.has_H && (m || inl))
+        return er_fail(err, ER_ERR, "%s: the %s rectification has no homography to carry the "
+                       "matches", o->rect, rf.method);
+    er_rectification_map_matches(m, nm, &rf);
+    er_rectification_map_matches(inl, ni, &rf);
+    return ER_OK;
+}
 
 static int run(char **pos, int npos, void *ctx, er_error *err)
 {
@@ -33,6 +62,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     for (k = 0; k < 2; k++)
         if (er_png_read_size(&w[k], &h[k], pos[k], err) != ER_OK)
             goto done;
+    if (apply_rect(o, pos, w, h, m, nm, inl, ni, err) != ER_OK)
+        goto done;
     er_compose_plan(&L, (const int[4]){w[0], h[0], w[1], h[1]}, o->gap, o->max_pixels);
     for (k = 0; k < 2; k++) /* reduced copies: their reductions compose (er_reduce.h) */
         if (o->size[k][0] > 0) {
@@ -90,6 +121,10 @@ int main(int argc, char **argv)
          "x0 y0 are in that image's pixels (0 0 = left.png is the image)", 0},
         {"size1", ER_OPT_INT2, o.size[1], "0 0", 0, 1e6, NULL, "W H",
          "the same for right.png and x1 y1", 0},
+        {"rect", ER_OPT_STRING, &o.rect, NULL, 0, 0, NULL, "FILE",
+         "the rectification file of the pair (a rectifier's --rect): the images' sizes "
+         "checked against its canvases, --matches and --inliers in the original images' "
+         "recorded pixels, drawn where it takes them", 'i'},
         {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
          "reduce both images by one factor (Gaussian prefilter) so that the composite "
          "has at most P pixels (0 = full size)", 0},

@@ -20,6 +20,7 @@
 #include "er_io.h"
 #include "er_png.h"
 #include "er_rectify.h"
+#include "er_rectfile.h"
 #include "er_reduce.h"
 #include "er_sgbm.h"
 
@@ -69,21 +70,48 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     uint16_t *code = NULL;
     unsigned char *rgb = NULL;
     int k, n = 0, w, h, dmin, dmax, r = ER_ERR;
+    const int *rect_size = o->rect_size;
     long i;
-    (void)npos;
-    if (er_matrix_read(H0, 3, 3, pos[2], err) != ER_OK ||
-        er_matrix_read(H1, 3, 3, pos[3], err) != ER_OK ||
-        er_matches_read(&inl, NULL, &n, pos[4], err) != ER_OK)
+    int size0[2], size1[2], have_lens = o->lens != NULL;
+    const char *inliers = pos[npos - 2], *out = pos[npos - 1];
+    memcpy(size0, o->size0, sizeof size0);
+    memcpy(size1, o->size1, sizeof size1);
+    if (npos == 5) { /* the rectification file: H0, H1, the lenses, the sizes */
+        er_rectification rf;
+        if (o->lens) {
+            er_fail(err, ER_ERR_USAGE, "--lens with a rectification file, which holds the "
+                    "lenses (%s)", pos[2]);
+            goto done;
+        }
+        if (er_rectfile_read(&rf, pos[2], err) != ER_OK)
+            goto done;
+        if (!rf.has_H) {
+            er_fail(err, ER_ERR, "%s: the %s rectification has no homography (rectify_polar "
+                    "--disparity matches its outputs)", pos[2], rf.method);
+            goto done;
+        }
+        memcpy(H0, rf.H[0], sizeof H0);
+        memcpy(H1, rf.H[1], sizeof H1);
+        memcpy(L, rf.lens, sizeof L);
+        have_lens = !er_lens_is_pinhole(&L[0]) || !er_lens_is_pinhole(&L[1]);
+        if (size0[0] == 0)
+            memcpy(size0, rf.size[0], sizeof size0);
+        if (size1[0] == 0)
+            memcpy(size1, rf.size[1], sizeof size1);
+        if (o->rect_size[0] == 0)
+            rect_size = rf.canvas[0];
+    } else if (er_matrix_read(H0, 3, 3, pos[2], err) != ER_OK ||
+               er_matrix_read(H1, 3, 3, pos[3], err) != ER_OK ||
+               (o->lens && er_lens_read(L, o->lens, err) != ER_OK))
+        goto done;
+    if (er_matches_read(&inl, NULL, &n, inliers, err) != ER_OK)
         goto done;
     if (n < 1) {
-        er_fail(err, ER_ERR, "%s: no inliers, no disparity range", pos[4]);
+        er_fail(err, ER_ERR, "%s: no inliers, no disparity range", inliers);
         goto done;
     }
-    if (o->lens) { /* H0, H1 map undistorted pixels: so do the inliers */
-        if (er_lens_read(L, o->lens, err) != ER_OK)
-            goto done;
+    if (have_lens) /* H0, H1 map undistorted pixels: so do the inliers */
         er_lens_undistort_matches(inl, n, L);
-    }
     if (er_disparity_range(&range, H0, H1, inl, n, err) != ER_OK) {
         r = ER_ERR;
         goto done;
@@ -101,7 +129,14 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     er_reduce_size(g[0]->w, g[0]->h, o->max_pixels, &w, &h);
     /* matched width / rectified width (the files may be reduced copies of
      * the rectified images: --rectified-size) */
-    s = (double)w / (o->rect_size[0] > 0 ? o->rect_size[0] : g[0]->w);
+    if (npos == 5 && rect_size != o->rect_size && (g[0]->w != rect_size[0] ||
+                                                   g[0]->h != rect_size[1])) {
+        er_fail(err, ER_ERR, "%s is %dx%d but the canvas of %s is %dx%d (a reduced copy: "
+                "--rectified-size)", pos[0], g[0]->w, g[0]->h, pos[2], rect_size[0],
+                rect_size[1]);
+        goto done;
+    }
+    s = (double)w / (rect_size[0] > 0 ? rect_size[0] : g[0]->w);
     for (k = 0; k < 2 && (w != g[1]->w || h != g[1]->h); k++) { /* both, or neither */
         if (!(red = er_reduce(g[k], w, h, err)))
             goto done;
@@ -125,15 +160,15 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         disp[i] = (float)(disp[i] / s);
     geo.H0 = H0;
     geo.H1 = H1;
-    geo.lens = o->lens ? L : NULL;
+    geo.lens = have_lens ? L : NULL;
     geo.s = 1 / s;
-    memcpy(geo.size0, o->size0, sizeof geo.size0);
-    memcpy(geo.size1, o->size1, sizeof geo.size1);
-    if (o->size0[0] > 0 && o->size1[0] > 0 && er_disparity_mask(disp, w, h, &geo, err) < 0)
+    memcpy(geo.size0, size0, sizeof geo.size0);
+    memcpy(geo.size1, size1, sizeof geo.size1);
+    if (size0[0] > 0 && size1[0] > 0 && er_disparity_mask(disp, w, h, &geo, err) < 0)
         goto done;
     for (i = 0; i < (long)w * h; i++)
         code[i] = er_disparity_code(disp[i]);
-    if (er_png_write16(pos[5], code, w, h, 1, o->level, err) != ER_OK)
+    if (er_png_write16(out, code, w, h, 1, o->level, err) != ER_OK)
         goto done;
     if (o->preview) {
         const int bar = er_disparity_legend_height(w);
@@ -148,21 +183,22 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     }
     if (o->flow) {
         long nf;
-        if (o->size0[0] < 1 || o->size0[1] < 1) {
-            er_fail(err, ER_ERR_USAGE, "--flow needs --size0 W H (original image 0's size)");
+        if (size0[0] < 1 || size0[1] < 1) {
+            er_fail(err, ER_ERR_USAGE, "--flow needs --size0 W H (original image 0's size) or "
+                    "a rectification file");
             goto done;
         }
-        if (er_image_check_size(o->size0[0], o->size0[1], err) != ER_OK)
+        if (er_image_check_size(size0[0], size0[1], err) != ER_OK)
             goto done;
-        uv = malloc((size_t)o->size0[0] * o->size0[1] * 2 * sizeof *uv);
+        uv = malloc((size_t)size0[0] * size0[1] * 2 * sizeof *uv);
         if (!uv) {
             er_fail(err, ER_ERR_ALLOC, "out of memory for the flow");
             goto done;
         }
         nf = er_disparity_flow(uv, disp, w, h, &geo, err);
-        if (nf < 0 || write_flow(o->flow, uv, o->size0[0], o->size0[1], o->level, err))
+        if (nf < 0 || write_flow(o->flow, uv, size0[0], size0[1], o->level, err))
             goto done;
-        printf("flow_fraction=%.4f\n", (double)nf / ((double)o->size0[0] * o->size0[1]));
+        printf("flow_fraction=%.4f\n", (double)nf / ((double)size0[0] * size0[1]));
     }
     printf("search_range=%d %d\nmatched_size=%d %d\nscale=%.6g\n", dmin, dmax, w, h, 1 / s);
     printf("valid_fraction=%.4f\n", er_disparity_valid_fraction(disp, (long)w * h));
@@ -207,10 +243,13 @@ int main(int argc, char **argv)
         ER_OPT_COMPRESSION(&o.level),
     };
     const er_cli cli = {
-        PROG, "rect0.png rect1.png H0.txt H1.txt inliers.txt disp.png",
+        PROG, "rect0.png rect1.png rect.txt|H0.txt H1.txt inliers.txt disp.png",
         "Dense disparity of a rectified pair (OpenCV's StereoSGBM, left-right checked), its "
         "search range from the rectification.",
         "  rect0.png, rect1.png  the rectified images (warp_epipolar by H0, H1), one size\n"
+        "  rect.txt              the rectification file (a rectifier's --rect): H0, H1, the\n"
+        "                        lenses, the original sizes (--size0, --size1) and the\n"
+        "                        canvas (--rectified-size) all from it; or\n"
         "  H0.txt, H1.txt        the rectifying homographies (the rectifier's output)\n"
         "  inliers.txt           the inliers (x0 y0 x1 y1): their disparities through H0,\n"
         "                        H1 give the search range (0.5-99.5th percentiles with the\n"
@@ -220,7 +259,7 @@ int main(int argc, char **argv)
         "stdout: search_range= (matched pixels), matched_size=, scale= (rectified / matched),\n"
         "  valid_fraction=, legend= (min max step, rectified pixels); with --flow also\n"
         "  flow_fraction= (the original pixels given a match)\n",
-        opts, (int)(sizeof opts / sizeof *opts), 6, 6, "iiiiio",
+        opts, (int)(sizeof opts / sizeof *opts), 5, 6, "iiiiio|iiiio",
         "search_range matched_size scale valid_fraction legend flow_fraction"};
     return er_cli_run(&cli, argc, argv, run, &o);
 }

@@ -78,7 +78,7 @@ int er_cli_parse(const er_cli *cli, int argc, char **argv, char **pos, int *npos
         const er_opt *o = &cli->opts[k];
         if (o->type == ER_OPT_FLAG)
             *(int *)o->value = 0;
-        else if (o->type == ER_OPT_STRING && !o->def)
+        else if ((o->type == ER_OPT_STRING || o->type == ER_OPT_CHOICE) && !o->def)
             *(const char **)o->value = NULL;
         else if (o->def) {
             if (o->type == ER_OPT_INT2) {
@@ -230,11 +230,17 @@ static void file_args(const er_cli *cli, char **pos, int npos, const char **in, 
                       char ***out, int *no)
 {
     int k;
+    const char *roles = cli->roles;
     *ni = *no = 0;
-    for (k = 0; cli->roles && k < npos && cli->roles[k]; k++) {
-        if (cli->roles[k] == 'i')
+    /* "iiiio|iiiiio": the alternative of npos letters, else the first */
+    for (k = 0; roles && cli->roles[k]; k++)
+        if ((k == 0 || cli->roles[k - 1] == '|') &&
+            (int)strcspn(cli->roles + k, "|") == npos)
+            roles = cli->roles + k;
+    for (k = 0; roles && k < npos && roles[k] && roles[k] != '|'; k++) {
+        if (roles[k] == 'i')
             in[(*ni)++] = pos[k];
-        else if (cli->roles[k] == 'o')
+        else if (roles[k] == 'o')
             out[(*no)++] = &pos[k];
     }
     for (k = 0; k < cli->nopts; k++) {

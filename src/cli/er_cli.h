@@ -18,7 +18,8 @@ typedef enum {
     ER_OPT_INT,    /* int* */
     ER_OPT_DOUBLE, /* double* */
     ER_OPT_STRING, /* const char** (points into argv) */
-    ER_OPT_CHOICE, /* const char** among 'choices' ("a|b|c") */
+    ER_OPT_CHOICE, /* const char** among 'choices' ("a|b|c"); NULL when not
+                      given and without a default */
     ER_OPT_INT2    /* int[2], two values: --size W H */
 } er_opt_type;
 
@@ -55,7 +56,9 @@ typedef struct {
     int nopts;
     int npos_min, npos_max;
     /* One letter per positional argument: 'i' an input file, 'o' an output
-     * file, '-' anything else; NULL: none are files.  er_cli_run checks the
+     * file, '-' anything else; NULL: none are files.  Forms of different
+     * lengths are separated by '|' ("iiiio|iiiiio": the one of as many
+     * letters as arguments, else the first, read as far as it goes).  er_cli_run checks the
      * outputs against the inputs and each other and writes them all together
      * or not at all (er_outputs.h); the body sees temporary names. */
     const char *roles;

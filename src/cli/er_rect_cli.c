@@ -12,6 +12,7 @@
 #include "er_io.h"
 #include "er_linalg.h"
 #include "er_png.h"
+#include "er_rectfile.h"
 #include "er_rectify_pair.h"
 
 static void print_epipole(const char *name, const double *e)
@@ -21,8 +22,28 @@ static void print_epipole(const char *name, const double *e)
     printf("%s=%s\n", name, buf);
 }
 
-static int run(char **pos, const char *frame, double margin, const char *lens,
-               er_rectifier method, int exact, er_error *err)
+typedef struct {
+    const char *frame, *lens, *rect, *opencv, *name;
+    double margin;
+    er_rectifier method;
+    int exact;
+} opts_t;
+
+int er_rect_cli_write(const char *rect, const char *opencv, const char *method,
+                      const char *framing, const er_rect_input *in, const double *H0,
+                      const double *H1, int W, int H, er_error *err)
+{
+    er_rectification rf;
+    const int sizes[4] = {in->w0, in->h0, in->w1, in->h1};
+    if (!rect && !opencv)
+        return ER_OK;
+    er_rectification_set(&rf, method, framing, in->F, H0, H1, sizes, W, H, in->lens);
+    if (rect && er_rectfile_write(rect, &rf, err) != ER_OK)
+        return ER_ERR;
+    return opencv ? er_rectfile_write_opencv(opencv, &rf, err) : ER_OK;
+}
+
+static int run(char **pos, const opts_t *o, er_error *err)
 {
     er_rect_input in;
     er_lens L[2];
@@ -53,26 +74,28 @@ static int run(char **pos, const char *frame, double margin, const char *lens,
         er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[3], bad + 1);
         goto done;
     }
-    if (lens) { /* F relates the undistorted points: so do the inliers */
-        if (er_lens_read(L, lens, err) != ER_OK)
+    if (o->lens) { /* F relates the undistorted points: so do the inliers */
+        if (er_lens_read(L, o->lens, err) != ER_OK)
             goto done;
         er_lens_undistort_matches(m, in.n, L);
         in.lens = L;
     }
-    pp.margin = margin;
-    pp.exact = exact;
-    pp.frame.mode = er_rect_cli_frame(frame);
+    pp.margin = o->margin;
+    pp.exact = o->exact;
+    pp.frame.mode = er_rect_cli_frame(o->frame);
     if (er_rect_check_inliers(in.F, m, in.n, err) != ER_OK) { /* named by their file */
         char msg[sizeof err->msg];
         memcpy(msg, err->msg, sizeof msg);
         er_fail(err, ER_ERR, "%.200s: %.300s", pos[3], msg);
         goto done;
     }
-    if (er_rectify_pair(&pr, method, &in, &pp, err) != ER_OK ||
+    if (er_rectify_pair(&pr, o->method, &in, &pp, err) != ER_OK ||
         (in.n > 0 && er_rect_errors_compute(&re, pr.H0, pr.H1, m, in.n, err) != ER_OK))
         goto done;
     if (er_matrix_write(pos[4], pr.H0, 3, 3, err) != ER_OK ||
-        er_matrix_write(pos[5], pr.H1, 3, 3, err) != ER_OK)
+        er_matrix_write(pos[5], pr.H1, 3, 3, err) != ER_OK ||
+        er_rect_cli_write(o->rect, o->opencv, o->name, er_frame_name(pp.frame.mode), &in,
+                          pr.H0, pr.H1, pr.frame.W, pr.frame.H, err) != ER_OK)
         goto done;
     er_rect_cli_print(&pr.frame, in.n > 0 ? &re : NULL);
     printf("condition_residual=%.3g\n", pr.condition);
@@ -87,18 +110,10 @@ done:
     return r;
 }
 
-typedef struct {
-    const char *frame, *lens;
-    double margin;
-    er_rectifier method;
-    int exact;
-} opts_t;
-
 static int body(char **pos, int npos, void *ctx, er_error *err)
 {
-    const opts_t *o = ctx;
     (void)npos;
-    return run(pos, o->frame, o->margin, o->lens, o->method, o->exact, err);
+    return run(pos, ctx, err);
 }
 
 int er_rect_cli_check_F(const double *F, const char *name, er_error *err)
@@ -119,13 +134,15 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
 {
     opts_t o;
     const er_opt opts[] = {
-        {"frame", ER_OPT_CHOICE, &o.frame, "full", 0, 0, "full|valid|input", NULL,
-         "output framing: both images whole, largest common valid region, input size", 0},
+        ER_OPT_FRAME(&o.frame),
         {"margin", ER_OPT_DOUBLE, &o.margin, "0.02", 0, 10, NULL, "M",
          "refuse epipoles within M image diagonals of an image", 0},
         ER_OPT_LENS(&o.lens),
+        ER_OPT_RECT(&o.rect),
+        ER_OPT_OPENCV(&o.opencv),
     };
     er_cli cli;
+    o.name = strncmp(prog, "rectify_", 8) == 0 ? prog + 8 : prog;
     o.method = method;
     o.exact = exact;
     cli.prog = prog;
@@ -151,8 +168,8 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
 
 er_frame er_rect_cli_frame(const char *name)
 {
-    return strcmp(name, "valid") == 0 ? ER_FRAME_VALID
-         : strcmp(name, "input") == 0 ? ER_FRAME_INPUT : ER_FRAME_FULL;
+    int f = er_frame_parse(name);
+    return f < 0 ? ER_FRAME_VALID : (er_frame)f;
 }
 
 void er_rect_cli_print_disparity(const er_disparity *d)
@@ -173,4 +190,31 @@ void er_rect_cli_print(const er_frame_result *f, const er_rect_errors *e)
                e->err_mean, e->err_rms, e->err_max);
         er_rect_cli_print_disparity(&e->disp);
     }
+}
+
+int er_rect_cli_image_read(er_rect_cli_image *im, const char *path, const char *side_name,
+                           const char *lens_path, er_error *err)
+{
+    memset(im, 0, sizeof *im);
+    im->side = side_name ? atoi(side_name) : 0;
+    if (er_rectfile_read_homography(im->H, &im->rf, &im->is_rect, im->side, path, err) != ER_OK)
+        return ER_ERR;
+    if (im->is_rect && !side_name)
+        return er_fail(err, ER_ERR_USAGE, "%s is a rectification file: say which of its "
+                       "images this is, --side 0 or --side 1", path);
+    if (im->is_rect && lens_path)
+        return er_fail(err, ER_ERR_USAGE, "--lens with a rectification file, which holds the "
+                       "lenses (%s)", path);
+    er_mat3_normalize(im->H); /* any scale: 1e300 H is H */
+    if (im->is_rect)
+        im->L = im->rf.lens[im->side];
+    else if (lens_path) {
+        er_lens L[2];
+        if (er_lens_read(L, lens_path, err) != ER_OK)
+            return ER_ERR;
+        im->L = L[im->side];
+    } else
+        er_lens_init(&im->L, 1, 1, 0);
+    im->have_lens = !er_lens_is_pinhole(&im->L);
+    return ER_OK;
 }

@@ -8,6 +8,8 @@
 
 #include "er_cli.h"
 #include "er_rectify.h"
+#include "er_rectification.h"
+#include "er_rectify_pair.h"
 
 /* Parse, read, rectify (check epipoles, method, orientation, framing), write
  * H0 and H1, print the figures.  exact: the method rectifies F exactly (the
@@ -21,6 +23,34 @@ int er_rect_cli_check_F(const double *F, const char *name, er_error *err);
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
                      er_rectifier method, int exact, const char *keys);
 
+/* The rectification file (rect, NULL: none) and its OpenCV form (opencv,
+ * NULL: none) of the pair in rectified by `method` (its name) with H0, H1
+ * on a W x H canvas, framed by `framing` (its name). */
+int er_rect_cli_write(const char *rect, const char *opencv, const char *method,
+                      const char *framing, const er_rect_input *in, const double *H0,
+                      const double *H1, int W, int H, er_error *err);
+
+/* One image's rectification read by the tools downstream (warp_epipolar,
+ * rectify_points): path is a rectification file (er_rectfile.h) - then
+ * side_name (--side, "0" or "1") must say which of its images, and the
+ * lens comes from it (lens_path, --lens, must then be NULL) - or a bare 3x3
+ * homography, with its lens from lens_path's line `side` (side_name, 0 when
+ * NULL) or none.  H is normalised; is_rect says which. */
+typedef struct {
+    int side, is_rect, have_lens; /* have_lens: a lens that is not a pinhole */
+    double H[9];
+    er_lens L;
+    er_rectification rf;          /* the whole file when is_rect */
+} er_rect_cli_image;
+
+int er_rect_cli_image_read(er_rect_cli_image *im, const char *path, const char *side_name,
+                           const char *lens_path, er_error *err);
+
+#define ER_OPT_SIDE(name, what)                                                          \
+    {"side", ER_OPT_CHOICE, (name), NULL, 0, 0, "0|1", NULL,                            \
+     "which image of the pair: its homography, lens and canvas in a rectification file " \
+     "(needed with one); " what " (0 when not given)", 0}
+
 /* The keys every rectifier prints (er_rect_cli_main), for its declaration;
  * a method adds its own (the quasi-Euclidean model's). */
 #define ER_KEYS_RECTIFIER                                                                \
@@ -28,6 +58,20 @@ int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpos
     "condition_residual epipole0 epipole1 warning "
 
 /* The frame mode named by --frame (full | valid | input). */
+#define ER_OPT_FRAME(name)                                                              \
+    {"frame", ER_OPT_CHOICE, (name), "valid", 0, 0, "full|valid|input", NULL,           \
+     "output framing: valid, the largest rectangle inside both images holding every "   \
+     "inlier, at their native resolution; full, both images whole; input, image 0's "   \
+     "size", 0}
+#define ER_OPT_RECT(file)                                                               \
+    {"rect", ER_OPT_STRING, (file), NULL, 0, 0, NULL, "FILE",                           \
+     "also write the rectification file (method, F, each image's size, lens, H and "     \
+     "canvas: src/io/er_rectfile.h), what warp_epipolar, compose_pair, rectify_points, " \
+     "disparity and rectify_metrics read", 'o'}
+#define ER_OPT_OPENCV(file)                                                             \
+    {"opencv", ER_OPT_STRING, (file), NULL, 0, 0, NULL, "FILE",                         \
+     "also write the rectification in OpenCV's terms (cv::FileStorage YAML: H0, H1, "    \
+     "canvas, K, D, P = H K for cv2.initUndistortRectifyMap)", 'o'}
 er_frame er_rect_cli_frame(const char *name);
 
 /* key=value lines of a framing and of the errors (e may be NULL: no

@@ -85,9 +85,17 @@ static int read_opencv(double (*Po)[12], er_lens *L, int *distorted, char **pos,
     return ER_OK;
 }
 
-static int run(char **pos, int npos, const char *frame, int raw, int typo, double du0,
-               const char *matches, const char *lens_out, er_error *err)
+typedef struct {
+    const char *frame, *matches, *lens, *rect, *opencv;
+    int raw, typo;
+    double du0;
+} opts_t;
+
+static int run(char **pos, int npos, const opts_t *o, er_error *err)
 {
+    const char *frame = o->frame, *matches = o->matches, *lens_out = o->lens;
+    const int raw = o->raw, typo = o->typo;
+    const double du0 = o->du0;
     er_lens L[2];
     int opencv = is_opencv_file(pos[2]) || is_opencv_file(pos[3]), distorted = 0;
     double Po[2][12], T[2][9], Pn[2][12], e0[3], e1[3];
@@ -111,9 +119,10 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
                            "or two camera matrices (P0.txt P1.txt), not one of each");
         if (read_opencv(Po, L, &distorted, pos, w, h, err) != ER_OK)
             return ER_ERR;
-        if (distorted && !lens_out)
+        if (distorted && !lens_out && !o->rect)
             return er_fail(err, ER_ERR_USAGE, "%s: the calibration has lens distortion: give "
-                           "--lens FILE (the warp and the metrics take it with H0, H1)", pos[2]);
+                           "--rect FILE (the rectification file, with the lenses) or --lens "
+                           "FILE (the warp and the metrics take it with H0, H1)", pos[2]);
     } else if (er_matrix_read(Po[0], 3, 4, pos[2], err) != ER_OK ||
                er_matrix_read(Po[1], 3, 4, pos[3], err) != ER_OK) {
         return ER_ERR;
@@ -196,7 +205,9 @@ static int run(char **pos, int npos, const char *frame, int raw, int typo, doubl
         goto done;
     if (er_matrix_write(pos[5], T[1], 3, 3, err) != ER_OK ||
         (npos == 8 && (er_matrix_write(pos[6], Pn[0], 3, 4, err) != ER_OK ||
-                       er_matrix_write(pos[7], Pn[1], 3, 4, err) != ER_OK)))
+                       er_matrix_write(pos[7], Pn[1], 3, 4, err) != ER_OK)) ||
+        er_rect_cli_write(o->rect, o->opencv, "calibrated", raw ? "raw" : er_frame_name(mode),
+                          &in, T[0], T[1], fr.W, fr.H, err) != ER_OK)
         goto done;
     er_rect_cli_print(&fr, m && n > 0 ? &re : NULL);
     {
@@ -222,31 +233,26 @@ done:
     return r;
 }
 
-typedef struct {
-    const char *frame, *matches, *lens;
-    int raw, typo;
-    double du0;
-} opts_t;
-
 static int body(char **pos, int npos, void *ctx, er_error *err)
 {
     const opts_t *o = ctx;
     if (npos == 7)
         return er_fail(err, ER_ERR_USAGE, "give both Pn0.txt and Pn1.txt, or neither");
-    return run(pos, npos, o->frame, o->raw, o->typo, o->du0, o->matches, o->lens, err);
+    return run(pos, npos, o, err);
 }
 
 int main(int argc, char **argv)
 {
     opts_t o;
     const er_opt opts[] = {
-        {"frame", ER_OPT_CHOICE, &o.frame, "full", 0, 0, "full|valid|input", NULL,
-         "output framing (as the uncalibrated rectifiers, one offset for both)", 0},
+        ER_OPT_FRAME(&o.frame),
         {"matches", ER_OPT_STRING, &o.matches, NULL, 0, 0, NULL, "FILE",
          "report the rectification error of these matches (x0 y0 x1 y1)", 'i'},
         {"lens", ER_OPT_STRING, &o.lens, NULL, 0, 0, NULL, "FILE",
          "with OpenCV's calibration files: write the lenses of both cameras (the file of "
          "orsa_fundamental --lens, OpenCV's model); H0, H1 then map undistorted pixels", 'o'},
+        ER_OPT_RECT(&o.rect),
+        ER_OPT_OPENCV(&o.opencv),
         {"raw", ER_OPT_FLAG, &o.raw, NULL, 0, 0, NULL, NULL,
          "write T1, T2, Pn1, Pn2 exactly as the paper's rectify (no orientation, framing)", 0},
         {"paper-typo", ER_OPT_FLAG, &o.typo, NULL, 0, 0, NULL, NULL,

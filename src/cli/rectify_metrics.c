@@ -5,6 +5,7 @@
  * Definitions in er_metrics.h and src/README.txt. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "er_cli.h"
 #include "er_io.h"
@@ -12,6 +13,7 @@
 #include "er_metrics.h"
 #include "er_png.h"
 #include "er_rect_cli.h"
+#include "er_rectfile.h"
 #include "er_rectify.h"
 
 #define PROG "rectify_metrics"
@@ -28,42 +30,65 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     er_rect_errors e;
     er_metrics mt[2];
     const opts_t *o = ctx;
-    (void)npos;
-    for (k = 0; k < 2; k++)
-        if (er_png_read_size(&w[k], &h[k], pos[k], err) != ER_OK ||
-            er_matrix_read(H[k], 3, 3, pos[2 + k], err) != ER_OK)
+    er_lens L[2];
+    int have_lens = o->lens != NULL;
+    const char *Hname[2], *inliers = pos[npos - 1];
+    if (npos != 2 && npos != 5)
+        return er_fail(err, ER_ERR_USAGE, "expected 2 file arguments (rect.txt inliers.txt) "
+                       "or 5, got %d", npos);
+    if (npos == 2) { /* the rectification file: sizes, H0, H1, lenses */
+        er_rectification rf;
+        if (o->lens)
+            return er_fail(err, ER_ERR_USAGE, "--lens with a rectification file, which holds "
+                           "the lenses (%s)", pos[0]);
+        if (er_rectfile_read(&rf, pos[0], err) != ER_OK)
             return ER_ERR;
+        if (!rf.has_H)
+            return er_fail(err, ER_ERR, "%s: the %s rectification has no homography to measure",
+                           pos[0], rf.method);
+        for (k = 0; k < 2; k++) {
+            w[k] = rf.size[k][0];
+            h[k] = rf.size[k][1];
+            memcpy(H[k], rf.H[k], sizeof H[k]);
+            L[k] = rf.lens[k];
+            Hname[k] = pos[0];
+            have_lens |= !er_lens_is_pinhole(&L[k]);
+        }
+    } else {
+        for (k = 0; k < 2; k++) {
+            Hname[k] = pos[2 + k];
+            if (er_png_read_size(&w[k], &h[k], pos[k], err) != ER_OK ||
+                er_matrix_read(H[k], 3, 3, pos[2 + k], err) != ER_OK)
+                return ER_ERR;
+        }
+        if (o->lens && er_lens_read(L, o->lens, err) != ER_OK)
+            return ER_ERR;
+    }
     for (k = 0; k < 2; k++) {
         double Hi[9];
         er_mat3_normalize(H[k]); /* any scale: 1e300 H is H */
         if (w[k] < 2 || h[k] < 2)
-            return er_fail(err, ER_ERR, "%s: %dx%d: the distortion figures need at least "
-                           "2x2 pixels", pos[k], w[k], h[k]);
+            return er_fail(err, ER_ERR, "image %d: %dx%d: the distortion figures need at "
+                           "least 2x2 pixels", k, w[k], h[k]);
         if (!er_mat3_inverse(Hi, H[k]))
-            return er_fail(err, ER_ERR, "%s: the homography is singular", pos[2 + k]);
+            return er_fail(err, ER_ERR, "%s: the homography is singular", Hname[k]);
         if (!er_metrics_compute(&mt[k], H[k], w[k], h[k]))
             return er_fail(err, ER_ERR, "%s: a corner of image %d is sent to infinity",
-                           pos[2 + k], k);
+                           Hname[k], k);
     }
-    if (er_matches_read(&m, NULL, &n, pos[4], err) != ER_OK)
+    if (er_matches_read(&m, NULL, &n, inliers, err) != ER_OK)
         return ER_ERR;
     if (n == 0) {
         free(m);
         return er_fail(err, ER_ERR, "%s: no inliers: no rectification error to measure",
-                       pos[4]);
+                       inliers);
     }
     if ((k = er_matches_check(m, n, w[0], h[0], w[1], h[1])) >= 0) {
         free(m);
-        return er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[4], k + 1);
+        return er_fail(err, ER_ERR, "%s: match %d is outside the images", inliers, k + 1);
     }
-    if (o->lens) {
-        er_lens L[2];
-        if (er_lens_read(L, o->lens, err) != ER_OK) {
-            free(m);
-            return ER_ERR;
-        }
+    if (have_lens)
         er_lens_undistort_matches(m, n, L);
-    }
     if (er_rect_errors_compute(&e, H[0], H[1], m, n, err) != ER_OK) {
         free(m);
         return ER_ERR;
@@ -88,15 +113,17 @@ int main(int argc, char **argv)
     opts_t o;
     const er_opt opts[] = {ER_OPT_LENS(&o.lens)};
     const er_cli cli = {
-        PROG, "im0.png im1.png H0.txt H1.txt inliers.txt",
+        PROG, "rect.txt inliers.txt | im0.png im1.png H0.txt H1.txt inliers.txt",
         "Figures of a pair of rectifying homographies.",
+        "  rect.txt          the rectification file (a rectifier's --rect): the sizes, H0,\n"
+        "                    H1 and the lenses; or\n"
         "  im0.png, im1.png  the original images (only their sizes are read)\n"
         "  H0.txt, H1.txt    homographies, original -> rectified pixel coordinates\n"
         "  inliers.txt       matches x0 y0 x1 y1 (recorded pixels; undistorted with --lens)\n"
         "stdout: rect_error_{mean,rms,max}_px=, disparity_min=, disparity_max=, and\n"
         "  for image 0 then image 1: orthogonality_deg=, aspect_ratio=, area_ratio=,\n"
         "  projective_distortion=, area_term=\n",
-        opts, 1, 5, 5, "iiiii",
+        opts, 1, 2, 5, "iiiii",
         "inliers  "
         ER_KEYS_RECT_ERRORS
         ER_KEYS_DISPARITY

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 
 #include "er_cli.h"
+#include "er_rect_cli.h"
 #include "er_io.h"
 #include "er_lens.h"
 #include "er_linalg.h"
@@ -17,36 +18,31 @@
 #define PROG "rectify_points"
 
 typedef struct {
-    const char *lens;
-    int side, inverse;
+    const char *lens, *side;
+    int inverse;
 } opts_t;
 
 static int run(char **pos, int npos, void *ctx, er_error *err)
 {
     const opts_t *o = ctx;
-    double H[9], Hi[9], *xy = NULL;
-    er_lens L[2];
+    double Hi[9], *xy = NULL;
+    er_rect_cli_image im;
     int n = 0, *lines = NULL, i, r = ER_ERR;
     (void)npos;
-    if (er_matrix_read(H, 3, 3, pos[0], err) != ER_OK)
+    if (er_rect_cli_image_read(&im, pos[0], o->side, o->lens, err) != ER_OK)
         return ER_ERR;
-    er_mat3_normalize(H);
-    if (!er_mat3_inverse(Hi, H))
+    if (!er_mat3_inverse(Hi, im.H))
         return er_fail(err, ER_ERR, "%s: the homography is singular", pos[0]);
-    if (o->lens && er_lens_read(L, o->lens, err) != ER_OK)
-        return ER_ERR;
     if (er_points_read(&xy, &lines, &n, pos[1], err) != ER_OK)
         return ER_ERR;
     for (i = 0; i < n; i++) {
         double *p = xy + 2 * i, u = p[0], v = p[1];
         int ok;
         if (!o->inverse) {
-            if (o->lens)
-                er_lens_undistort(&u, &v, &L[o->side], u, v);
-            ok = er_homog_apply(&p[0], &p[1], H, u, v);
+            er_lens_undistort(&u, &v, &im.L, u, v);
+            ok = er_homog_apply(&p[0], &p[1], im.H, u, v);
         } else {
-            ok = er_homog_apply(&u, &v, Hi, u, v) &&
-                 (!o->lens || er_lens_distort(&u, &v, &L[o->side], u, v));
+            ok = er_homog_apply(&u, &v, Hi, u, v) && er_lens_distort(&u, &v, &im.L, u, v);
             p[0] = u;
             p[1] = v;
         }
@@ -72,15 +68,15 @@ int main(int argc, char **argv)
     opts_t o;
     const er_opt opts[] = {
         ER_OPT_LENS(&o.lens),
-        {"side", ER_OPT_INT, &o.side, "0", 0, 1, NULL, "K",
-         "which image's lens of the --lens file (0 or 1)", 0},
+        ER_OPT_SIDE(&o.side, "its lens of the --lens file"),
         {"inverse", ER_OPT_FLAG, &o.inverse, NULL, 0, 0, NULL, NULL,
          "from the rectified image back to the original one", 0},
     };
     const er_cli cli = {
-        PROG, "H.txt points.txt out.txt",
+        PROG, "rect.txt|H.txt points.txt out.txt",
         "Points of an original image carried through its rectification (or back).",
-        "  H.txt       the image's rectifying homography (original -> rectified pixels)\n"
+        "  rect.txt    a rectification file (a rectifier's --rect): image --side's H, lens\n"
+        "  H.txt       or the image's rectifying homography (original -> rectified pixels)\n"
         "  points.txt  input points, one per line: x y\n"
         "  out.txt     output points, same order: x y\n"
         "stdout: points=\n",

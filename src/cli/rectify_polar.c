@@ -21,6 +21,7 @@
 #include "er_linalg.h"
 #include "er_io.h"
 #include "er_lens.h"
+#include "er_rectfile.h"
 #include "er_png.h"
 #include "er_sgbm.h"
 #include "er_polar.h"
@@ -36,6 +37,7 @@ typedef struct {
     int lines, level, max_rows, threads, source_size[2][2];
     double composite_max, disparity_max;
     const char *interp, *composite, *disparity, *disparity_preview, *disparity_flow, *lens;
+    const char *rect;
 } opts_t;
 
 /* The resampled image k, with its overlays, into *out (the caller deletes
@@ -346,7 +348,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     er_canvas *cv[2] = {NULL, NULL};
     er_polar p;
     double F[9], valid[2], scale0 = 1;
-    int n = 0, k, r = ER_ERR;
+    int n = 0, k, r = ER_ERR, sizes[4];
     er_interp interp = er_interp_named(o->interp);
     memset(&p, 0, sizeof p);
     memset(&fr, 0, sizeof fr);
@@ -372,6 +374,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     {
         const int size[2][2] = {{im[0]->w, im[0]->h}, {im[1]->w, im[1]->h}};
         er_polar_frame_set(&fr, lens_on ? L : NULL, size, F, m, n);
+        for (k = 0; k < 4; k++)
+            sizes[k] = size[k / 2][k % 2];
     }
     if (n > 0 && er_rect_check_inliers(F, m, n, err) != ER_OK)
         goto done;
@@ -404,6 +408,14 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     if (npos == 8 && (write_map(pos[6], &p, &fr, 0, err) != ER_OK ||
                       write_map(pos[7], &p, &fr, 1, err) != ER_OK))
         goto done;
+    if (o->rect) { /* no homography: F, the lenses, the two canvases */
+        er_rectification rf;
+        er_rectification_set(&rf, "polar", "polar", F, NULL, NULL, sizes, p.width[0], p.rows,
+                             lens_on ? L : NULL);
+        rf.canvas[1][0] = p.width[1];
+        if (er_rectfile_write(o->rect, &rf, err) != ER_OK)
+            goto done;
+    }
     printf("output_size0=%d %d\noutput_size1=%d %d\nrows=%d\n", p.width[0], p.rows,
            p.width[1], p.rows, p.rows);
     printf("min_local_scale=%.6g\nvalid_fraction=%.4f %.4f\n", p.min_scale, valid[0],
@@ -465,6 +477,10 @@ int main(int argc, char **argv)
         {"composite-max-pixels", ER_OPT_DOUBLE, &o.composite_max, "0", 0, 1e9, NULL, "P",
          "reduce the composite's two images by one factor to at most P pixels (0 = full "
          "size)", 0},
+        {"rect", ER_OPT_STRING, &o.rect, NULL, 0, 0, NULL, "FILE",
+         "also write the rectification file (src/io/er_rectfile.h): method and framing polar, "
+         "F, the sizes (of the copies with --source-size), the lenses and the two canvases; "
+         "no homography (image0_H=none): the geometry is in map0.txt, map1.txt", 'o'},
         {"lens", ER_OPT_STRING, &o.lens, NULL, 0, 0, NULL, "FILE",
          "the lenses of both images (orsa_fundamental --lens): F relates the undistorted "
          "pixels, inliers.txt holds the recorded ones; the rows are the undistorted images' epipolar "

@@ -15,19 +15,22 @@
 #include <time.h>
 
 #include "er_cli.h"
+#include "er_rect_cli.h"
 #include "er_draw.h"
 #include "er_io.h"
 #include "er_linalg.h"
 #include "er_png.h"
+#include "er_rectfile.h"
 #include "er_reduce.h"
 #include "er_warp.h"
 
 #define PROG "warp_epipolar"
 
 typedef struct {
-    int size[2], source_size[2], lines, side, noaa, supersample, level, threads, timing;
+    int size[2], source_size[2], lines, noaa, supersample, level, threads, timing;
     double fill, plain_max_pixels, max_pixels, original_max_pixels;
-    const char *interp, *mask, *matches, *inliers, *original, *plain, *lens;
+    const char *interp, *mask, *matches, *inliers, *original, *plain, *lens, *side_name;
+    int side;       /* --side, 0 when not given */
 } opts_t;
 
 /* Larger crosses on large images. */
@@ -105,24 +108,30 @@ static int stage_scales(warp_run *r, er_error *err)
 static int stage_read(warp_run *r, er_error *err)
 {
     const opts_t *o = r->o;
-    if (er_matrix_read(r->H, 3, 3, r->pos[1], err) != ER_OK)
+    er_rect_cli_image im;
+    if (er_rect_cli_image_read(&im, r->pos[1], o->side_name, o->lens, err) != ER_OK)
         return ER_ERR;
-    er_mat3_normalize(r->H); /* any scale: 1e300 H is H */
+    memcpy(r->H, im.H, sizeof r->H);
+    r->L = im.L;
+    r->have_lens = im.have_lens;
     if (!er_mat3_inverse(r->Hi, r->H))
         return er_fail(err, ER_ERR, "%s: the homography is singular", r->pos[1]);
     if ((o->matches && er_matches_read(&r->m, NULL, &r->nm, o->matches, err) != ER_OK) ||
         (o->inliers && er_matches_read(&r->inl, NULL, &r->ni, o->inliers, err) != ER_OK) ||
         er_png_read(&r->in, r->pos[0], err) != ER_OK)
         return ER_ERR;
-    if (o->lens) {
-        er_lens L[2];
-        if (er_lens_read(L, o->lens, err) != ER_OK)
+    if (im.is_rect) { /* the image of the file, its canvas */
+        const int *sz = o->source_size[0] > 0 ? o->source_size : NULL;
+        if (er_rectfile_check_image(&im.rf, im.side, sz ? sz[0] : r->in->w,
+                                    sz ? sz[1] : r->in->h, sz ? "--source-size" : r->pos[0],
+                                    r->pos[1], err) != ER_OK)
             return ER_ERR;
-        r->L = L[o->side];
-        r->have_lens = !er_lens_is_pinhole(&L[o->side]);
+        r->W = o->size[0] > 0 ? o->size[0] : im.rf.canvas[im.side][0];
+        r->Hh = o->size[1] > 0 ? o->size[1] : im.rf.canvas[im.side][1];
+    } else {
+        r->W = o->size[0] > 0 ? o->size[0] : o->source_size[0] > 0 ? o->source_size[0] : r->in->w;
+        r->Hh = o->size[1] > 0 ? o->size[1] : o->source_size[1] > 0 ? o->source_size[1] : r->in->h;
     }
-    r->W = o->size[0] > 0 ? o->size[0] : o->source_size[0] > 0 ? o->source_size[0] : r->in->w;
-    r->Hh = o->size[1] > 0 ? o->size[1] : o->source_size[1] > 0 ? o->source_size[1] : r->in->h;
     if (er_image_check_size(r->W, r->Hh, err) != ER_OK || stage_scales(r, err) != ER_OK)
         return ER_ERR;
     if (!er_mat3_inverse(r->Hi, r->H))
@@ -341,11 +350,13 @@ static int stage_write(warp_run *r, er_error *err)
 
 static int run(char **pos, int npos, void *ctx, er_error *err)
 {
+    opts_t *o = ctx;
     warp_run r;
     int code = ER_ERR;
     (void)npos;
     memset(&r, 0, sizeof r);
-    r.o = ctx;
+    o->side = o->side_name ? atoi(o->side_name) : 0;
+    r.o = o;
     r.pos = pos;
     r.nsamples = 1;
     r.interp = er_interp_named(r.o->interp);
@@ -353,7 +364,8 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         stage_plain(&r, err) == ER_OK) {
         stage_overlays(&r);
         code = stage_write(&r, err);
-    }
+    } else if (err->code == ER_ERR_USAGE)
+        code = ER_ERR_USAGE; /* exit 2 with the usage */
     if (code == ER_OK)
         printf("output_size=%d %d\nvalid_fraction=%.6g\nantialias_samples=%d\n", r.W, r.Hh,
                (double)r.valid / ((double)r.W * r.Hh), r.nsamples);
@@ -375,7 +387,8 @@ int main(int argc, char **argv)
     opts_t o;
     const er_opt opts[] = {
         {"size", ER_OPT_INT2, o.size, "0 0", 0, 1e6, NULL, "W H",
-         "output size (0 0 = the input size)", 0},
+         "output size (0 0 = the rectification file's canvas, or with a bare homography the "
+         "input size)", 0},
         {"interp", ER_OPT_CHOICE, &o.interp, "bicubic", 0, 0,
          "bilinear|bicubic|spline", NULL,
          "interpolation: bilinear, Keys bicubic (a=-0.5), quintic B-spline", 0},
@@ -411,8 +424,7 @@ int main(int argc, char **argv)
         {"matches", ER_OPT_STRING, &o.matches, NULL, 0, 0, NULL, "FILE",
          "draw these matches as crosses (x0 y0 x1 y1 per line)", 'i'},
         ER_OPT_INLIERS(&o.inliers),
-        {"side", ER_OPT_INT, &o.side, "0", 0, 1, NULL, "0|1",
-         "which point of each match this image shows (x0 y0 or x1 y1)", 0},
+        ER_OPT_SIDE(&o.side_name, "its point of each match (x0 y0 or x1 y1)"),
         {"original-max-pixels", ER_OPT_DOUBLE, &o.original_max_pixels, "0", 0, 1e9, NULL, "P",
          "--original reduced to at most P pixels (Gaussian prefilter, er_reduce.h), its "
          "lines and crosses drawn at that size (0 = the input's size)", 0},
@@ -425,9 +437,11 @@ int main(int argc, char **argv)
          "also print resample_seconds= (wall time of the resampling alone)", 0},
     };
     const er_cli cli = {
-        PROG, "im.png H.txt out.png",
+        PROG, "im.png rect.txt|H.txt out.png",
         "Warp an image by a homography (inverse mapping) and draw epipolar overlays.",
         "  im.png   input image (any PNG; colour kept)\n"
+        "  rect.txt the rectification file of a rectifier (--rect): image --side's H, lens\n"
+        "           and canvas (the output's size); or\n"
         "  H.txt    3x3 homography, original pixel coordinates -> output pixel coordinates\n"
         "  out.png  output image (8-bit; RGB when overlays are drawn)\n"
         "stdout: output_size=W H, valid_fraction=, antialias_samples= (largest n of\n"

@@ -424,6 +424,18 @@ int er_matrix_write(const char *path, const double *M, int rows, int cols,
 
 
 
+void er_lens_print(FILE *f, const er_lens *L)
+{
+    int i;
+    if (L->kind == ER_LENS_OPENCV) {
+        fprintf(f, "opencv %.17g %.17g %.17g %.17g %d", L->fx, L->fy, L->ocx, L->ocy, L->nk);
+        for (i = 0; i < L->nk; i++)
+            fprintf(f, " %.17g", L->k[i]);
+    } else {
+        fprintf(f, "division %.17g %.17g %.17g %.17g", L->lambda, L->cx, L->cy, L->r0);
+    }
+}
+
 int er_lens_write(const char *path, const er_lens *L, er_error *err)
 {
     er_atomic a;
@@ -436,49 +448,59 @@ int er_lens_write(const char *path, const er_lens *L, er_error *err)
     if (!f)
         return ER_ERR_IO;
     for (k = 0; k < 2; k++) {
-        int i;
-        if (L[k].kind == ER_LENS_OPENCV) {
-            fprintf(f, "opencv %.17g %.17g %.17g %.17g %d", L[k].fx, L[k].fy, L[k].ocx,
-                    L[k].ocy, L[k].nk);
-            for (i = 0; i < L[k].nk; i++)
-                fprintf(f, " %.17g", L[k].k[i]);
-            fputc('\n', f);
-        } else {
-            fprintf(f, "division %.17g %.17g %.17g %.17g\n", L[k].lambda, L[k].cx, L[k].cy,
-                    L[k].r0);
-        }
+        er_lens_print(f, &L[k]);
+        fputc('\n', f);
     }
     return er_atomic_commit(&a, err);
 }
 
 /* "opencv fx fy cx cy n k1 ... kn" */
-static int parse_opencv(er_lens *L, const char *line, const char *path, int ln, er_error *err)
+static int parse_opencv(er_lens *L, const char *line, er_error *err)
 {
     double v[4 + ER_LENS_MAX_COEFFS], K[9] = {0};
     int n, i, used;
     const char *p = line;
     char extra;
-    er_error e2;
     if (sscanf(p, " opencv %lf %lf %lf %lf %d%n", &v[0], &v[1], &v[2], &v[3], &n, &used) != 5)
-        return er_fail(err, ER_ERR, "%s:%d: expected 'opencv fx fy cx cy n k1 ... kn'", path, ln);
+        return er_fail(err, ER_ERR, "expected 'opencv fx fy cx cy n k1 ... kn'");
     p += used;
     if (n < 0 || n > ER_LENS_MAX_COEFFS)
-        return er_fail(err, ER_ERR, "%s:%d: %d coefficients (4, 5, 8, 12 or 14)", path, ln, n);
+        return er_fail(err, ER_ERR, "%d coefficients (4, 5, 8, 12 or 14)", n);
     for (i = 0; i < n; i++) {
         if (sscanf(p, " %lf%n", &v[4 + i], &used) != 1)
-            return er_fail(err, ER_ERR, "%s:%d: %d coefficients announced, %d given", path, ln,
-                           n, i);
+            return er_fail(err, ER_ERR, "%d coefficients announced, %d given", n, i);
         p += used;
     }
     if (sscanf(p, " %c", &extra) == 1)
-        return er_fail(err, ER_ERR, "%s:%d: more than %d coefficients", path, ln, n);
+        return er_fail(err, ER_ERR, "more than %d coefficients", n);
     K[0] = v[0];
     K[4] = v[1];
     K[2] = v[2];
     K[5] = v[3];
     K[8] = 1;
-    if (er_lens_opencv(L, K, v + 4, n, &e2) != ER_OK)
-        return er_fail(err, ER_ERR, "%s:%d: %s", path, ln, e2.msg);
+    return er_lens_opencv(L, K, v + 4, n, err);
+}
+
+int er_lens_parse(er_lens *L, const char *line, er_error *err)
+{
+    char word[16], extra;
+    double v[4];
+    if (sscanf(line, " %15s", word) == 1 && strcmp(word, "opencv") == 0)
+        return parse_opencv(L, line, err);
+    if (sscanf(line, " %15s %lf %lf %lf %lf %c", word, &v[0], &v[1], &v[2], &v[3],
+               &extra) != 5 || strcmp(word, "division") != 0)
+        return er_fail(err, ER_ERR, "expected 'division lambda cx cy r0' or 'opencv "
+                       "fx fy cx cy n k1 ... kn'");
+    if (!(isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]) && v[3] > 0 &&
+          isfinite(v[3]) && fabs(v[0]) < 10))
+        return er_fail(err, ER_ERR, "lambda must be finite (|lambda| < 10), the centre "
+                       "finite and r0 positive");
+    memset(L, 0, sizeof *L);
+    L->kind = ER_LENS_DIVISION;
+    L->lambda = v[0];
+    L->cx = v[1];
+    L->cy = v[2];
+    L->r0 = v[3];
     return ER_OK;
 }
 
@@ -490,32 +512,18 @@ int er_lens_read(er_lens *L, const char *path, er_error *err)
         return err ? err->code : ER_ERR_IO;
     rest = text;
     while (r == ER_OK && (line = er_text_next_line(&rest, &ln)) != NULL) {
-        char word[16], extra;
-        double v[4];
+        char word[16];
+        er_error e2;
         if (sscanf(line, " %15s", word) != 1 || word[0] == '#')
             continue;
-        if (k < 2 && strcmp(word, "opencv") == 0) {
-            r = parse_opencv(&L[k], line, path, ln, err);
-            k += r == ER_OK;
-            continue;
-        }
-        if (k == 2 || sscanf(line, " %15s %lf %lf %lf %lf %c", word, &v[0], &v[1], &v[2], &v[3],
-                             &extra) != 5 || strcmp(word, "division") != 0)
-            r = er_fail(err, ER_ERR, "%s:%d: expected 'division lambda cx cy r0' or 'opencv "
-                        "fx fy cx cy n k1 ... kn' (two lines, image 0 then image 1)", path, ln);
-        else if (!(isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]) && v[3] > 0 &&
-                   isfinite(v[3]) && fabs(v[0]) < 10))
-            r = er_fail(err, ER_ERR, "%s:%d: lambda must be finite (|lambda| < 10), the centre "
-                        "finite and r0 positive", path, ln);
-        else {
-            memset(&L[k], 0, sizeof L[k]);
-            L[k].kind = ER_LENS_DIVISION;
-            L[k].lambda = v[0];
-            L[k].cx = v[1];
-            L[k].cy = v[2];
-            L[k].r0 = v[3];
+        if (k == 2)
+            r = er_fail(err, ER_ERR, "%s:%d: more than two lens lines (image 0, image 1)",
+                        path, ln);
+        else if (er_lens_parse(&L[k], line, &e2) != ER_OK)
+            r = er_fail(err, ER_ERR, "%s:%d: %s (two lines, image 0 then image 1)", path, ln,
+                        e2.msg);
+        else
             k++;
-        }
     }
     if (r == ER_OK && k != 2)
         r = er_fail(err, ER_ERR, "%s: %d lens line(s), 2 expected (image 0, image 1)", path, k);

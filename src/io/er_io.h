@@ -76,6 +76,12 @@ int er_points_write(const char *path, const double *xy, int n, er_error *err);
 int er_lens_write(const char *path, const er_lens *L, er_error *err);
 int er_lens_read(er_lens *L, const char *path, er_error *err);
 
+/* One lens as one line of that format (no newline), and back: "division
+ * lambda cx cy r0" or "opencv fx fy cx cy n k1 ... kn" (the message of a
+ * bad line says what is wrong, without a place: the caller adds it). */
+void er_lens_print(FILE *f, const er_lens *L);
+int er_lens_parse(er_lens *L, const char *line, er_error *err);
+
 /* The next line of a text buffer, cut in place (its '\n' replaced by '\0');
  * *rest moves past it and *ln counts it.  NULL at the end of the text. */
 char *er_text_next_line(char **rest, int *ln);

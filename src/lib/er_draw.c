@@ -186,8 +186,8 @@ void er_canvas_matches(er_canvas *cv, const double *H, const er_match_list *all,
         int is_in = inl == NULL;
         for (j = 0; j < ni && !is_in; j++)
             is_in = same(&inl[j], &m[i]);
-        if (H && !er_homog_apply(&u, &v, H, x, y))
-            continue;
+        if ((H && !er_homog_apply(&u, &v, H, x, y)) || !isfinite(u) || !isfinite(v))
+            continue; /* at infinity, or not mapped (NaN) */
         er_canvas_cross(cv, u, v, r, is_in ? ER_INLIER_COLOUR : ER_OUTLIER_COLOUR);
     }
 }

@@ -631,3 +631,15 @@ int er_rect_check_inliers(const double *F, const er_match *m, int n, er_error *e
     return er_fail(err, ER_ERR, "F does not fit the inliers: median epipolar distance %.3g px "
                    "(at most %.0f px expected)", med, ER_RECT_MAX_MEDIAN_PX);
 }
+
+const char *er_frame_name(er_frame f)
+{
+    return f == ER_FRAME_VALID ? "valid" : f == ER_FRAME_INPUT ? "input" : "full";
+}
+
+int er_frame_parse(const char *name)
+{
+    return strcmp(name, "valid") == 0 ? (int)ER_FRAME_VALID
+         : strcmp(name, "input") == 0 ? (int)ER_FRAME_INPUT
+         : strcmp(name, "full") == 0 ? (int)ER_FRAME_FULL : -1;
+}

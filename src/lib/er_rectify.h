@@ -26,6 +26,10 @@ extern "C" {
 
 typedef enum { ER_FRAME_FULL, ER_FRAME_VALID, ER_FRAME_INPUT } er_frame;
 
+/* The frames' names ("full", "valid", "input"), and back (-1: unknown). */
+const char *er_frame_name(er_frame f);
+int er_frame_parse(const char *name);
+
 /* The problem every rectifier receives. */
 typedef struct {
     double F[9];            /* x1^T F x0 = 0 */
