@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """Framing that keeps the content: on every pair of ../shared/data (and the
 demo's books), for every method and framing, no inlier falls outside the
-canvas; the robust disparity range holds >= 99% of the true disparities of
+canvas (but in valid framing where keeping them would leave more than 1%
+of the canvas black: then none is); the robust disparity range holds >= 99% of the true disparities of
 the gt-warped pairs and is at most 1.3 times as wide as their 1st-99th
 percentiles; image 1 is placed so that the range is centred on 0; the
 demo's default framing shows the books pair with canvases >= 40% image."""
@@ -26,7 +27,10 @@ def test_no_inlier_lost_and_robust_disparity():
             # only a refusal the project documents: an epipole too near
             assert "epipole" in r["error"], r
             continue
-        assert r["inliers_outside"] == 0, r
+        # valid framing cuts inliers off only to avoid black borders (the
+        # corners of images undistorted by a lens): then its canvas is valid
+        assert r["inliers_outside"] == 0 or (
+            r["frame"] == "valid" and min(r["valid_fraction"]) >= 0.99), r
         lo, hi = r["disparity"]
         assert abs(lo + hi) < 1e-6 * max(1, hi - lo), r   # centred on 0
         if r["frame"] == "valid":

@@ -41,8 +41,8 @@ static void sample(er_rectification *r, int lens)
     er_lens L[2];
     er_lens_init(&L[0], 640, 480, -0.12);
     er_lens_init(&L[1], 600, 400, 0.03);
-    er_rectification_set(r, "loop_zhang", "valid", F, H0, H1, sizes, 700, 500,
-                         lens ? L : NULL);
+    er_rectification_init(r, "loop_zhang", "valid", F, sizes, lens ? L : NULL);
+    er_rectification_set_H(r, H0, H1, 700, 500);
 }
 
 /* text with the line of `key` replaced by `line` (or removed: NULL). */
@@ -117,7 +117,9 @@ int main(void)
         er_rectification p, p2;
         const int sizes[4] = {100, 80, 100, 80};
         sample(&r, 0);
-        er_rectification_set(&p, "polar", "polar", r.F, NULL, NULL, sizes, 300, 900, NULL);
+        er_rectification_init(&p, "polar", "polar", r.F, sizes, NULL);
+        p.canvas[0][0] = 300;
+        p.canvas[0][1] = p.canvas[1][1] = 900;
         p.canvas[1][0] = 280;
         check(er_rectfile_write(path("p.txt"), &p, &err) == ER_OK, "polar write: %s", err.msg);
         check(er_rectfile_read(&p2, path("p.txt"), &err) == ER_OK && !p2.has_H &&

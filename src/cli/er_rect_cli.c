@@ -29,18 +29,20 @@ typedef struct {
     int exact;
 } opts_t;
 
-int er_rect_cli_write(const char *rect, const char *opencv, const char *method,
-                      const char *framing, const er_rect_input *in, const double *H0,
-                      const double *H1, int W, int H, er_error *err)
+void er_rect_cli_record(er_rectification *rf, const char *method, const char *framing,
+                        const er_rect_input *in, const double *const *H, const int *canvas)
 {
-    er_rectification rf;
     const int sizes[4] = {in->w0, in->h0, in->w1, in->h1};
-    if (!rect && !opencv)
-        return ER_OK;
-    er_rectification_set(&rf, method, framing, in->F, H0, H1, sizes, W, H, in->lens);
-    if (rect && er_rectfile_write(rect, &rf, err) != ER_OK)
+    er_rectification_init(rf, method, framing, in->F, sizes, in->lens);
+    er_rectification_set_H(rf, H[0], H[1], canvas[0], canvas[1]);
+}
+
+int er_rect_cli_write(const char *rect, const char *opencv, const er_rectification *rf,
+                      er_error *err)
+{
+    if (rect && er_rectfile_write(rect, rf, err) != ER_OK)
         return ER_ERR;
-    return opencv ? er_rectfile_write_opencv(opencv, &rf, err) : ER_OK;
+    return opencv ? er_rectfile_write_opencv(opencv, rf, err) : ER_OK;
 }
 
 static int run(char **pos, const opts_t *o, er_error *err)
@@ -51,6 +53,7 @@ static int run(char **pos, const opts_t *o, er_error *err)
     er_pair_params pp;
     er_pair pr;
     er_rect_errors re;
+    er_rectification rf;
     int r = ER_ERR, bad;
     char report[ER_REPORT_SIZE] = "";
     memset(&in, 0, sizeof in);
@@ -92,10 +95,12 @@ static int run(char **pos, const opts_t *o, er_error *err)
     if (er_rectify_pair(&pr, o->method, &in, &pp, err) != ER_OK ||
         (in.n > 0 && er_rect_errors_compute(&re, pr.H0, pr.H1, m, in.n, err) != ER_OK))
         goto done;
+    er_rect_cli_record(&rf, o->name, er_frame_name(pp.frame.mode), &in,
+                       (const double *const[2]){pr.H0, pr.H1},
+                       (const int[2]){pr.frame.W, pr.frame.H});
     if (er_matrix_write(pos[4], pr.H0, 3, 3, err) != ER_OK ||
         er_matrix_write(pos[5], pr.H1, 3, 3, err) != ER_OK ||
-        er_rect_cli_write(o->rect, o->opencv, o->name, er_frame_name(pp.frame.mode), &in,
-                          pr.H0, pr.H1, pr.frame.W, pr.frame.H, err) != ER_OK)
+        er_rect_cli_write(o->rect, o->opencv, &rf, err) != ER_OK)
         goto done;
     er_rect_cli_print(&pr.frame, in.n > 0 ? &re : NULL);
     printf("condition_residual=%.3g\n", pr.condition);

@@ -23,12 +23,13 @@ int er_rect_cli_check_F(const double *F, const char *name, er_error *err);
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
                      er_rectifier method, int exact, const char *keys);
 
-/* The rectification file (rect, NULL: none) and its OpenCV form (opencv,
- * NULL: none) of the pair in rectified by `method` (its name) with H0, H1
- * on a W x H canvas, framed by `framing` (its name). */
-int er_rect_cli_write(const char *rect, const char *opencv, const char *method,
-                      const char *framing, const er_rect_input *in, const double *H0,
-                      const double *H1, int W, int H, er_error *err);
+/* The record of the pair in rectified by `method` (its name) with H0, H1
+ * on a W x H canvas, framed by `framing`; written to the rectification file
+ * rect (NULL: none) and in OpenCV's form to opencv (NULL: none). */
+void er_rect_cli_record(er_rectification *rf, const char *method, const char *framing,
+                        const er_rect_input *in, const double *const *H, const int *canvas);
+int er_rect_cli_write(const char *rect, const char *opencv, const er_rectification *rf,
+                      er_error *err);
 
 /* One image's rectification read by the tools downstream (warp_epipolar,
  * rectify_points): path is a rectification file (er_rectfile.h) - then

@@ -107,6 +107,7 @@ static int run(char **pos, int npos, const opts_t *o, er_error *err)
     er_frame_result fr;
     er_calib_cameras cams;
     er_rect_errors re;
+    er_rectification rf;
     char warning[sizeof ((er_pair *)0)->warning];
     memset(&in, 0, sizeof in);
     if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
@@ -199,6 +200,8 @@ static int run(char **pos, int npos, const opts_t *o, er_error *err)
     }
     if (m && n > 0 && er_rect_errors_compute(&re, T[0], T[1], m, n, err) != ER_OK)
         goto done;
+    er_rect_cli_record(&rf, "calibrated", raw ? "raw" : er_frame_name(mode), &in,
+                       (const double *const[2]){T[0], T[1]}, (const int[2]){fr.W, fr.H});
     if (er_matrix_write(pos[4], T[0], 3, 3, err) != ER_OK)
         goto done;
     if (lens_out && er_lens_write(lens_out, L, err) != ER_OK)
@@ -206,8 +209,7 @@ static int run(char **pos, int npos, const opts_t *o, er_error *err)
     if (er_matrix_write(pos[5], T[1], 3, 3, err) != ER_OK ||
         (npos == 8 && (er_matrix_write(pos[6], Pn[0], 3, 4, err) != ER_OK ||
                        er_matrix_write(pos[7], Pn[1], 3, 4, err) != ER_OK)) ||
-        er_rect_cli_write(o->rect, o->opencv, "calibrated", raw ? "raw" : er_frame_name(mode),
-                          &in, T[0], T[1], fr.W, fr.H, err) != ER_OK)
+        er_rect_cli_write(o->rect, o->opencv, &rf, err) != ER_OK)
         goto done;
     er_rect_cli_print(&fr, m && n > 0 ? &re : NULL);
     {

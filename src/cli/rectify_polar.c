@@ -410,9 +410,11 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         goto done;
     if (o->rect) { /* no homography: F, the lenses, the two canvases */
         er_rectification rf;
-        er_rectification_set(&rf, "polar", "polar", F, NULL, NULL, sizes, p.width[0], p.rows,
-                             lens_on ? L : NULL);
-        rf.canvas[1][0] = p.width[1];
+        er_rectification_init(&rf, "polar", "polar", F, sizes, lens_on ? L : NULL);
+        for (k = 0; k < 2; k++) {
+            rf.canvas[k][0] = p.width[k];
+            rf.canvas[k][1] = p.rows;
+        }
         if (er_rectfile_write(o->rect, &rf, err) != ER_OK)
             goto done;
     }

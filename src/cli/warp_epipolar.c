@@ -364,8 +364,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
         stage_plain(&r, err) == ER_OK) {
         stage_overlays(&r);
         code = stage_write(&r, err);
-    } else if (err->code == ER_ERR_USAGE)
-        code = ER_ERR_USAGE; /* exit 2 with the usage */
+    }
     if (code == ER_OK)
         printf("output_size=%d %d\nvalid_fraction=%.6g\nantialias_samples=%d\n", r.W, r.Hh,
                (double)r.valid / ((double)r.W * r.Hh), r.nsamples);

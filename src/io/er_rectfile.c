@@ -162,8 +162,11 @@ int er_rectfile_is(const char *text)
         while (*p && *p != '\n')
             p++;
     }
-    return strncmp(p, "rectification", 13) == 0 &&
-           (p[13] == '=' || p[13] == ' ' || p[13] == '\t');
+    {
+        const size_t n = strlen(KEYS[K_VERSION]);
+        return strncmp(p, KEYS[K_VERSION], n) == 0 &&
+               (p[n] == '=' || p[n] == ' ' || p[n] == '\t');
+    }
 }
 
 int er_rectfile_parse(er_rectification *r, const char *text, const char *name,

@@ -14,29 +14,34 @@ static void copy_name(char *dst, const char *src)
     snprintf(dst, ER_RECTIFICATION_NAME, "%s", src ? src : "");
 }
 
-void er_rectification_set(er_rectification *r, const char *method, const char *framing,
-                          const double *F, const double *H0, const double *H1,
-                          const int *sizes, int W, int H, const er_lens *L)
+void er_rectification_init(er_rectification *r, const char *method, const char *framing,
+                           const double *F, const int *sizes, const er_lens *L)
 {
     int k;
     memset(r, 0, sizeof *r);
     copy_name(r->method, method);
     copy_name(r->framing, framing);
     memcpy(r->F, F, sizeof r->F);
-    r->has_H = H0 && H1;
-    if (r->has_H) {
-        memcpy(r->H[0], H0, sizeof r->H[0]);
-        memcpy(r->H[1], H1, sizeof r->H[1]);
-    }
     for (k = 0; k < 2; k++) {
         r->size[k][0] = sizes[2 * k];
         r->size[k][1] = sizes[2 * k + 1];
-        r->canvas[k][0] = W;
-        r->canvas[k][1] = H;
         if (L)
             r->lens[k] = L[k];
         else
             er_lens_init(&r->lens[k], r->size[k][0], r->size[k][1], 0);
+    }
+}
+
+void er_rectification_set_H(er_rectification *r, const double *H0, const double *H1, int W,
+                            int H)
+{
+    int k;
+    r->has_H = 1;
+    memcpy(r->H[0], H0, sizeof r->H[0]);
+    memcpy(r->H[1], H1, sizeof r->H[1]);
+    for (k = 0; k < 2; k++) {
+        r->canvas[k][0] = W;
+        r->canvas[k][1] = H;
     }
 }
 

@@ -43,12 +43,15 @@ typedef struct {
     int canvas[2][2];            /* the rectified images, W H */
 } er_rectification;
 
-/* A homography rectification of a w0 x h0 and a w1 x h1 image: F, H0, H1
- * on one W x H canvas, lenses L (NULL: pinhole).  Names are copied (cut to
- * ER_RECTIFICATION_NAME - 1). */
-void er_rectification_set(er_rectification *r, const char *method, const char *framing,
-                          const double *F, const double *H0, const double *H1,
-                          const int *sizes, int W, int H, const er_lens *L);
+/* A record of a w0 x h0 and a w1 x h1 image (sizes: w0 h0 w1 h1) with F
+ * and the lenses L (NULL: pinhole), without homography (has_H 0) and with
+ * empty canvases; names copied (cut to ER_RECTIFICATION_NAME - 1). */
+void er_rectification_init(er_rectification *r, const char *method, const char *framing,
+                           const double *F, const int *sizes, const er_lens *L);
+
+/* Its homographies H0, H1 on one W x H canvas (has_H 1). */
+void er_rectification_set_H(er_rectification *r, const double *H0, const double *H1, int W,
+                            int H);
 
 /* The record's consistency: known version fields, positive sizes (at most
  * ER_IMAGE_MAX_SIDE), finite F of unit scale not zero, finite invertible

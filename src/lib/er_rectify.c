@@ -133,27 +133,46 @@ static double poly_area(const double *x, const double *y, int n)
     return 0.5 * fabs(a);
 }
 
-/* Left and right ends of the row y in a convex polygon; 0 if it misses. */
+/* The widest interval of the row y inside a polygon (even-odd rule, a
+ * vertex on the row counted on the side of its edges below it): the left and
+ * right ends, 0 if the row misses it.  For a convex polygon, the whole row
+ * inside it; an image undistorted by a lens has curved, maybe concave,
+ * sides, where a row near a corner may cross it twice. */
 static int row_span(double *L, double *R, const double *x, const double *y, int n,
                     double yy)
 {
-    int i, hit = 0;
+    double c[4 * NB];
+    int i, k = 0, hit = 0;
     *L = HUGE_VAL;
     *R = -HUGE_VAL;
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < n && k < 4 * NB; i++) {
         int j = (i + 1) % n;
         double ya = y[i], yb = y[j];
-        if ((ya <= yy && yy <= yb) || (yb <= yy && yy <= ya)) {
-            double xx = ya == yb ? x[i] : x[i] + (yy - ya) * (x[j] - x[i]) / (yb - ya);
-            *L = fmin(*L, xx);
-            *R = fmax(*R, xx);
-            if (ya == yb) {
-                *L = fmin(*L, x[j]);
-                *R = fmax(*R, x[j]);
-            }
-            hit = 1;
+        if ((ya > yy) != (yb > yy))
+            c[k++] = x[i] + (yy - ya) * (x[j] - x[i]) / (yb - ya);
+        else if (ya == yy && yb == yy) { /* an edge along the row: its ends */
+            c[k++] = fmin(x[i], x[j]);
+            if (k < 4 * NB)
+                c[k++] = fmax(x[i], x[j]);
         }
     }
+    if (k == 1)
+        c[k++] = c[0];
+    for (i = 1; i < k; i++) { /* insertion sort: a few crossings */
+        double v = c[i];
+        int m = i;
+        while (m > 0 && c[m - 1] > v) {
+            c[m] = c[m - 1];
+            m--;
+        }
+        c[m] = v;
+    }
+    for (i = 0; i + 1 < k; i += 2)
+        if (!hit || c[i + 1] - c[i] > *R - *L) {
+            *L = c[i];
+            *R = c[i + 1];
+            hit = 1;
+        }
     return hit;
 }
 
@@ -321,7 +340,7 @@ static int largest_valid(double *rx0, double *ry0, double *rx1, double *ry1,
 {
     enum { R = 160 };
     double ya = -HUGE_VAL, yb = HUGE_VAL, L[R + 1], Rr[R + 1], best = 0;
-    int k, i, a, b, i0 = 0, i1 = R;
+    int k, i, a, b, i0 = R, i1 = R; /* no box: any top row a, any bottom row b > a */
     for (k = 0; k < 2; k++) {
         double lo = HUGE_VAL, hi = -HUGE_VAL;
         for (i = 0; i < 4 * NB; i++) {
@@ -350,13 +369,18 @@ static int largest_valid(double *rx0, double *ry0, double *rx1, double *ry1,
         i0 = (int)floor((by0 - ya) / (yb - ya) * R);
         i1 = (int)ceil((by1 - ya) / (yb - ya) * R);
     }
-    /* left ends are convex and right ends concave in y (a convex region):
-     * over rows a..b the valid span is given by rows a and b */
-    for (a = 0; a <= i0; a++)
-        for (b = bx0 <= bx1 ? i1 : a + 1; b <= R; b++) {
-            double l = fmax(L[a], L[b]), r = fmin(Rr[a], Rr[b]);
+    /* over rows a..b the valid span is the narrowest of theirs (for a
+     * convex region, that of rows a and b; the sides of an undistorted image
+     * may bow inwards) */
+    for (a = 0; a <= i0; a++) {
+        double l = L[a], r = Rr[a];
+        for (b = a + 1; b <= R; b++) {
             double hgt = (yb - ya) * (b - a) / R;
-            if (b <= a || !(r > l) || (bx0 <= bx1 && (l > bx0 || r < bx1)))
+            l = fmax(l, L[b]);
+            r = fmin(r, Rr[b]);
+            if (!(r > l))
+                break; /* narrower still below */
+            if ((bx0 <= bx1 && (b < i1 || l > bx0 || r < bx1)))
                 continue;
             if ((r - l) * hgt > best) {
                 best = (r - l) * hgt;
@@ -366,7 +390,26 @@ static int largest_valid(double *rx0, double *ry0, double *rx1, double *ry1,
                 *ry1 = ya + (yb - ya) * b / R;
             }
         }
+    }
     return best > 0;
+}
+
+/* The fraction of the rectangle [x0, x1] x [y0, y1] that both images
+ * cover (the smaller of the two), over 64 rows. */
+static double box_coverage(const frame_geom *g, double x0, double y0, double x1, double y1)
+{
+    enum { NR = 64 };
+    double acc[2] = {0, 0};
+    int i, k;
+    if (!(x1 > x0 && y1 > y0))
+        return 0;
+    for (i = 0; i < NR; i++) {
+        double yy = y0 + (y1 - y0) * (i + 0.5) / NR, l, r;
+        for (k = 0; k < 2; k++)
+            if (row_span(&l, &r, g->px[k], g->py[k], 4 * NB, yy))
+                acc[k] += fmax(0, fmin(r, x1) - fmax(l, x0));
+    }
+    return fmin(acc[0], acc[1]) / (NR * (x1 - x0));
 }
 
 /* The zoom that gives the inliers' neighbourhoods their native resolution:
@@ -405,15 +448,21 @@ static int frame_window(double *const *Hk, int *W, int *H, double *t, const er_r
     extent(&g, &x0, &y0, &x1, &y1);
     if (o->mode == ER_FRAME_VALID) {
         /* inside both images and holding every inlier; if no such rectangle
-         * exists, the smallest one holding the inliers (black borders) */
+         * exists, the smallest one holding the inliers (black borders) -
+         * unless the images would cover less than ER_FRAME_MIN_COVERAGE of
+         * it (the curved borders of lenses, inliers in the corners): then the
+         * largest rectangle inside both (inliers_outside counts those cut) */
         double rx0 = 0, ry0 = 0, rx1 = 0, ry1 = 0;
         double bx0 = g.have_inliers ? g.bx0 : 1, bx1 = g.have_inliers ? g.bx1 : 0;
-        if (largest_valid(&rx0, &ry0, &rx1, &ry1, &g, bx0, g.by0, bx1, g.by1)) {
+        int holds = largest_valid(&rx0, &ry0, &rx1, &ry1, &g, bx0, g.by0, bx1, g.by1);
+        if (holds || (g.have_inliers && box_coverage(&g, g.bx0 - 2, g.by0 - 2, g.bx1 + 2,
+                                                     g.by1 + 2) < ER_FRAME_MIN_COVERAGE &&
+                      largest_valid(&rx0, &ry0, &rx1, &ry1, &g, 1, 0, 0, 0))) {
             x0 = rx0 + 0.5;  /* stay half a pixel inside, */
             x1 = rx1 - 0.5;
             y0 = ry0 + 0.5;
             y1 = ry1 - 0.5;
-            if (g.have_inliers) { /* but never cut an inlier off */
+            if (holds) { /* but never cut an inlier off */
                 x0 = fmin(x0, g.bx0);
                 x1 = fmax(x1, g.bx1);
                 y0 = fmin(y0, g.by0);

@@ -125,16 +125,21 @@ int er_disparity_range(er_disparity *d, const double *H0, const double *H1,
  *        full:  both warped images whole (their union);
  *        valid: the largest rectangle inside both images that holds every
  *               inlier of both; when none exists, the smallest rectangle
- *               holding them (black borders); then both images scaled
+ *               holding them (black borders) if the images cover at least
+ *               ER_FRAME_MIN_COVERAGE of it, else the largest rectangle
+ *               inside both (the inliers beyond it cut off: the corners of
+ *               images undistorted by a lens); then both images scaled
  *               ('scale') so that the inliers keep on average their native
  *               resolution (mean area scale 1 at the inliers), within the
  *               max_area_ratio bound;
  *        input: the size of image 0, both images scaled by one factor
  *               ('scale', at most 1) so that every inlier is on the canvas;
- *   4. figures: inliers outside the canvas (0 by construction), the
+ *   4. figures: inliers outside the canvas (0 but in the valid mode's
+ *      last case), the
  *      fraction of each canvas covered by its image.
  * Refuses a full window of more than max_area_ratio times the larger input
  * area.  H0, H1 are updated. */
+#define ER_FRAME_MIN_COVERAGE 0.99
 typedef struct {
     er_frame mode;
     double max_area_ratio; /* 4 */
