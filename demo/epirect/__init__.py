@@ -12,5 +12,5 @@
     F = epirect.read_matrix("F.txt")
 """
 from .formats import (apply_h, floats, parse_kv, png_chunk, png_size, read_matches,  # noqa: F401
-                      read_matrix, read_png, write_png)
+                      read_matrix, read_png, read_rectification, write_png)
 from .tools import METHODS, ROOT, Tools, ToolError, default_bin_dir  # noqa: F401

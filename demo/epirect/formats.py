@@ -8,13 +8,35 @@ import zlib
 
 
 def parse_kv(text):
-    """key=value lines into a dict of strings."""
+    """key=value lines into a dict of strings ('#' comment lines skipped)."""
     out = {}
     for line in text.splitlines():
-        if "=" in line:
+        if "=" in line and not line.lstrip().startswith("#"):
             k, v = line.split("=", 1)
             out[k.strip()] = v.strip()
     return out
+
+
+def read_rectification(path):
+    """The rectification file of a rectifier's --rect (src/io/er_rectfile.h)
+    as a dict: version, method, framing, F (3x3 rows), and images, two dicts
+    of size (w, h), lens (None for a pinhole, else its line's words), H (3x3
+    rows, None for polar) and canvas (W, H).  ValueError on another
+    version."""
+    k = parse_kv(open(path).read())
+    if k.get("rectification") != "1":
+        raise ValueError("%s: not a rectification file of version 1" % path)
+    rows = lambda v: [[float(a) for a in v.split()][3 * i:3 * i + 3] for i in range(3)]  # noqa: E731
+    images = []
+    for i in (0, 1):
+        p = "image%d_" % i
+        images.append({
+            "size": tuple(int(v) for v in k[p + "size"].split()),
+            "lens": None if k[p + "lens"] == "pinhole" else k[p + "lens"].split(),
+            "H": None if k[p + "H"] == "none" else rows(k[p + "H"]),
+            "canvas": tuple(int(v) for v in k[p + "canvas"].split())})
+    return {"version": 1, "method": k["method"], "framing": k["framing"], "F": rows(k["F"]),
+            "images": images}
 
 
 def floats(value):
