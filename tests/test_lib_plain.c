@@ -58,8 +58,12 @@ int main(void)
         er_homog_apply(&u1, &v1, H1, m[i].x1, m[i].y1);
         worst = fmax(worst, fabs(v0 - v1));
     }
-    check(worst < 1e-6 && pr.frame.inliers_outside == 0, "rows differ by %g, %d outside", worst,
-          pr.frame.inliers_outside);
+    /* matches over the whole of both images: the valid framing keeps a
+     * valid canvas and cuts those beyond it off (er_rectify.h, stage 3) */
+    check(worst < 1e-6 && pr.frame.valid_fraction[0] >= 0.99 &&
+          pr.frame.valid_fraction[1] >= 0.99 && pr.frame.inliers_outside < 30,
+          "rows differ by %g, %d outside, valid %g %g", worst, pr.frame.inliers_outside,
+          pr.frame.valid_fraction[0], pr.frame.valid_fraction[1]);
     {   /* the calibrated method, the same call: F of the cameras, exact rows */
         er_rect_input c = in;
         er_calib_cameras cams;

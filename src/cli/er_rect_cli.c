@@ -29,14 +29,6 @@ typedef struct {
     int exact;
 } opts_t;
 
-void er_rect_cli_record(er_rectification *rf, const char *method, const char *framing,
-                        const er_rect_input *in, const double *const *H, const int *canvas)
-{
-    const int sizes[4] = {in->w0, in->h0, in->w1, in->h1};
-    er_rectification_init(rf, method, framing, in->F, sizes, in->lens);
-    er_rectification_set_H(rf, H[0], H[1], canvas[0], canvas[1]);
-}
-
 int er_rect_cli_write(const char *rect, const char *opencv, const er_rectification *rf,
                       er_error *err)
 {
@@ -51,68 +43,52 @@ static int run(char **pos, const opts_t *o, er_error *err)
     er_lens L[2];
     er_match *m = NULL;
     er_pair_params pp;
-    er_pair pr;
-    er_rect_errors re;
-    er_rectification rf;
-    int r = ER_ERR, bad;
+    er_rectified rd;
+    int r = ER_ERR;
     char report[ER_REPORT_SIZE] = "";
     memset(&in, 0, sizeof in);
     er_pair_params_default(&pp);
     if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
         er_png_read_size(&in.w1, &in.h1, pos[1], err) != ER_OK ||
         er_matrix_read(in.F, 3, 3, pos[2], err) != ER_OK ||
-        er_matches_read(&m, NULL, &in.n, pos[3], err) != ER_OK)
+        er_matches_read(&m, NULL, &in.n, pos[3], err) != ER_OK ||
+        (o->lens && er_lens_read(L, o->lens, err) != ER_OK))
         goto done;
     in.m = m;
     in.report = report;
-    er_mat3_normalize(in.F); /* any scale: 1e300 F is F */
-    if (er_rect_cli_check_F(in.F, pos[2], err) != ER_OK)
-        goto done;
-    if (!er_rect_input_set_F(&in, in.F)) {
-        er_fail(err, ER_ERR, "%s: not a fundamental matrix", pos[2]);
-        goto done;
-    }
-    bad = er_matches_check(m, in.n, in.w0, in.h0, in.w1, in.h1);
-    if (bad >= 0) {
-        er_fail(err, ER_ERR, "%s: match %d is outside the images", pos[3], bad + 1);
-        goto done;
-    }
-    if (o->lens) { /* F relates the undistorted points: so do the inliers */
-        if (er_lens_read(L, o->lens, err) != ER_OK)
-            goto done;
-        er_lens_undistort_matches(m, in.n, L);
-        in.lens = L;
-    }
+    in.lens = o->lens ? L : NULL;
     pp.margin = o->margin;
     pp.exact = o->exact;
     pp.frame.mode = er_rect_cli_frame(o->frame);
-    if (er_rect_check_inliers(in.F, m, in.n, err) != ER_OK) { /* named by their file */
-        char msg[sizeof err->msg];
-        memcpy(msg, err->msg, sizeof msg);
-        er_fail(err, ER_ERR, "%.200s: %.300s", pos[3], msg);
+    if (er_rectify_recorded(&rd, o->method, o->name, &in, &pp, err) != ER_OK) {
+        if (rd.culprit) { /* the file refused, named */
+            char msg[sizeof err->msg];
+            memcpy(msg, err->msg, sizeof msg);
+            er_fail(err, ER_ERR, "%.200s: %.300s", pos[rd.culprit == 'F' ? 2 : 3], msg);
+        }
         goto done;
     }
-    if (er_rectify_pair(&pr, o->method, &in, &pp, err) != ER_OK ||
-        (in.n > 0 && er_rect_errors_compute(&re, pr.H0, pr.H1, m, in.n, err) != ER_OK))
+    if (er_matrix_write(pos[4], rd.pair.H0, 3, 3, err) != ER_OK ||
+        er_matrix_write(pos[5], rd.pair.H1, 3, 3, err) != ER_OK ||
+        er_rect_cli_write(o->rect, o->opencv, &rd.rect, err) != ER_OK)
         goto done;
-    er_rect_cli_record(&rf, o->name, er_frame_name(pp.frame.mode), &in,
-                       (const double *const[2]){pr.H0, pr.H1},
-                       (const int[2]){pr.frame.W, pr.frame.H});
-    if (er_matrix_write(pos[4], pr.H0, 3, 3, err) != ER_OK ||
-        er_matrix_write(pos[5], pr.H1, 3, 3, err) != ER_OK ||
-        er_rect_cli_write(o->rect, o->opencv, &rf, err) != ER_OK)
-        goto done;
-    er_rect_cli_print(&pr.frame, in.n > 0 ? &re : NULL);
-    printf("condition_residual=%.3g\n", pr.condition);
-    print_epipole("epipole0", in.e0);
-    print_epipole("epipole1", in.e1);
-    fputs(report, stdout);
-    if (pr.warning[0]) /* the check of the result: strong distortions are said */
-        printf("warning=%s\n", pr.warning);
+    er_rect_cli_print_rectified(&rd, report);
     r = ER_OK;
 done:
     free(m);
     return r;
+}
+
+void er_rect_cli_print_rectified(const er_rectified *rd, const char *report)
+{
+    er_rect_cli_print(&rd->pair.frame, rd->have_errors ? &rd->errors : NULL);
+    printf("condition_residual=%.3g\n", rd->pair.condition);
+    print_epipole("epipole0", rd->e0);
+    print_epipole("epipole1", rd->e1);
+    if (report)
+        fputs(report, stdout);
+    if (rd->pair.warning[0]) /* the check of the result: strong distortions are said */
+        printf("warning=%s\n", rd->pair.warning);
 }
 
 static int body(char **pos, int npos, void *ctx, er_error *err)
@@ -123,14 +99,9 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
 
 int er_rect_cli_check_F(const double *F, const char *name, er_error *err)
 {
-    double U[9], s[3], V[9];
-    if (!(er_mat3_norm(F) > 0))
-        return er_fail(err, ER_ERR, "%s: not a fundamental matrix (zero)", name);
-    er_svd3(U, s, V, F);
-    if (fabs(s[2]) > 1e-6 * s[0] || !(s[1] > 1e-9 * s[0]))
-        return er_fail(err, ER_ERR, "%s: not a fundamental matrix (rank %d, singular values "
-                       "%.3g %.3g %.3g)", name, fabs(s[2]) > 1e-6 * s[0] ? 3 : 1, s[0], s[1],
-                       fabs(s[2]));
+    er_error e2;
+    if (er_rect_check_F(F, &e2) != ER_OK)
+        return er_fail(err, ER_ERR, "%s: %s", name, e2.msg);
     return ER_OK;
 }
 

@@ -23,11 +23,8 @@ int er_rect_cli_check_F(const double *F, const char *name, er_error *err);
 int er_rect_cli_main(int argc, char **argv, const char *prog, const char *purpose,
                      er_rectifier method, int exact, const char *keys);
 
-/* The record of the pair in rectified by `method` (its name) with H0, H1
- * on a W x H canvas, framed by `framing`; written to the rectification file
- * rect (NULL: none) and in OpenCV's form to opencv (NULL: none). */
-void er_rect_cli_record(er_rectification *rf, const char *method, const char *framing,
-                        const er_rect_input *in, const double *const *H, const int *canvas);
+/* The rectification file rf written to rect (NULL: not) and in OpenCV's
+ * form to opencv (NULL: not). */
 int er_rect_cli_write(const char *rect, const char *opencv, const er_rectification *rf,
                       er_error *err);
 
@@ -81,6 +78,10 @@ er_frame er_rect_cli_frame(const char *name);
  * valid_fraction=, rect_error_*, disparity_min/max (robust),
  * disparity_raw_min/max, disparity_inside_fraction=. */
 void er_rect_cli_print(const er_frame_result *f, const er_rect_errors *e);
+
+/* What a rectifier prints of its result (after the frame and errors: the
+ * condition residual, the epipoles, the method's report, the warning). */
+void er_rect_cli_print_rectified(const er_rectified *rd, const char *report);
 
 /* The disparity lines alone. */
 void er_rect_cli_print_disparity(const er_disparity *d);

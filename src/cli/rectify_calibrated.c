@@ -200,8 +200,12 @@ static int run(char **pos, int npos, const opts_t *o, er_error *err)
     }
     if (m && n > 0 && er_rect_errors_compute(&re, T[0], T[1], m, n, err) != ER_OK)
         goto done;
-    er_rect_cli_record(&rf, "calibrated", raw ? "raw" : er_frame_name(mode), &in,
-                       (const double *const[2]){T[0], T[1]}, (const int[2]){fr.W, fr.H});
+    {
+        const int sizes[4] = {in.w0, in.h0, in.w1, in.h1};
+        er_rectification_init(&rf, "calibrated", raw ? "raw" : er_frame_name(mode), in.F,
+                              sizes, in.lens);
+        er_rectification_set_H(&rf, T[0], T[1], fr.W, fr.H);
+    }
     if (er_matrix_write(pos[4], T[0], 3, 3, err) != ER_OK)
         goto done;
     if (lens_out && er_lens_write(lens_out, L, err) != ER_OK)

@@ -133,6 +133,15 @@ extern "C" int er_sift_detect_pair(er_features **out0, er_features **out1,
     return ER_OK;
 }
 
+extern "C" int er_sift_check_size(int w, int h, const char *name, er_error *err)
+{
+    if ((double)w * h > ER_SIFT_MAX_PIXELS)
+        return er_fail(err, ER_ERR, "%s: %dx%d is %.1f Mpx; SIFT runs on at most %.0f Mpx "
+                       "per image (its scale space takes 0.25 GB per Mpx): use --max-pixels",
+                       name, w, h, (double)w * h / 1e6, ER_SIFT_MAX_PIXELS / 1e6);
+    return ER_OK;
+}
+
 extern "C" void er_sift_keep_memory(void)
 {
 #ifdef __GLIBC__

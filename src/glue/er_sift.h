@@ -56,6 +56,10 @@ int er_sift_detect_pair(er_features **out0, er_features **out1,
  * setting, for the main of a program that detects (sift_match). */
 void er_sift_keep_memory(void);
 
+/* ER_OK when SIFT may run on a w x h image (at most ER_SIFT_MAX_PIXELS),
+ * else ER_ERR "name: WxH is N Mpx; ... use --max-pixels". */
+int er_sift_check_size(int w, int h, const char *name, er_error *err);
+
 #ifdef __cplusplus
 }
 #endif

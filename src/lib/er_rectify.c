@@ -692,3 +692,16 @@ int er_frame_parse(const char *name)
          : strcmp(name, "input") == 0 ? (int)ER_FRAME_INPUT
          : strcmp(name, "full") == 0 ? (int)ER_FRAME_FULL : -1;
 }
+
+int er_rect_check_F(const double *F, er_error *err)
+{
+    double U[9], sv[3], V[9];
+    if (!(er_mat3_norm(F) > 0))
+        return er_fail(err, ER_ERR, "not a fundamental matrix (zero)");
+    er_svd3(U, sv, V, F);
+    if (fabs(sv[2]) > 1e-6 * sv[0] || !(sv[1] > 1e-9 * sv[0]))
+        return er_fail(err, ER_ERR, "not a fundamental matrix (rank %d, singular values "
+                       "%.3g %.3g %.3g)", fabs(sv[2]) > 1e-6 * sv[0] ? 3 : 1, sv[0], sv[1],
+                       fabs(sv[2]));
+    return ER_OK;
+}

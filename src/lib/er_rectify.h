@@ -51,6 +51,11 @@ typedef struct {
 
 #define ER_REPORT_SIZE 1024
 
+/* ER_OK when F (normalised) is a fundamental matrix: not zero, rank 2, its
+ * second singular value not negligible (1e-9 of the first; the third at
+ * most 1e-6 of it); else ER_ERR "not a fundamental matrix (...)". */
+int er_rect_check_F(const double *F, er_error *err);
+
 /* Set in->F (copied) and its epipoles; 0 when F has none (not rank 2). */
 int er_rect_input_set_F(er_rect_input *in, const double *F);
 

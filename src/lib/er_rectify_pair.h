@@ -24,6 +24,7 @@
 #define ER_RECTIFY_PAIR_H
 
 #include "er_error.h"
+#include "er_rectification.h"
 #include "er_rectify.h"
 
 #ifdef __cplusplus
@@ -52,6 +53,28 @@ typedef struct {
  * says which step refused and why; *out is then undefined. */
 int er_rectify_pair(er_pair *out, er_rectifier method, const er_rect_input *in,
                     const er_pair_params *p, er_error *err);
+
+/* The whole of a rectifier program's work on recorded matches, shared by
+ * the rectifier programs and the pipeline (er_pipeline.h), so that both give
+ * the same numbers: in->F at any scale (normalised here; refused when not of
+ * rank 2, er_rect_check_F), its epipoles set here, in->m the inliers in
+ * recorded pixels (refused outside the images; undistorted here by
+ * in->lens when it is not NULL), then er_rectify_pair by method under p, the
+ * errors of the (undistorted) inliers, and the record of the rectification
+ * file (method `name`, p's framing).  On failure, culprit says which input
+ * was refused: 'F', 'm' (the inliers: outside the images, or not fitting
+ * F), or 0 (the method, the framing). */
+typedef struct {
+    er_pair pair;
+    er_rect_errors errors;   /* when have_errors (in->n > 0) */
+    int have_errors;
+    double e0[3], e1[3];     /* the epipoles of F */
+    er_rectification rect;   /* the record of the rectification file */
+    char culprit;
+} er_rectified;
+
+int er_rectify_recorded(er_rectified *out, er_rectifier method, const char *name,
+                        const er_rect_input *in, const er_pair_params *p, er_error *err);
 
 #ifdef __cplusplus
 }
