@@ -40,7 +40,7 @@ CERES_LIBS = -lceres -lglog
 # lib sees lib; io sees lib and io; glue sees lib, io and glue; cli sees all.
 LIB_SRC  = $(notdir $(wildcard src/lib/*.c))
 IO_SRC   = $(notdir $(wildcard src/io/*.c))
-CLI_LIB_SRC = er_cli.c er_rect_cli.c er_warp_cli.c
+CLI_LIB_SRC = er_cli.c er_rect_cli.c er_stage_cli.c er_warp_cli.c
 LIB_OBJ  = $(LIB_SRC:%.c=$(B)/lib/%.o)
 IO_OBJ   = $(IO_SRC:%.c=$(B)/io/%.o)
 CLI_OBJ  = $(CLI_LIB_SRC:%.c=$(B)/cli/%.o)

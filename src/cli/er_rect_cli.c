@@ -45,7 +45,6 @@ static int run(char **pos, const opts_t *o, er_error *err)
     er_pair_params pp;
     er_rectified rd;
     int r = ER_ERR;
-    char report[ER_REPORT_SIZE] = "";
     memset(&in, 0, sizeof in);
     er_pair_params_default(&pp);
     if (er_png_read_size(&in.w0, &in.h0, pos[0], err) != ER_OK ||
@@ -55,7 +54,6 @@ static int run(char **pos, const opts_t *o, er_error *err)
         (o->lens && er_lens_read(L, o->lens, err) != ER_OK))
         goto done;
     in.m = m;
-    in.report = report;
     in.lens = o->lens ? L : NULL;
     pp.margin = o->margin;
     pp.exact = o->exact;
@@ -72,21 +70,20 @@ static int run(char **pos, const opts_t *o, er_error *err)
         er_matrix_write(pos[5], rd.pair.H1, 3, 3, err) != ER_OK ||
         er_rect_cli_write(o->rect, o->opencv, &rd.rect, err) != ER_OK)
         goto done;
-    er_rect_cli_print_rectified(&rd, report);
+    er_rect_cli_print_rectified(&rd);
     r = ER_OK;
 done:
     free(m);
     return r;
 }
 
-void er_rect_cli_print_rectified(const er_rectified *rd, const char *report)
+void er_rect_cli_print_rectified(const er_rectified *rd)
 {
     er_rect_cli_print(&rd->pair.frame, rd->have_errors ? &rd->errors : NULL);
     printf("condition_residual=%.3g\n", rd->pair.condition);
     print_epipole("epipole0", rd->e0);
     print_epipole("epipole1", rd->e1);
-    if (report)
-        fputs(report, stdout);
+    fputs(rd->report, stdout);
     if (rd->pair.warning[0]) /* the check of the result: strong distortions are said */
         printf("warning=%s\n", rd->pair.warning);
 }

@@ -81,7 +81,7 @@ void er_rect_cli_print(const er_frame_result *f, const er_rect_errors *e);
 
 /* What a rectifier prints of its result (after the frame and errors: the
  * condition residual, the epipoles, the method's report, the warning). */
-void er_rect_cli_print_rectified(const er_rectified *rd, const char *report);
+void er_rect_cli_print_rectified(const er_rectified *rd);
 
 /* The disparity lines alone. */
 void er_rect_cli_print_disparity(const er_disparity *d);

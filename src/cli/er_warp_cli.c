@@ -295,6 +295,19 @@ static int stage_write(warp_run *r, er_error *err)
     return ER_OK;
 }
 
+/* The output as an image, its samples as written. */
+static int keep_output(er_warp_job *job, const warp_run *r, er_error *err)
+{
+    const int c = r->cv ? 3 : 1;
+    const unsigned char *px = r->cv ? r->cv->rgb : r->grey;
+    size_t i, n = (size_t)r->W * r->Hh * c;
+    if (!(job->result = er_image_new(r->W, r->Hh, c, err)))
+        return ER_ERR;
+    for (i = 0; i < n; i++)
+        job->result->data[i] = px[i];
+    return ER_OK;
+}
+
 int er_warp_cli_run(er_warp_job *job, er_image *in, const er_warp_opts *o, er_error *err)
 {
     warp_run r;
@@ -325,9 +338,13 @@ int er_warp_cli_run(er_warp_job *job, er_image *in, const er_warp_opts *o, er_er
         code = stage_write(&r, err);
     }
     if (code == ER_OK)
+        job->valid_fraction = (double)r.valid / ((double)r.W * r.Hh);
+    if (code == ER_OK && job->keep)
+        code = keep_output(job, &r, err);
+    if (code == ER_OK && !job->quiet)
         printf("output_size=%d %d\nvalid_fraction=%.6g\nantialias_samples=%d\n", r.W, r.Hh,
-               (double)r.valid / ((double)r.W * r.Hh), r.nsamples);
-    if (code == ER_OK && o->timing)
+               job->valid_fraction, r.nsamples);
+    if (code == ER_OK && o->timing && !job->quiet)
         printf("resample_seconds=%.6f\n", r.seconds);
     er_warp_levels_free(&r.levels);
     er_image_delete(r.in);

@@ -33,11 +33,16 @@ typedef struct {
     int W, H_out;
     er_match *m, *inl;      /* NULL: none */
     int nm, ni;
+    int quiet;              /* print nothing */
+    int keep;               /* hand the output back in result */
+    er_image *result;       /* out, with keep: the output as written (grey or
+                               RGB samples), the caller deletes it */
+    double valid_fraction;  /* out: the output's pixels inside the input */
 } er_warp_job;
 
 /* The warp of in (owned: prepared in place, then deleted) by job under o;
  * prints output_size=, valid_fraction=, antialias_samples= (and with
- * timing resample_seconds=). */
+ * timing resample_seconds=) unless quiet. */
 int er_warp_cli_run(er_warp_job *job, er_image *in, const er_warp_opts *o, er_error *err);
 
 #endif

@@ -18,6 +18,7 @@
 #include "er_png.h"
 #include "er_reduce.h"
 #include "er_sift.h"
+#include "er_stage_cli.h"
 
 #define PROG "sift_match"
 
@@ -53,14 +54,7 @@ static int run(char **pos, const er_match_params *p, const char *guided, er_erro
     if (er_match_images(&res, g[0], g[1], &q, err) != ER_OK ||
         er_matches_write(pos[2], res.m, res.n, err) != ER_OK)
         goto done;
-    printf("matcher=%s\n", res.search);
-    if (q.subpixel)
-        printf("refined=%d\nrejected=%d\nrefined_median_move_px=%.4f\n", res.refined,
-               res.rejected, res.median_move);
-    printf("keypoints0=%d\nkeypoints1=%d\nmatches=%d\n", res.keypoints[0], res.keypoints[1],
-           res.n);
-    printf("matched_size0=%d %d\nmatched_size1=%d %d\n", res.matched_size[0][0],
-           res.matched_size[0][1], res.matched_size[1][0], res.matched_size[1][1]);
+    er_match_print(&res, q.subpixel);
     r = ER_OK;
 done:
     er_image_delete(g[0]);
@@ -70,11 +64,8 @@ done:
 }
 
 typedef struct {
-    double ratio;
-    int mutual, max_features, checks;
-    double max_pixels;
-    const char *matcher, *subpixel, *guided;
-    double band;
+    er_match_opts m;
+    const char *guided;
 } opts_t;
 
 static int body(char **pos, int npos, void *ctx, er_error *err)
@@ -82,18 +73,10 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     const opts_t *o = ctx;
     er_match_params p;
     (void)npos;
-    er_match_params_default(&p);
+    er_match_opts_params(&p, &o->m);
     p.detect = er_sift_detect_pair;
     p.flann = er_flann_match;
-    p.ratio = o->ratio;
-    p.mutual = o->mutual;
-    p.max_features = o->max_features;
-    p.max_pixels = o->max_pixels;
-    p.search = strcmp(o->matcher, "flann") == 0   ? ER_NN_FLANN
-               : strcmp(o->matcher, "exact") == 0 ? ER_NN_EXACT : ER_NN_AUTO;
-    p.flann_checks = o->checks;
-    p.subpixel = strcmp(o->subpixel, "affine") == 0;
-    p.band = o->band;
+    p.band = o->m.band;
     return run(pos, &p, o->guided, err);
 }
 
@@ -101,31 +84,13 @@ int main(int argc, char **argv)
 {
     opts_t o;
     const er_opt opts[] = {
-        {"ratio", ER_OPT_DOUBLE, &o.ratio, "0.8", 1e-6, 1.0, NULL, "R",
-         "Lowe's ratio: keep a match when d1 < R d2", 0},
-        {"mutual", ER_OPT_FLAG, &o.mutual, NULL, 0, 0, NULL, NULL,
-         "keep only mutual nearest neighbours", 0},
-        {"max-features", ER_OPT_INT, &o.max_features, "0", 0, 1e9, NULL, "N",
-         "keep the N strongest keypoints per image (0 = all)", 0},
-        {"matcher", ER_OPT_CHOICE, &o.matcher, "auto", 0, 0, "auto|exact|flann", NULL,
-         "nearest neighbours: exhaustive, FLANN's kd-trees, or auto (FLANN above 5000 "
-         "keypoints in both images)", 0},
-        {"flann-checks", ER_OPT_INT, &o.checks, "64", 1, 100000, NULL, "C",
-         "leaves FLANN visits per query (more: closer to exhaustive)", 0},
-        {"subpixel", ER_OPT_CHOICE, &o.subpixel, "affine", 0, 0, "affine|none", NULL,
-         "x1 refined by affine patch alignment (Lucas-Kanade from the keypoints' scales and "
-         "orientations; the matches that do not converge removed), or left at SIFT's keypoint",
-         0},
+        ER_OPTS_MATCH(o.m),
         {"guided", ER_OPT_STRING, &o.guided, NULL, 0, 0, NULL, "F.txt",
          "guided matching: each keypoint of image 0 matched among the keypoints of image 1 "
          "near its epipolar line of F (x1^T F x0 = 0, e.g. orsa_fundamental's), by the ratio "
          "test among them (--ratio)", 'i'},
-        {"band", ER_OPT_DOUBLE, &o.band, "3", 0.01, 1000, NULL, "T",
+        {"band", ER_OPT_DOUBLE, &o.m.band, "3", 0.01, 1000, NULL, "T",
          "with --guided: the band around the epipolar line, pixels", 0},
-        {"max-pixels", ER_OPT_DOUBLE, &o.max_pixels, "0", 0, 1e9, NULL, "P",
-         "match on copies reduced to at most P pixels (Gaussian prefilter), the match "
-         "coordinates taken back to the full images (0 = full size, at most 7 Mpx per image: "
-         "SIFT's memory, ER_SIFT_MAX_PIXELS)", 0},
     };
     const er_cli cli = {
         PROG, "im0.png im1.png matches.txt",
@@ -137,8 +102,7 @@ int main(int argc, char **argv)
         "  refined_median_move_px= (median move of x1, matched images' pixels)\n"
         "(matched_size: the size SIFT ran at, the image's own unless --max-pixels)\n",
         opts, (int)(sizeof opts / sizeof *opts), 3, 3, "iio",
-        "matcher keypoints0 keypoints1 matches matched_size0 matched_size1 "
-        "refined rejected refined_median_move_px"};
+        ER_KEYS_MATCH};
     er_sift_keep_memory();
     return er_cli_run(&cli, argc, argv, body, &o);
 }

@@ -85,6 +85,7 @@ int er_rectify_recorded(er_rectified *out, er_rectifier method, const char *name
     if (in->lens) /* F relates the undistorted points: so do the inliers */
         er_lens_undistort_matches(m, in->n, in->lens);
     u.m = m;
+    u.report = out->report;
     if (p->check_inliers && er_rect_check_inliers(u.F, m, u.n, err) != ER_OK)
         goto done;
     out->culprit = 0;

@@ -63,13 +63,15 @@ int er_rectify_pair(er_pair *out, er_rectifier method, const er_rect_input *in,
  * errors of the (undistorted) inliers, and the record of the rectification
  * file (method `name`, p's framing).  On failure, culprit says which input
  * was refused: 'F', 'm' (the inliers: outside the images, or not fitting
- * F), or 0 (the method, the framing). */
+ * F), or 0 (the method, the framing).  The method's report goes to
+ * out->report (in->report is not used). */
 typedef struct {
     er_pair pair;
     er_rect_errors errors;   /* when have_errors (in->n > 0) */
     int have_errors;
     double e0[3], e1[3];     /* the epipoles of F */
     er_rectification rect;   /* the record of the rectification file */
+    char report[ER_REPORT_SIZE]; /* the method's own key=value lines */
     char culprit;
 } er_rectified;
 
