@@ -50,7 +50,7 @@ LIBS_A   = $(B)/libercli.a $(B)/liberio.a $(B)/liber.a
 C_PROGS  = fit_fundamental warp_epipolar compose_pair rectify_hartley rectify_loop_zhang \
            rectify_gluckman rectify_metrics rectify_points
 GLUE_PROGS = sift_match to_png orsa_fundamental rectify_quasi_euclidean disparity \
-             rectify_calibrated rectify_polar
+             rectify_calibrated rectify_polar rectify_pair
 PROGS    = $(C_PROGS) $(GLUE_PROGS)
 GLUE_sift_match = $(B)/glue/er_opencv_sift.o
 LIBS_sift_match = -lopencv_features2d -lopencv_flann -lopencv_core -pthread
@@ -64,6 +64,8 @@ GLUE_rectify_polar = $(B)/glue/er_opencv_sgbm.o
 LIBS_rectify_polar = -lopencv_calib3d -lopencv_core -pthread
 GLUE_disparity = $(B)/glue/er_opencv_sgbm.o
 LIBS_disparity = -lopencv_calib3d -lopencv_core -pthread
+GLUE_rectify_pair = $(B)/glue/er_opencv_sift.o $(B)/glue/er_ceres_refine.o $(B)/glue/er_ceres_qe.o
+LIBS_rectify_pair = -lopencv_features2d -lopencv_flann -lopencv_core $(CERES_LIBS) -pthread
 GLUE_rectify_quasi_euclidean = $(B)/glue/er_ceres_qe.o
 LIBS_rectify_quasi_euclidean = $(CERES_LIBS)
 

@@ -55,6 +55,12 @@ int er_rect_cli_image_read(er_rect_cli_image *im, const char *path, const char *
     ER_KEYS_FRAME ER_KEYS_RECT_ERRORS ER_KEYS_DISPARITY                                   \
     "condition_residual epipole0 epipole1 warning "
 
+/* The keys of the quasi-Euclidean method's report (er_qe_solve.h). */
+#define ER_KEYS_QUASI_EUCLIDEAN                                                          \
+    "initial_error_px final_error_px iterations solver_stop model "                     \
+    "focal_px focals_px one_focal_error_px two_focals_error_px "                        \
+    "model_test_F model_test_threshold beta_sigma focal_prior inliers_used "
+
 /* The frame mode named by --frame (full | valid | input). */
 #define ER_OPT_FRAME(name)                                                              \
     {"frame", ER_OPT_CHOICE, (name), "valid", 0, 0, "full|valid|input", NULL,           \

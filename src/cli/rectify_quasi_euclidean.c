@@ -16,8 +16,5 @@ int main(int argc, char **argv)
                             "Quasi-Euclidean (Fusiello-Irsara 2008): H = K R K^-1 fitted "
                             "to the inliers (seed 000 6).",
                             er_rectify_quasi_euclidean, 0,
-                            ER_KEYS_RECTIFIER
-                            "initial_error_px final_error_px iterations solver_stop model "
-                            "focal_px focals_px one_focal_error_px two_focals_error_px "
-                            "model_test_F model_test_threshold beta_sigma focal_prior inliers_used");
+                            ER_KEYS_RECTIFIER ER_KEYS_QUASI_EUCLIDEAN);
 }

@@ -29,7 +29,7 @@
 extern "C" {
 #endif
 
-#define ER_OUTPUTS_MAX 16
+#define ER_OUTPUTS_MAX 32 /* rectify_pair --method all: 24 */
 
 typedef struct {
     int n;

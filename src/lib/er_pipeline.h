@@ -63,6 +63,11 @@ typedef struct {
 int er_rectify_images(er_pipeline_result *out, const er_image *im0, const er_image *im1,
                       const er_pipeline_params *p, er_error *err);
 
+/* Stages 1 and 2 alone (p->method unused): the matches, F and its inliers,
+ * for er_pipeline_rectify by one method or several. */
+int er_pipeline_fit(er_pipeline_result *out, const er_image *im0, const er_image *im1,
+                    const er_pipeline_params *p, er_error *err);
+
 /* Stage 3 again, by another method (name) under pp, on the F and inliers of
  * a result of stages 1 and 2. */
 int er_pipeline_rectify(er_rectified *out, const er_pipeline_result *r, er_rectifier method,
