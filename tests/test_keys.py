@@ -56,6 +56,8 @@ def test_every_printed_key_is_declared():
         ("rectify_points", f("H0.txt"), f("pts.txt"), f("q.txt")),
         ("fit_fundamental", f("i.txt"), f("F3.txt")),
         ("to_png", L, f("t.png")),
+        ("rectify_pair", "--method", "all", "--distortion", "shared", L, R, f("r.txt"),
+         f("r0.png"), f("r1.png")),
     ]
     seen, size = {}, None
     for args in runs:
