@@ -24,7 +24,7 @@ import tempfile
 
 import numpy as np
 
-from benchlib import apply_h, gt_pairs, timed
+from benchlib import gt_pairs, mapped, timed
 from epirect import truth  # noqa: E402 (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -37,7 +37,7 @@ VARIANTS = [("keypoints, 8-point", ["--subpixel", "none"], ["--fit", "8point"]),
 
 
 def rows_errors(H0, H1, g):
-    a, b = apply_h(H0, g[:, 0:2]), apply_h(H1, g[:, 2:4])
+    a, b = mapped(H0, g[:, 0:2]), mapped(H1, g[:, 2:4])
     e = np.abs(a[:, 1] - b[:, 1])
     return float(np.sqrt(np.mean(e ** 2))), float(np.percentile(e, 95)), float(e.max())
 

@@ -23,7 +23,7 @@ import tempfile
 
 import numpy as np
 
-from benchlib import apply_h
+from benchlib import mapped
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
@@ -62,8 +62,8 @@ def ours(im0, im1, g, dist, meth, d):
     run(os.path.join(BIN, "rectify_" + meth), *lens_opt, im0, im1, f("F.txt"), f("i.txt"),
         f("H0.txt"), f("H1.txt"))
     L = lens(f("L.txt")) if dist != "none" else [[0, 0, 0, 1]] * 2
-    a = apply_h(np.loadtxt(f("H0.txt")), undistort(L[0], g[:, :2]))
-    b = apply_h(np.loadtxt(f("H1.txt")), undistort(L[1], g[:, 2:]))
+    a = mapped(np.loadtxt(f("H0.txt")), undistort(L[0], g[:, :2]))
+    b = mapped(np.loadtxt(f("H1.txt")), undistort(L[1], g[:, 2:]))
     extra = ""
     if dist != "none":
         extra = "  lambda %s (log10 NFA pinhole / lens %s, %s lambdas)" % (

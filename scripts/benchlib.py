@@ -30,35 +30,29 @@ def as_png(src, dst):
 
 
 def run(*args):
-    """Run a command; its key=value output as a dict (RuntimeError on failure)."""
-    p = subprocess.run([str(a) for a in args], capture_output=True, text=True)
-    if p.returncode != 0:
-        raise RuntimeError(p.stderr.strip() or p.stdout[-300:])
-    return dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l)
+    """Run a command (epirect.spawn); its key=value output as a dict
+    (RuntimeError on failure)."""
+    return timed(*args)[0]
 
 
 def timed(*args):
-    """Run a command: its key=value output as a dict and the CPU seconds of
-    the child (user + system); RuntimeError with its stderr on failure."""
-    import resource
-    t0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    p = subprocess.run([str(a) for a in args], capture_output=True, text=True)
-    t1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    """Run a command (epirect.spawn): its key=value output as a dict and the
+    CPU seconds of the child (user + system); RuntimeError with its stderr on
+    failure."""
+    p = epirect.spawn(args)
     if p.returncode != 0:
-        raise RuntimeError(p.stderr.strip())
-    cpu = (t1.ru_utime - t0.ru_utime) + (t1.ru_stime - t0.ru_stime)
-    return dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l), cpu
+        raise RuntimeError(p.stderr.strip() or p.stdout[-300:])
+    return p.kv(), p.cpu
 
 
-def apply_h(H, p):
-    """Points p (n x 2) through the homography H."""
-    q = np.c_[p, np.ones(len(p))] @ H.T
-    return q[:, :2] / q[:, 2:3]
+def mapped(H, p):
+    """Points p (n x 2) through the homography H (epirect.apply_h)."""
+    return np.column_stack(epirect.apply_h(H, p[:, 0], p[:, 1]))
 
 
 def dense_vertical(H0, H1, g):
     """RMS of y0' - y1' of the matches g (n x 4: x0 y0 x1 y1) rectified by H0, H1."""
-    a, b = apply_h(H0, g[:, 0:2]), apply_h(H1, g[:, 2:4])
+    a, b = mapped(H0, g[:, 0:2]), mapped(H1, g[:, 2:4])
     return float(np.sqrt(np.mean((a[:, 1] - b[:, 1]) ** 2)))
 
 

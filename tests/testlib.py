@@ -2,7 +2,6 @@
 """Helpers shared by the Python tests (standard library only)."""
 import os
 import sys
-import subprocess
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -13,8 +12,7 @@ DEMO_DATA = os.path.join(ROOT, "demo", "data")
 sys.path.insert(0, os.path.join(ROOT, "demo"))
 import epirect  # noqa: E402
 from epirect import apply_h, parse_kv as kv, read_matches, read_matrix, read_png  # noqa: E402,F401
-SHARED = os.environ.get("ER_SHARED_DATA",
-                        os.path.join(os.path.dirname(ROOT), "shared", "data"))
+SHARED = epirect.shared_data()
 
 
 class Skip(Exception):
@@ -43,14 +41,14 @@ def tmpdir():
     return tempfile.mkdtemp(prefix="er_test_")
 
 
-def run(prog, *args, check=None):
-    """Run an executable of bin/ (or build/ for tools); returns CompletedProcess.
-    check=0 asserts success; check='fail' asserts exit 1 with one error line."""
+def run(prog, *args, check=None, timeout=600):
+    """Run an executable of bin/ (or build/ for tools) by epirect.spawn;
+    returns its Completed (returncode, stdout, stderr, cpu, peak_mb).
+    check=0 asserts success."""
     exe = os.path.join(BIN, prog)
     if not os.path.exists(exe):
         exe = os.path.join(BUILD, prog)
-    p = subprocess.run([exe] + [str(a) for a in args], capture_output=True,
-                       text=True, timeout=600)
+    p = epirect.spawn([exe] + list(args), timeout=timeout)
     if check == 0:
         assert p.returncode == 0, "%s failed (%d): %s" % (prog, p.returncode, p.stderr)
     return p

@@ -39,6 +39,60 @@ def default_bin_dir():
 METHODS = ("hartley", "loop_zhang", "gluckman", "quasi_euclidean")
 
 
+def shared_data(*parts):
+    """A path under the test data folder: $ER_SHARED_DATA when set, else
+    ../shared/data beside the repository (it may be absent)."""
+    root = os.environ.get("ER_SHARED_DATA") or os.path.join(os.path.dirname(ROOT), "shared",
+                                                            "data")
+    return os.path.join(root, *parts)
+
+
+class Completed:
+    """What spawn returns: returncode, stdout, stderr (text), cpu (user +
+    system seconds of the process and its children), peak_mb (its largest
+    resident size), wall (seconds)."""
+
+    def __init__(self, args, returncode, stdout, stderr, cpu, peak_mb, wall):
+        self.args, self.returncode, self.stdout, self.stderr = args, returncode, stdout, stderr
+        self.cpu, self.peak_mb, self.wall = cpu, peak_mb, wall
+
+    def kv(self):
+        return parse_kv(self.stdout)
+
+
+def spawn(argv, timeout=None, started=None, cwd=None):
+    """The one way this project runs a program: argv (strings or numbers),
+    its output read through unnamed temporary files (no pipe to fill),
+    waited for by os.wait4 (its own CPU time and peak memory, exact even
+    when threads run several at once), killed after timeout seconds
+    (returncode -9).  started(popen) is called once it runs (a registry of
+    the processes to stop on a signal)."""
+    import tempfile
+    import time
+    argv = [str(a) for a in argv]
+    t = time.time()
+    with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe:
+        p = subprocess.Popen(argv, stdout=fo, stderr=fe, cwd=cwd)
+        timer = None
+        if timeout:
+            timer = threading.Timer(timeout, p.kill)
+            timer.start()
+        try:
+            if started:
+                started(p)
+            _, status, ru = os.wait4(p.pid, 0)
+        finally:
+            if timer:
+                timer.cancel()
+        p.returncode = os.waitstatus_to_exitcode(status)
+        fo.seek(0)
+        fe.seek(0)
+        out = fo.read().decode("utf-8", "replace")
+        err = fe.read().decode("utf-8", "replace")
+    return Completed(argv, p.returncode, out, err, ru.ru_utime + ru.ru_stime,
+                     ru.ru_maxrss / 1024.0, time.time() - t)
+
+
 class ToolError(RuntimeError):
     """An executable failed: .program, .returncode, .message (its own line)."""
 
@@ -97,20 +151,25 @@ class Tools:
     def run(self, program, *args):
         """Run bin/program with args; returns its key=value output."""
         exe = self._exe(program)
+
+        def started(p):
+            with self._lock:
+                self._running.add(p)
+                stopped = self._stopped
+            if stopped is not None:
+                p.terminate()
+
         with self._lock:
             if self._stopped is not None:
                 raise ToolError(program, -self._stopped, "%s: not started, the run was "
                                 "stopped by a signal" % program)
-            p = subprocess.Popen([exe] + [str(a) for a in args], stdout=subprocess.PIPE,
-                                 stderr=subprocess.PIPE, text=True)
-            self._running.add(p)
         try:
-            out, errs = p.communicate()
+            p = spawn([exe] + list(args), started=started)
         finally:
             with self._lock:
-                self._running.discard(p)
+                self._running = {q for q in self._running if q.returncode is None}
         if p.returncode != 0:
-            lines = errs.strip().splitlines()
+            lines = p.stderr.strip().splitlines()
             if p.returncode < 0:
                 try:
                     sig = signal.Signals(-p.returncode).name
@@ -120,7 +179,7 @@ class Tools:
                     program, sig, (" (" + lines[-1] + ")") if lines else ""))
             raise ToolError(program, p.returncode, lines[0] if lines else
                             "%s failed with status %d" % (program, p.returncode))
-        return parse_kv(out)
+        return p.kv()
 
     def call(self, program, *files, **options):
         """Run program with options (keyword names with '_' for '-'; None or
