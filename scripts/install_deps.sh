@@ -5,8 +5,9 @@
 # Idempotent: a package already installed is not touched.  Prints what it installs.
 # Usage: scripts/install_deps.sh [--test] [--fuzz]
 #   --test  also what the full test suite and the figures need: chromium (the
-#           results page is checked in a real headless browser) and
-#           python3-matplotlib (plots of make figures)
+#           results page is checked in a real headless browser),
+#           python3-matplotlib (plots of make figures) and python3-opencv
+#           (OpenCV's own functions on the rectification's YAML form)
 #   --fuzz  also clang-14 and libclang-rt-14-dev (libFuzzer, make fuzz)
 #
 # The set is the smallest that works on Debian 12 (bookworm):
@@ -23,7 +24,7 @@ set -eu
 PKGS="gcc g++ make pkg-config libpng-dev libopencv-features2d-dev libopencv-imgcodecs-dev libopencv-calib3d-dev libceres-dev python3"
 for a in "$@"; do
     case "$a" in
-        --test) PKGS="$PKGS chromium python3-matplotlib" ;;
+        --test) PKGS="$PKGS chromium python3-matplotlib python3-opencv" ;;
         --fuzz) PKGS="$PKGS clang-14 libclang-rt-14-dev" ;;
         *) echo "usage: scripts/install_deps.sh [--test] [--fuzz]" >&2; exit 2 ;;
     esac
