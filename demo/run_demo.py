@@ -77,7 +77,7 @@ FULL_SIZE_ALL_MAX_PIXELS = 4000000
 # on the 24 Mpx carcassonne pair 14.1 MB and 1.37 s per image against 16.9
 # MB and 0.84 s at level 1, the programs' default (level 6: 13.3 MB, 3.7 s)
 FULL_SIZE_COMPRESSION = 4
-METHOD_FILES = ("H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "rectified_1.png",
+METHOD_FILES = ("rect.txt", "H0.txt", "H1.txt", "Pn0.txt", "Pn1.txt", "rectified_0.png", "rectified_1.png",
                 "preview_0.png", "preview_1.png",
                 "original_0.png", "original_1.png", "composite.png", "map0.txt", "map1.txt",
                 "plain_0.png", "plain_1.png", "disparity.png", "disparity_preview.png", "lens.txt")
@@ -385,34 +385,37 @@ def rectify_one(t, prog, name, a, cameras, out, entry):
         k = prog.step("rectify_calibrated", t.rectify_calibrated, i0, i1, cameras[0],
                       cameras[1], f("H0.txt"), f("H1.txt"), None if cv else f("Pn0.txt"),
                       None if cv else f("Pn1.txt"), frame=a.frame,
-                      matches=inl if have_inl else None, lens=f("lens.txt") if cv else None)
+                      matches=inl if have_inl else None, lens=f("lens.txt") if cv else None,
+                      rect=f("rect.txt"))
         lens = f("lens.txt") if cv else None
     else:
         k = prog.step("rectify_" + name, t.rectify, name, i0, i1, os.path.join(out, "F.txt"),
-                      inl, f("H0.txt"), f("H1.txt"), frame=a.frame, lens=lens)
+                      inl, f("H0.txt"), f("H1.txt"), frame=a.frame, lens=lens,
+                      rect=f("rect.txt"))
+    # the tools downstream take the geometry (H, lens, canvas) from rect.txt
     seconds = time.time() - t0
     size = [int(v) for v in k["output_size"].split()]
     km = {}
     if have_inl:
-        km = prog.step("  %s: rectify_metrics" % name, t.rectify_metrics, i0, i1, f("H0.txt"),
-                       f("H1.txt"), inl, lens=lens)
+        km = prog.step("  %s: rectify_metrics" % name, t.call, "rectify_metrics", f("rect.txt"),
+                       inl)
     # the page's images at display size; the full-size pair comes later
     # (write_full_size), for the methods that need it
     srcs = [display_source(out, k) for k in (0, 1)]  # a lens is taken to their pixels
     psize = []
     for side in (0, 1):
         kw = prog.step("  %s: warp_epipolar %d" % (name, side), t.warp_epipolar,
-                       srcs[side][0], f("H%d.txt" % side), f("preview_%d.png" % side),
-                       size=size, max_pixels=PREVIEW_MAX_PIXELS, source_size=srcs[side][1],
+                       srcs[side][0], f("rect.txt"), f("preview_%d.png" % side),
+                       max_pixels=PREVIEW_MAX_PIXELS, source_size=srcs[side][1],
                        lines=LINES, inliers=inl if have_inl else None, side=side,
                        original=f("original_%d.png" % side),
                        original_max_pixels=PREVIEW_MAX_PIXELS,
-                       plain=f("plain_%d.png" % side) if have_inl else None, lens=lens)
+                       plain=f("plain_%d.png" % side) if have_inl else None)
         psize.append([int(v) for v in kw["output_size"].split()])
     entry["_full"] = {"lens": lens, "same": psize[0] == size and not srcs[0][1] and
                       not srcs[1][1]}  # the preview is the full-size image
     if have_inl:
-        entry["disparity"] = disparity(t, prog, out, d, lens, size)
+        entry["disparity"] = disparity(t, prog, out, d, size)
     if lens:
         entry["lens"] = True
     prog.step("  %s: compose_pair" % name, t.compose_pair, f("preview_0.png"),
@@ -495,9 +498,9 @@ def write_full_size(t, prog, out, name, entry):
             shutil.copyfile(f("preview_%d.png" % side), f("rectified_%d.png" % side))
             continue
         prog.step("  %s: warp_epipolar %d (full size)" % (name, side), t.warp_epipolar,
-                  os.path.join(out, "input_%d.png" % side), f("H%d.txt" % side),
-                  f("rectified_%d.png" % side), size=entry["output_size"], lines=LINES,
-                  inliers=inl if os.path.exists(inl) else None, side=side, lens=plan["lens"],
+                  os.path.join(out, "input_%d.png" % side), f("rect.txt"),
+                  f("rectified_%d.png" % side), lines=LINES,
+                  inliers=inl if os.path.exists(inl) else None, side=side,
                   compression=FULL_SIZE_COMPRESSION)
     entry["full_size"] = True
 
@@ -513,18 +516,17 @@ def full_size_methods(a, summary):
     return [rec] if rec in ok else []
 
 
-def disparity(t, prog, out, d, lens, size):
+def disparity(t, prog, out, d, size):
     """The semi-global matcher on the rectified previews without overlays
-    (then removed): its preview and figures, or the reason it could not run."""
+    (then removed): its preview and figures, or the reason it could not run;
+    the rectification, the lenses and the original sizes from rect.txt."""
     f = lambda n: os.path.join(d, n)  # noqa: E731
-    sizes = [epirect.png_size(os.path.join(out, "input_%d.png" % k)) for k in (0, 1)]
     try:
-        k = prog.optional("  %s: disparity" % os.path.basename(d), t.disparity, f("plain_0.png"),
-                      f("plain_1.png"),
-                      f("H0.txt"), f("H1.txt"), os.path.join(out, "inliers.txt"),
-                      f("disparity.png"), preview=f("disparity_preview.png"),
-                      size0=list(sizes[0]), size1=list(sizes[1]),
-                      max_pixels=DISPARITY_MAX_PIXELS, lens=lens, rectified_size=list(size))
+        k = prog.optional("  %s: disparity" % os.path.basename(d), t.call, "disparity",
+                          f("plain_0.png"), f("plain_1.png"), f("rect.txt"),
+                          os.path.join(out, "inliers.txt"), f("disparity.png"),
+                          preview=f("disparity_preview.png"), max_pixels=DISPARITY_MAX_PIXELS,
+                          rectified_size=list(size))
         legend = epirect.floats(k["legend"])
         return {"valid_fraction": float(k["valid_fraction"]),
                 "search_range": [int(v) for v in k["search_range"].split()],
@@ -541,19 +543,21 @@ def disparity(t, prog, out, d, lens, size):
 
 
 def match_and_fit(t, prog, a, out, summary, need_f):
-    """SIFT matches and the fundamental matrix; the keys of orsa_fundamental."""
+    """SIFT matches and the fundamental matrix, in one process (rectify_pair
+    --method none: sift_match and orsa_fundamental without their files read
+    back); the keys of both."""
     f = lambda n: os.path.join(out, n)  # noqa: E731
-    km = prog.step("sift_match", t.sift_match, f("input_0.png"), f("input_1.png"),
-                   f("matches.txt"), ratio=a.ratio, max_pixels=a.match_max_pixels or None)
-    summary["matches"] = int(km["matches"])
-    for k in (0, 1):
-        summary["matched_size%d" % k] = epirect.floats(km.get("matched_size%d" % k, ""))
+    est = a.distortion == "estimate"
     try:
-        est = a.distortion == "estimate"
-        k = prog.step("orsa_fundamental", t.orsa_fundamental, f("input_0.png"),
-                      f("input_1.png"), f("matches.txt"), f("F.txt"), f("inliers.txt"),
-                      precision=a.precision, distortion="auto" if est else None,
+        k = prog.step("rectify_pair (matches, F)", t.rectify_pair, f("input_0.png"),
+                      f("input_1.png"), method="none", ratio=a.ratio,
+                      max_pixels=a.match_max_pixels or None, precision=a.precision,
+                      distortion="auto" if est else None, matches=f("matches.txt"),
+                      inliers=f("inliers.txt"), F=f("F.txt"),
                       lens=f("lens.txt") if est else None)
+        summary["matches"] = int(k["matches"])
+        for i in (0, 1):
+            summary["matched_size%d" % i] = epirect.floats(k.get("matched_size%d" % i, ""))
         lams = epirect.floats(k.get("lens_lambda", "0 0"))
         lam = lams[0] if lams[0] != 0 else lams[-1]
         summary["lens"] = {"lambda": lam, "lambdas": lams, "displacement_px": epirect.floats(
@@ -567,6 +571,7 @@ def match_and_fit(t, prog, a, out, summary, need_f):
     except epirect.ToolError as e:
         if need_f or crashed(e):  # the calibrated method alone does not need F
             raise
+        summary["matches"] = 0
         return {}
 
 

@@ -80,7 +80,7 @@ def test_default_pair_end_to_end():
         assert not os.path.exists(os.path.join(out, name, "plain_0.png"))  # removed
     assert with_disp >= 2, s["methods"]
     # progress: one line per step with its time
-    assert re.search(r"sift_match\s+ok \(\d+\.\d+ s\)", _cache["stdout"])
+    assert re.search(r"rectify_pair \(matches, F\)\s+ok \(\d+\.\d+ s\)", _cache["stdout"])
 
 
 def test_rerun_into_used_folder():

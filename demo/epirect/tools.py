@@ -216,6 +216,11 @@ class Tools:
             raise ValueError("unknown method %r (one of %s)" % (method, ", ".join(METHODS)))
         return self.call("rectify_" + method, im0, im1, F, inliers, H0, H1, **options)
 
+    def rectify_pair(self, im0, im1, rect=None, out0=None, out1=None, **options):
+        """The chain in one process; with method="none", the matches and F
+        alone (no positional output)."""
+        return self.call("rectify_pair", im0, im1, rect, out0, out1, **options)
+
     def rectify_polar(self, im0, im1, F, inliers, out0, out1, map0=None, map1=None, **options):
         return self.call("rectify_polar", im0, im1, F, inliers, out0, out1, map0, map1,
                          **options)

@@ -84,14 +84,14 @@ static char *method_name(const char *name, const char *method, er_error *err)
     return s;
 }
 
-static int plan_outputs(outputs_t *out, char **pos, const opts_t *o, const int *use,
-                        int all, er_error *err)
+static int plan_outputs(outputs_t *out, char **pos, int npos, const opts_t *o,
+                        const int *use, int all, er_error *err)
 {
     int k, j;
     const char *per[O_PER_METHOD];
-    per[O_RECT] = pos[2];
-    per[O_RECT0] = pos[3];
-    per[O_RECT1] = pos[4];
+    per[O_RECT] = npos == 5 ? pos[2] : NULL;
+    per[O_RECT0] = npos == 5 ? pos[3] : NULL;
+    per[O_RECT1] = npos == 5 ? pos[4] : NULL;
     per[O_COMPOSITE] = o->composite;
     per[O_OPENCV] = o->opencv;
     memset(out, 0, sizeof *out);
@@ -227,6 +227,7 @@ static int run(char **pos, const opts_t *o, char **path, er_error *err)
     er_pipeline_params p;
     er_pipeline_result pr;
     int k, done = 0, r = ER_ERR, all = strcmp(o->method, "all") == 0;
+    int none = strcmp(o->method, "none") == 0;
     double t0;
     memset(&pr, 0, sizeof pr);
     er_pipeline_params_default(&p);
@@ -243,8 +244,9 @@ static int run(char **pos, const opts_t *o, char **path, er_error *err)
         if (er_sift_check_size(wr, hr, pos[k], err) != ER_OK)
             return ER_ERR;
     }
-    for (k = 0; k < 2; k++)
-        if (er_png_read(&im[k], pos[k], err) != ER_OK)
+    for (k = 0; k < 2; k++) /* grey when nothing is resampled (sift_match's) */
+        if ((none ? er_png_read_grey(&im[k], pos[k], err) : er_png_read(&im[k], pos[k], err)) !=
+            ER_OK)
             goto fail;
     t0 = now();
     if (er_pipeline_fit(&pr, im[0], im[1], &p, err) != ER_OK)
@@ -268,7 +270,7 @@ static int run(char **pos, const opts_t *o, char **path, er_error *err)
         printf("method=%s\nmethod_error=%s\n", METHODS[k].name, err->msg);
         er_error_clear(err);
     }
-    if (!done) {
+    if (!done && !none) {
         er_fail(err, ER_ERR, "no method rectified the pair");
         goto fail;
     }
@@ -290,10 +292,15 @@ static int body(char **pos, int npos, void *ctx, er_error *err)
     const char *in[2] = {pos[0], pos[1]};
     const char *names[O_COUNT];
     int use[NMETHODS], k, r, all = strcmp(o->method, "all") == 0;
-    (void)npos;
+    if (strcmp(o->method, "none") == 0 ? npos != 2 : npos != 5)
+        return er_fail(err, ER_ERR_USAGE, strcmp(o->method, "none") == 0
+                       ? "--method none writes no rectification: give the two images alone "
+                         "(and --matches, --inliers, --F, --lens)"
+                       : "expected 5 file arguments (im0.png im1.png rect.txt rect0.png "
+                         "rect1.png), got %d", npos);
     for (k = 0; k < NMETHODS; k++)
         use[k] = all || strcmp(o->method, METHODS[k].name) == 0;
-    if ((r = plan_outputs(&out, pos, o, use, all, err)) == ER_OK) {
+    if ((r = plan_outputs(&out, pos, npos, o, use, all, err)) == ER_OK) {
         for (k = 0; k < O_COUNT; k++)
             names[k] = out.path[k];
         r = er_outputs_check(in, 2, names, O_COUNT, err);
@@ -319,10 +326,12 @@ int main(int argc, char **argv)
     opts_t o;
     const er_opt opts[] = {
         {"method", ER_OPT_CHOICE, &o.method, "loop_zhang", 0, 0,
-         "hartley|loop_zhang|gluckman|quasi_euclidean|all", NULL,
+         "hartley|loop_zhang|gluckman|quasi_euclidean|all|none", NULL,
          "the rectifier; all: every one, each output named with the method before its "
          "extension (rect_hartley.txt, rect0_hartley.png, ...), a method that refuses the "
-         "pair said (method_error=) and the others written", 0},
+         "pair said (method_error=) and the others written; none: the matches and F alone "
+         "(sift_match and orsa_fundamental in one process: the two images the only "
+         "arguments, the files by --matches, --inliers, --F, --lens)", 0},
         ER_OPT_FRAME(&o.frame),
         {"margin", ER_OPT_DOUBLE, &o.margin, "0.02", 0, 10, NULL, "M",
          "refuse epipoles within M image diagonals of an image", 0},
@@ -349,7 +358,7 @@ int main(int argc, char **argv)
         ER_OPTS_FUND(o.f),
     };
     const er_cli cli = {
-        PROG, "im0.png im1.png rect.txt rect0.png rect1.png",
+        PROG, "im0.png im1.png [rect.txt rect0.png rect1.png]",
         "Two images to their rectified pair in one process: SIFT matches, F by ORSA, a "
         "rectifier, the warp (as the chain of single executables).",
         "  im0.png, im1.png     the pair (any PNG)\n"
@@ -358,7 +367,7 @@ int main(int argc, char **argv)
         "stdout: sift_match's keys, orsa_fundamental's, fit_seconds=; then for each method\n"
         "  method=NAME and a rectifier's keys, rectified_valid_fraction= (of each\n"
         "  rectified image), rectify_seconds=, warp_seconds= (CPU), or method_error=\n",
-        opts, (int)(sizeof opts / sizeof *opts), 5, 5, "ii---",
+        opts, (int)(sizeof opts / sizeof *opts), 2, 5, "ii---",
         ER_KEYS_MATCH ER_KEYS_FUND ER_KEYS_RECTIFIER ER_KEYS_QUASI_EUCLIDEAN
         "fit_seconds method method_error rectified_valid_fraction rectify_seconds "
         "warp_seconds"};
