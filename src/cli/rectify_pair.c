@@ -249,13 +249,16 @@ static int run(char **pos, const opts_t *o, char **path, er_error *err)
             ER_OK)
             goto fail;
     t0 = now();
-    if (er_pipeline_fit(&pr, im[0], im[1], &p, err) != ER_OK)
+    /* without a method, the images are needed no more once SIFT's copies
+     * exist: released (sift_match's peak) */
+    if ((none ? er_pipeline_fit_release(&pr, &im[0], &im[1], &p, err)
+              : er_pipeline_fit(&pr, im[0], im[1], &p, err)) != ER_OK)
         goto fail;
     if (stage_files(path, &pr, err) != ER_OK)
         goto fail;
     er_match_print(&pr.match, p.match.subpixel);
     er_fund_print(&pr.fund, &p.fund, pr.match.n,
-                  (const int[4]){im[0]->w, im[0]->h, im[1]->w, im[1]->h});
+                  (const int[4]){pr.size[0][0], pr.size[0][1], pr.size[1][0], pr.size[1][1]});
     printf("fit_seconds=%.4f\n", now() - t0);
     for (k = 0; k < NMETHODS; k++) {
         if (!all && strcmp(o->method, METHODS[k].name) != 0)

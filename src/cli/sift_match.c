@@ -51,7 +51,8 @@ static int run(char **pos, const er_match_params *p, const char *guided, er_erro
     for (k = 0; k < 2; k++)
         if (er_png_read_grey(&g[k], pos[k], err) != ER_OK)
             goto done;
-    if (er_match_images(&res, g[0], g[1], &q, err) != ER_OK ||
+    /* the images released once SIFT's copies exist (its peak) */
+    if (er_match_images_release(&res, &g[0], &g[1], &q, err) != ER_OK ||
         er_matches_write(pos[2], res.m, res.n, err) != ER_OK)
         goto done;
     er_match_print(&res, q.subpixel);

@@ -148,22 +148,35 @@ static int guided(er_match_result *out, const er_features *const *f, const doubl
     return er_nn_match_guided(&out->m, &out->n, f, Fr, &gp, err);
 }
 
-int er_match_images(er_match_result *out, const er_image *im0, const er_image *im1,
-                    const er_match_params *p, er_error *err)
+/* er_match_images, and with rel (not NULL) er_match_images_release. */
+static int match(er_match_result *out, const er_image *const *in, er_image **rel,
+                 const er_match_params *p, er_error *err)
 {
     double sx[2] = {1, 1}, sy[2] = {1, 1};
-    const er_image *in[2] = {im0, im1}, *g[2] = {NULL, NULL};
+    const er_image *g[2] = {NULL, NULL};
     er_image *own[2] = {NULL, NULL};
     er_features *f[2] = {NULL, NULL};
     int k, i, r = ER_ERR;
     memset(out, 0, sizeof *out);
-    if (!p->detect)
-        return er_fail(err, ER_ERR, "er_match_images: no keypoint detector (p->detect)");
-    if (!(p->ratio > 0 && p->ratio <= 1))
-        return er_fail(err, ER_ERR, "er_match_images: 'ratio' must be in (0, 1]");
-    for (k = 0; k < 2; k++)
+    if (!p->detect) {
+        er_fail(err, ER_ERR, "er_match_images: no keypoint detector (p->detect)");
+        goto done;
+    }
+    if (!(p->ratio > 0 && p->ratio <= 1)) {
+        er_fail(err, ER_ERR, "er_match_images: 'ratio' must be in (0, 1]");
+        goto done;
+    }
+    for (k = 0; k < 2; k++) {
         if (!(g[k] = matched_copy(in[k], p->max_pixels, &sx[k], &sy[k], &own[k], err)))
             goto done;
+        if (rel && g[k] == rel[k]) { /* the image itself: kept to the end */
+            own[k] = rel[k];
+            rel[k] = NULL;
+        } else if (rel) { /* its copy made: the image is no longer needed */
+            er_image_delete(rel[k]);
+            rel[k] = NULL;
+        }
+    }
     if (p->detect(&f[0], &f[1], g[0], g[1], p->max_features, err) != ER_OK)
         goto done;
     {
@@ -206,8 +219,29 @@ done:
     for (k = 0; k < 2; k++) {
         er_image_delete(own[k]);
         er_features_delete(f[k]);
+        if (rel) {
+            er_image_delete(rel[k]);
+            rel[k] = NULL;
+        }
     }
     if (r != ER_OK)
         er_match_result_free(out);
+    return r;
+}
+
+int er_match_images(er_match_result *out, const er_image *im0, const er_image *im1,
+                    const er_match_params *p, er_error *err)
+{
+    const er_image *in[2] = {im0, im1};
+    return match(out, in, NULL, p, err);
+}
+
+int er_match_images_release(er_match_result *out, er_image **im0, er_image **im1,
+                            const er_match_params *p, er_error *err)
+{
+    const er_image *in[2] = {*im0, *im1};
+    er_image *rel[2] = {*im0, *im1};
+    int r = match(out, in, rel, p, err);
+    *im0 = *im1 = NULL;
     return r;
 }

@@ -86,6 +86,13 @@ typedef struct {
 int er_match_images(er_match_result *out, const er_image *im0, const er_image *im1,
                     const er_match_params *p, er_error *err);
 
+/* The same, taking the images over: *im0 and *im1 are deleted (and set to
+ * NULL) as soon as the copies SIFT runs on exist, whatever the outcome - a
+ * caller that needs the images no more keeps them out of SIFT's peak (96 MB
+ * for a grey 12 Mpx pair matched at 3 Mpx). */
+int er_match_images_release(er_match_result *out, er_image **im0, er_image **im1,
+                            const er_match_params *p, er_error *err);
+
 void er_match_result_free(er_match_result *r);
 
 /* The match file's precision (er_io.h writes %.10g): coordinates rounded to

@@ -69,15 +69,29 @@ int er_pipeline_rectify(er_rectified *out, const er_pipeline_result *r, er_recti
     return er_rectify_recorded(out, method, name, &in, pp, err);
 }
 
-int er_pipeline_fit(er_pipeline_result *out, const er_image *im0, const er_image *im1,
-                    const er_pipeline_params *p, er_error *err)
+static void set_sizes(er_pipeline_result *out, const er_image *im0, const er_image *im1)
 {
     memset(out, 0, sizeof *out);
     out->size[0][0] = im0->w;
     out->size[0][1] = im0->h;
     out->size[1][0] = im1->w;
     out->size[1][1] = im1->h;
+}
+
+int er_pipeline_fit(er_pipeline_result *out, const er_image *im0, const er_image *im1,
+                    const er_pipeline_params *p, er_error *err)
+{
+    set_sizes(out, im0, im1);
     if (er_match_images(&out->match, im0, im1, &p->match, err) != ER_OK)
+        return ER_ERR;
+    return fit(out, &p->fund, err);
+}
+
+int er_pipeline_fit_release(er_pipeline_result *out, er_image **im0, er_image **im1,
+                            const er_pipeline_params *p, er_error *err)
+{
+    set_sizes(out, *im0, *im1);
+    if (er_match_images_release(&out->match, im0, im1, &p->match, err) != ER_OK)
         return ER_ERR;
     return fit(out, &p->fund, err);
 }
@@ -86,7 +100,7 @@ int er_rectify_images(er_pipeline_result *out, const er_image *im0, const er_ima
                       const er_pipeline_params *p, er_error *err)
 {
     if (!p->method) {
-        memset(out, 0, sizeof *out);
+        set_sizes(out, im0, im1);
         return er_fail(err, ER_ERR, "er_rectify_images: no method (p->method)");
     }
     if (er_pipeline_fit(out, im0, im1, p, err) != ER_OK ||

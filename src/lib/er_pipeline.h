@@ -68,6 +68,11 @@ int er_rectify_images(er_pipeline_result *out, const er_image *im0, const er_ima
 int er_pipeline_fit(er_pipeline_result *out, const er_image *im0, const er_image *im1,
                     const er_pipeline_params *p, er_error *err);
 
+/* The same, taking the images over (er_match_images_release): *im0, *im1
+ * deleted and NULL on return. */
+int er_pipeline_fit_release(er_pipeline_result *out, er_image **im0, er_image **im1,
+                            const er_pipeline_params *p, er_error *err);
+
 /* Stage 3 again, by another method (name) under pp, on the F and inliers of
  * a result of stages 1 and 2. */
 int er_pipeline_rectify(er_rectified *out, const er_pipeline_result *r, er_rectifier method,
