@@ -25,11 +25,12 @@ import tempfile
 import numpy as np
 
 from benchlib import gt_pairs, timed as run
+import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
-SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-warped")
-DISTORTED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-distorted")
+SHARED = epirect.shared_data("gt-warped")
+DISTORTED = epirect.shared_data("gt-distorted")
 METHODS = ["hartley", "loop_zhang", "gluckman", "quasi_euclidean"]
 
 

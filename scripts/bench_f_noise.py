@@ -25,11 +25,12 @@ import tempfile
 import numpy as np
 
 from benchlib import gt_pairs, mapped, timed
+import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 from epirect import truth  # noqa: E402 (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
-SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-warped")
+SHARED = epirect.shared_data("gt-warped")
 VARIANTS = [("keypoints, 8-point", ["--subpixel", "none"], ["--fit", "8point"]),
             ("keypoints, robust", ["--subpixel", "none"], ["--fit", "robust"]),
             ("sub-pixel, 8-point", ["--subpixel", "affine"], ["--fit", "8point"]),

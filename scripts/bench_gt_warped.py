@@ -27,11 +27,12 @@ import tempfile
 import numpy as np
 
 from benchlib import dense_vertical, epi_rms, run
+import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 from epirect import truth  # noqa: E402 (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
-SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-warped")
+SHARED = epirect.shared_data("gt-warped")
 METHODS = ["hartley", "loop_zhang", "gluckman", "quasi_euclidean"]
 
 

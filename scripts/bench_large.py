@@ -21,17 +21,17 @@ import argparse
 import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
 import numpy as np
 
 from benchlib import dense_vertical, run
+import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
-SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "gt-warped")
+SHARED = epirect.shared_data("gt-warped")
 
 
 def upsample(src, dst, k, w, h, d):
@@ -48,15 +48,10 @@ def measure_sift(im0, im1, g, d, budget):
     """sift_match (budget 0: full size) in a child of its own, for its peak memory."""
     m, F, inl = (os.path.join(d, n) for n in ("m.txt", "F.txt", "inl.txt"))
     H0, H1 = os.path.join(d, "H0.txt"), os.path.join(d, "H1.txt")
-    code = ("import resource,subprocess,sys,time;t=time.time();"
-            "p=subprocess.run(sys.argv[1:],capture_output=True);"
-            "print(time.time()-t, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss/1024,"
-            " p.returncode)")
-    p = subprocess.run([sys.executable, "-c", code, os.path.join(BIN, "sift_match"),
-                        "--ratio", "0.8", "--max-pixels", str(budget), im0, im1, m],
-                       capture_output=True, text=True)
-    secs, mb, rc = p.stdout.split()
-    if rc != "0":
+    p = epirect.spawn([os.path.join(BIN, "sift_match"), "--ratio", "0.8", "--max-pixels",
+                       budget, im0, im1, m])
+    secs, mb = p.wall, p.peak_mb
+    if p.returncode != 0:
         return None
     k = run(os.path.join(BIN, "orsa_fundamental"), im0, im1, m, F, inl)
     run(os.path.join(BIN, "rectify_loop_zhang"), im0, im1, F, inl, H0, H1)
@@ -116,18 +111,11 @@ def demo(a):
             run(os.path.join(BIN, "warp_epipolar"), "--size", 6000, 4000, "--interp", "bicubic",
                 "--no-antialias", os.path.join(src, s + ".png"), H, dst)
             ims.append(dst)
-        code = ("import resource,subprocess,sys,time;t=time.time();"
-                "p=subprocess.run(sys.argv[1:],capture_output=True,text=True);"
-                "r=resource.getrusage(resource.RUSAGE_CHILDREN);"
-                "print(time.time()-t, r.ru_utime+r.ru_stime, r.ru_maxrss/1024, p.returncode);"
-                "print(p.stdout)")
         out = os.path.join(d, "out")
-        p = subprocess.run([sys.executable, "-c", code, sys.executable,
-                            os.path.join(ROOT, "demo", "run_demo.py"), ims[0], ims[1],
-                            "--out", out], capture_output=True, text=True)
-        first, rest = p.stdout.split("\n", 1)
-        wall, cpu, mb, rc = first.split()
-        s = json.load(open(os.path.join(out, "summary.json"))) if rc == "0" else {}
+        p = epirect.spawn([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), ims[0],
+                           ims[1], "--out", out])
+        wall, cpu, mb, rc, rest = p.wall, p.cpu, p.peak_mb, p.returncode, p.stdout
+        s = json.load(open(os.path.join(out, "summary.json"))) if rc == 0 else {}
         ok = [n for n, m in s.get("methods", {}).items() if m["status"] == "ok"]
         print("demo on books upsampled to 6000x4000 (all methods, defaults): exit %s, "
               "wall %.1f s, CPU %.1f s, peak memory %.0f MB (largest process); methods ok: %s"

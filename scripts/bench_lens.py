@@ -17,24 +17,24 @@ rig's intrinsics.yml / extrinsics.yml, the corners through undistortPoints.
 """
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 
 import numpy as np
 
 from benchlib import mapped
+import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
-DATA = os.path.join(os.path.dirname(ROOT), "shared", "data")
+DATA = epirect.shared_data()
 
 
 def run(*a):
-    p = subprocess.run([str(x) for x in a], capture_output=True, text=True)
+    p = epirect.spawn(a)
     if p.returncode:
         raise RuntimeError(p.stderr.strip())
-    return dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l)
+    return p.kv()
 
 
 def lens(path):

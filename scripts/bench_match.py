@@ -13,7 +13,6 @@ import os
 import random
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -21,6 +20,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
 sys.path.insert(0, os.path.join(ROOT, "demo"))
+import epirect  # noqa: E402
 from epirect import write_png  # noqa: E402
 
 
@@ -41,8 +41,8 @@ def main():
             with open(H, "w") as f:
                 f.write("2 0 %g\n0 2 %g\n0 0 1\n" % (0.5 + t, 0.5 + t / 2))
             out = os.path.join(d, "im%d.png" % k)
-            subprocess.run([os.path.join(BIN, "warp_epipolar"), "--size", str(2 * n), str(2 * n), small, H,
-                            out], check=True, capture_output=True)
+            assert epirect.spawn([os.path.join(BIN, "warp_epipolar"), "--size", 2 * n, 2 * n,
+                                  small, H, out]).returncode == 0
             ims.append(out)
         res = {}
         for label, opt in (("exact", ["--matcher", "exact"]), ("flann", ["--matcher", "flann"]),
@@ -50,11 +50,11 @@ def main():
             times, kp = [], None
             for _ in range(a.runs):
                 t = time.perf_counter()
-                p = subprocess.run([os.path.join(BIN, "sift_match")] + opt +
-                                   ims + [os.path.join(d, "m.txt")], capture_output=True,
-                                   text=True, check=True)
+                p = epirect.spawn([os.path.join(BIN, "sift_match")] + opt + ims +
+                                  [os.path.join(d, "m.txt")])
                 times.append(time.perf_counter() - t)
-                kp = dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l)
+                assert p.returncode == 0, p.stderr
+                kp = p.kv()
             res[label] = statistics.median(times)
             print("%-18s %.2f s (whole process)  keypoints %s / %s, matches %s" % (
                 label, res[label], kp["keypoints0"], kp["keypoints1"], kp["matches"]))

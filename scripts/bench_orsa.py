@@ -10,7 +10,6 @@ as ratios of medians.
 import argparse
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -20,9 +19,10 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 from benchlib import blank_png, synthetic_matches  # noqa: E402
+import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 
 EXE = os.path.join(ROOT, "bin", "orsa_fundamental")
-CARC = os.path.join(os.path.dirname(ROOT), "shared", "data", "ipol-orsa", "carcassonne_all.txt")
+CARC = epirect.shared_data("ipol-orsa", "carcassonne_all.txt")
 
 
 def main():
@@ -50,16 +50,15 @@ def main():
         tc, tm = [], []
         for _ in range(a.runs):
             t0 = time.perf_counter()
-            p = subprocess.run([EXE, "--schedule", "exhaustive", "--iterations", "10000", i0, i1, mp,
-                                os.path.join(d, "F.txt"), os.path.join(d, "i.txt")],
-                               capture_output=True, text=True)
+            p = epirect.spawn([EXE, "--schedule", "exhaustive", "--iterations", "10000", i0, i1,
+                               mp, os.path.join(d, "F.txt"), os.path.join(d, "i.txt")])
             tc.append(time.perf_counter() - t0)
             m = np.loadtxt(mp)
             t0 = time.perf_counter()
             F, mask = cv2.findFundamentalMat(m[:, 0:2], m[:, 2:4], cv2.USAC_MAGSAC, 1.0, 0.999,
                                              10000)
             tm.append(time.perf_counter() - t0)
-        k = dict(l.split("=", 1) for l in p.stdout.splitlines() if "=" in l)
+        k = p.kv()
         print("%-38s orsa_fundamental %.3f s (%s inliers, %s iterations); USAC_MAGSAC %.3f s "
               "(%d inliers); ratio %.2f" % (label, statistics.median(tc), k.get("inliers"),
                                             k.get("iterations"), statistics.median(tm),

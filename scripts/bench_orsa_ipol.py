@@ -20,24 +20,23 @@ import os
 import re
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "bin")
-SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data")
 sys.path.insert(0, os.path.join(ROOT, "demo"))
 import epirect  # noqa: E402
 import benchlib  # noqa: E402
+SHARED = epirect.shared_data()
 
 
 def timed(cmd, runs):
     times, out = [], None
     for _ in range(runs):
         t = time.perf_counter()
-        p = subprocess.run(cmd, capture_output=True, text=True)
+        p = epirect.spawn(cmd)
         times.append(time.perf_counter() - t)
         if p.returncode != 0:
             raise RuntimeError("%s: %s" % (cmd[0], p.stderr.strip()[-300:]))

@@ -26,6 +26,7 @@ import tempfile
 import numpy as np
 
 from bench_lens import BIN, ROOT, calibrated_rows, opencv_calibrated, ours, run
+import epirect  # noqa: E402  (bench_lens puts demo/ on the path)
 
 PAIRS = ["01", "02", "03", "04", "05", "06", "07", "08", "09", "11", "12", "13", "14"]
 CALIB = os.path.join(ROOT, "tests", "data", "chess-raw")
@@ -54,11 +55,10 @@ def demo_verdict(ims, d):
     """The demo's recommendation on the pair (uncalibrated): method and level."""
     import json
     import shutil
-    import subprocess
     out = os.path.join(d, "demo")
     shutil.rmtree(out, ignore_errors=True)
-    subprocess.run([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), ims[0], ims[1],
-                    "--out", out], capture_output=True, text=True)
+    epirect.spawn([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), ims[0], ims[1],
+                   "--out", out])
     try:
         s = json.load(open(os.path.join(out, "summary.json")))
     except (OSError, ValueError):

@@ -13,12 +13,13 @@ OpenCV's first-call set-up) and as a whole process like sift_match.
 import argparse
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "demo"))
+import epirect  # noqa: E402
 
 
 def python_sift(im0, im1, out, ratio):
@@ -64,16 +65,15 @@ def main():
     me = os.path.abspath(__file__)
     for _ in range(a.runs):
         t0 = time.perf_counter()
-        subprocess.run([exe, "--ratio", str(a.ratio), im0, im1, out],
-                           capture_output=True, text=True, check=True)
+        assert epirect.spawn([exe, "--ratio", a.ratio, im0, im1, out]).returncode == 0
         tc.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
         n = python_sift(im0, im1, out + ".py", a.ratio)
         tp.append(time.perf_counter() - t0)
         # the same as a whole process (import of cv2 included), like sift_match
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, me, "--once", "--ratio", str(a.ratio), im0, im1],
-                       check=True, capture_output=True)
+        assert epirect.spawn([sys.executable, me, "--once", "--ratio", a.ratio, im0,
+                              im1]).returncode == 0
         tq.append(time.perf_counter() - t0)
     nc = sum(1 for _ in open(out))
     mc, mp = statistics.median(tc), statistics.median(tp)

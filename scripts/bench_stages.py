@@ -32,14 +32,15 @@ import argparse
 import os
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "demo"))
+import epirect  # noqa: E402
 BIN = os.path.join(ROOT, "bin")
 BOOKS = [os.path.join(ROOT, "demo", "data", "books", n) for n in ("left.png", "right.png")]
-CARC = [os.path.join(ROOT, "..", "shared", "data", "ipol-orsa", "carcassonne%d.jpg" % k)
+CARC = [epirect.shared_data("ipol-orsa", "carcassonne%d.jpg" % k)
         for k in (1, 2)]
 MATCH_MAX_PIXELS = 3000000   # run_demo.py's
 SIFT_MAX_PIXELS = 7000000   # er_sift.h's
@@ -90,30 +91,16 @@ print("inliers=%d" % int(keep.sum()))
 
 def measured(cmd, out=None):
     """(CPU s, peak MB, wall s, exit code, stdout) of one process and its
-    children (os.wait4: this process alone, not the earlier ones)."""
-    import time
-    t = time.time()
-    with tempfile.TemporaryFile(mode="w+") as fo:
-        p = subprocess.Popen(cmd, stdout=fo, stderr=subprocess.DEVNULL)
-        _, status, ru = os.wait4(p.pid, 0)
-        p.returncode = os.waitstatus_to_exitcode(status)
-        fo.seek(0)
-        text = fo.read()
-    wall = time.time() - t
-    return ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0, wall, p.returncode, text
+    children (epirect.spawn)."""
+    p = epirect.spawn(cmd)
+    return p.cpu, p.peak_mb, p.wall, p.returncode, p.stdout
 
 
 def whole(cmd):
     """The same for a tree of processes (the demo): CPU of all, peak of the
-    largest, through a child that waits for it."""
-    child = ("import resource,subprocess,sys,time;t=time.time();"
-             "p=subprocess.run(sys.argv[1:],capture_output=True);"
-             "r=resource.getrusage(resource.RUSAGE_CHILDREN);"
-             "print('%f %f %f %d'%(time.time()-t,r.ru_utime+r.ru_stime,r.ru_maxrss/1024,"
-             "p.returncode))")
-    p = subprocess.run([sys.executable, "-c", child] + cmd, capture_output=True, text=True)
-    wall, cpu, mb, rc = p.stdout.split()
-    return float(cpu), float(mb), float(wall), int(rc)
+    largest (wait4 counts the descendants the child waited for)."""
+    p = epirect.spawn(cmd)
+    return p.cpu, p.peak_mb, p.wall, p.returncode
 
 
 def make_pair(d, mpx):
@@ -122,13 +109,9 @@ def make_pair(d, mpx):
     out = []
     for k, src in enumerate(srcs):
         png = os.path.join(d, "src%d.png" % k)
-        subprocess.run([os.path.join(BIN, "to_png"), src, png], check=True,
-                       capture_output=True)
+        assert epirect.spawn([os.path.join(BIN, "to_png"), src, png]).returncode == 0
         out.append(png)
-    size = subprocess.run([os.path.join(BIN, "to_png"), out[0], os.path.join(d, "x.png")],
-                          capture_output=True, text=True, check=True).stdout
-    w = int(size.split("width=")[1].split()[0])
-    h = int(size.split("height=")[1].split()[0])
+    w, h = epirect.png_size(out[0])
     s = max(1.0, (mpx * 1e6 / (w * h)) ** 0.5)
     W, H = int(w * s), int(h * s)  # at most mpx
     ims = []
@@ -139,8 +122,8 @@ def make_pair(d, mpx):
         with open(Hm, "w") as f:
             f.write("%.17g 0 %.17g\n0 %.17g %.17g\n0 0 1\n" % (kx, 0.5 * kx - 0.5, ky,
                                                             0.5 * ky - 0.5))
-        subprocess.run([os.path.join(BIN, "warp_epipolar"), "--size", str(W), str(H),
-                        "--no-antialias", out[k], Hm, dst], check=True, capture_output=True)
+        assert epirect.spawn([os.path.join(BIN, "warp_epipolar"), "--size", W, H,
+                              "--no-antialias", out[k], Hm, dst]).returncode == 0
         ims.append(dst)
     return ims, W, H, os.path.basename(srcs[0]).split(".")[0].rstrip("0123456789")
 

@@ -12,15 +12,15 @@ time -v.
 """
 import argparse
 import os
-import re
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "demo"))
+import epirect  # noqa: E402
 EXE = os.path.join(ROOT, "bin", "warp_epipolar")
 CV_SCRIPT = r'''
 import sys, time, cv2, numpy as np
@@ -36,14 +36,10 @@ cv2.imwrite(sys.argv[3], out)
 
 
 def timed(cmd):
-    t0 = time.perf_counter()
-    p = subprocess.run(["/usr/bin/time", "-v"] + cmd, capture_output=True, text=True)
-    dt = time.perf_counter() - t0
+    p = epirect.spawn(cmd)
     if p.returncode != 0:
         raise RuntimeError(p.stderr)
-    rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr).group(1))
-    kernel = float(re.search(r"resample_seconds=(\S+)", p.stdout).group(1))
-    return dt, rss / 1024.0, kernel
+    return p.wall, p.peak_mb, float(p.kv()["resample_seconds"])
 
 
 def main():
@@ -64,9 +60,9 @@ def bench(d, runs, threads):
     with open(S, "w") as f:  # 612x459 -> 4000x3000
         f.write("%.10f 0 %.10f\n0 %.10f %.10f\n0 0 1\n" % (
             4000 / 612, 0.5 * 4000 / 612 - 0.5, 3000 / 459, 0.5 * 3000 / 459 - 0.5))
-    subprocess.run([EXE, "--size", "4000", "3000", "--interp", "bicubic",
-                    os.path.join(ROOT, "demo/data/books/left.png"), S, big], check=True,
-                   capture_output=True)
+    assert epirect.spawn([EXE, "--size", "4000", "3000", "--interp", "bicubic",
+                          os.path.join(ROOT, "demo/data/books/left.png"), S,
+                          big]).returncode == 0
     Hr = os.path.join(d, "H.txt")
     with open(Hr, "w") as f:  # a rectification-like homography
         f.write("0.98 0.03 40\n-0.02 1.01 -25\n4e-6 -2e-6 1\n")

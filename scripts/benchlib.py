@@ -5,7 +5,6 @@ synthetic two-view matches, small image and matrix files."""
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 

@@ -22,7 +22,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "demo"))
 import epirect  # noqa: E402
 
-SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data")
+SHARED = epirect.shared_data()
 DEMO = os.path.join(ROOT, "demo", "data")
 T = epirect.Tools()
 from epirect.page import TITLES  # noqa: E402 (one spelling: the page's)

@@ -10,9 +10,9 @@ import math
 import os
 
 from .formats import apply_h, floats, read_matches, read_matrix
-from .tools import METHODS, ROOT, ToolError
+from .tools import METHODS, ROOT, ToolError, shared_data
 
-SHARED = os.environ.get("ER_SHARED_DATA", os.path.join(os.path.dirname(ROOT), "shared", "data"))
+SHARED = shared_data()
 FRAMES = ("full", "valid", "input")
 
 

@@ -59,10 +59,11 @@ static int write_flow(const char *path, const float *uv, int w, int h, int level
 static int run(char **pos, int npos, void *ctx, er_error *err)
 {
     const opts_t *o = ctx;
-    er_image *g[2] = {NULL, NULL}, *red;
+    er_image *g[2] = {NULL, NULL};
     er_match *inl = NULL;
     er_disparity range;
     er_sgbm_params sp;
+    er_dense dense;
     double H0[9], H1[9], s;
     er_disparity_geometry geo;
     er_lens L[2];
@@ -71,6 +72,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     unsigned char *rgb = NULL;
     int k, n = 0, w, h, dmin, dmax, r = ER_ERR;
     const int *rect_size = o->rect_size;
+    memset(&dense, 0, sizeof dense);
     long i;
     int size0[2], size1[2], have_lens = o->lens != NULL;
     const char *inliers = pos[npos - 2], *out = pos[npos - 1];
@@ -120,15 +122,6 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     for (k = 0; k < 2; k++)
         if (!(g[k] = load_grey(pos[k], err)))
             goto done;
-    if (g[0]->w != g[1]->w || g[0]->h != g[1]->h) {
-        er_fail(err, ER_ERR, "the rectified images differ in size (%dx%d, %dx%d)", g[0]->w,
-                g[0]->h, g[1]->w, g[1]->h);
-        goto done;
-    }
-    /* the matcher's memory grows with pixels x disparities: reduced copies */
-    er_reduce_size(g[0]->w, g[0]->h, o->max_pixels, &w, &h);
-    /* matched width / rectified width (the files may be reduced copies of
-     * the rectified images: --rectified-size) */
     if (npos == 5 && rect_size != o->rect_size && (g[0]->w != rect_size[0] ||
                                                    g[0]->h != rect_size[1])) {
         er_fail(err, ER_ERR, "%s is %dx%d but the canvas of %s is %dx%d (a reduced copy: "
@@ -136,26 +129,25 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
                 rect_size[1]);
         goto done;
     }
-    s = (double)w / (rect_size[0] > 0 ? rect_size[0] : g[0]->w);
-    for (k = 0; k < 2 && (w != g[1]->w || h != g[1]->h); k++) { /* both, or neither */
-        if (!(red = er_reduce(g[k], w, h, err)))
+    er_sgbm_params_default(&sp);
+    sp.block = o->block;
+    {   /* the files may be reduced copies of the rectified images (--rectified-size) */
+        const er_dense_params dp = {er_sgbm_dense, &sp, o->max_pixels,
+                                    rect_size[0] > 0 ? rect_size[0] : 0};
+        if (er_dense_disparity(&dense, &g[0], &g[1], (const double[2]){range.min, range.max},
+                               &dp, err) != ER_OK)
             goto done;
-        er_image_delete(g[k]);
-        g[k] = red;
     }
-    if (er_disparity_search(&dmin, &dmax, (const double[2]){range.min, range.max}, s, w, err) !=
-        ER_OK)
-        goto done;
-    disp = malloc((size_t)w * h * sizeof *disp);
-    code = malloc((size_t)w * h * sizeof *code);
-    if (!disp || !code) {
+    disp = dense.d;
+    w = dense.w;
+    h = dense.h;
+    s = dense.s;
+    dmin = dense.dmin;
+    dmax = dense.dmax;
+    if (!(code = malloc((size_t)w * h * sizeof *code))) {
         er_fail(err, ER_ERR_ALLOC, "out of memory (%dx%d disparities)", w, h);
         goto done;
     }
-    er_sgbm_params_default(&sp);
-    sp.block = o->block;
-    if (er_sgbm(disp, g[0], g[1], dmin, dmax, &sp, err) != ER_OK)
-        goto done;
     for (i = 0; i < (long)w * h; i++) /* in rectified pixels */
         disp[i] = (float)(disp[i] / s);
     geo.H0 = H0;

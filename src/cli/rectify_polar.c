@@ -224,31 +224,28 @@ static int polar_disparity(const er_polar *p, er_image *const *plain, const er_m
     }
     sx = (double)Wc / Wm;
     sy = (double)H / Hm;
-    if (er_disparity_search(&dmin, &dmax, (const double[2]){range.min, range.max}, 1 / sx, Wm,
-                            err) != ER_OK)
-        goto done;
-    for (k = 0; k < 2; k++) {
-        er_image *pad = er_image_new(Wc, H, 1, err);
-        if (!pad)
+    for (k = 0; k < 2; k++) { /* both rows padded to the wider output */
+        if (!(g[k] = er_image_new(Wc, H, 1, err)))
             goto done;
         for (i = 0; i < H; i++)
-            memcpy(pad->data + (size_t)i * Wc, plain[k]->data + (size_t)i * plain[k]->w,
+            memcpy(g[k]->data + (size_t)i * Wc, plain[k]->data + (size_t)i * plain[k]->w,
                    (size_t)plain[k]->w * sizeof(float));
-        g[k] = Wm == Wc && Hm == H ? pad : er_reduce(pad, Wm, Hm, err);
-        if (g[k] != pad)
-            er_image_delete(pad);
-        if (!g[k])
-            goto done;
     }
-    d = malloc((size_t)Wm * Hm * sizeof *d);
-    code = malloc((size_t)Wm * Hm * sizeof *code);
-    if (!d || !code) {
+    er_sgbm_params_default(&sp);
+    {
+        const er_dense_params dp = {er_sgbm_dense, &sp, o->disparity_max, Wc};
+        er_dense dense;
+        if (er_dense_disparity(&dense, &g[0], &g[1], (const double[2]){range.min, range.max},
+                               &dp, err) != ER_OK)
+            goto done;
+        d = dense.d;
+        dmin = dense.dmin;
+        dmax = dense.dmax;
+    }
+    if (!(code = malloc((size_t)Wm * Hm * sizeof *code))) {
         er_fail(err, ER_ERR_ALLOC, "out of memory");
         goto done;
     }
-    er_sgbm_params_default(&sp);
-    if (er_sgbm(d, g[0], g[1], dmin, dmax, &sp, err) != ER_OK)
-        goto done;
     for (i = 0; i < Hm; i++)
         for (j = 0; j < Wm; j++) {
             float *dd = &d[(size_t)i * Wm + j];

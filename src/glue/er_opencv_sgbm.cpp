@@ -71,3 +71,9 @@ extern "C" int er_sgbm(float *disp, const er_image *g0, const er_image *g1, int 
     }
     return ER_OK;
 }
+
+extern "C" int er_sgbm_dense(float *disp, const er_image *g0, const er_image *g1, int dmin,
+                             int dmax, const void *ctx, er_error *err)
+{
+    return er_sgbm(disp, g0, g1, dmin, dmax, static_cast<const er_sgbm_params *>(ctx), err);
+}

@@ -38,6 +38,11 @@ void er_sgbm_params_default(er_sgbm_params *p);
 int er_sgbm(float *disp, const er_image *g0, const er_image *g1, int dmin, int dmax,
             const er_sgbm_params *p, er_error *err);
 
+/* er_sgbm as the library's dense matcher (er_dense_fn of er_disparity.h):
+ * ctx an er_sgbm_params. */
+int er_sgbm_dense(float *disp, const er_image *g0, const er_image *g1, int dmin, int dmax,
+                  const void *ctx, er_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -3,9 +3,12 @@
 #include "er_disparity.h"
 
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "er_linalg.h"
 #include "er_match.h"
+#include "er_reduce.h"
 
 uint16_t er_disparity_code(float d)
 {
@@ -211,4 +214,38 @@ long er_disparity_flow_code(uint16_t *px, const float *uv, long n)
         k += ok;
     }
     return k;
+}
+
+int er_dense_disparity(er_dense *out, er_image **g0, er_image **g1, const double *range,
+                       const er_dense_params *p, er_error *err)
+{
+    er_image **g[2] = {g0, g1};
+    int k, w, h;
+    memset(out, 0, sizeof *out);
+    if ((*g0)->w != (*g1)->w || (*g0)->h != (*g1)->h)
+        return er_fail(err, ER_ERR, "the rectified images differ in size (%dx%d, %dx%d)",
+                       (*g0)->w, (*g0)->h, (*g1)->w, (*g1)->h);
+    /* the matcher's memory grows with pixels x disparities: reduced copies */
+    er_reduce_size((*g0)->w, (*g0)->h, p->max_pixels > 0 ? p->max_pixels : ER_REDUCE_NO_LIMIT,
+                   &w, &h);
+    out->s = (double)w / (p->rect_width > 0 ? p->rect_width : (*g0)->w);
+    for (k = 0; k < 2 && (w != (*g[1])->w || h != (*g[1])->h); k++) { /* both, or neither */
+        er_image *red = er_reduce(*g[k], w, h, err);
+        if (!red)
+            return ER_ERR;
+        er_image_delete(*g[k]);
+        *g[k] = red;
+    }
+    if (er_disparity_search(&out->dmin, &out->dmax, range, out->s, w, err) != ER_OK)
+        return ER_ERR;
+    if (!(out->d = malloc((size_t)w * h * sizeof *out->d)))
+        return er_fail(err, ER_ERR_ALLOC, "out of memory (%dx%d disparities)", w, h);
+    out->w = w;
+    out->h = h;
+    if (p->match(out->d, *g0, *g1, out->dmin, out->dmax, p->ctx, err) != ER_OK) {
+        free(out->d);
+        out->d = NULL;
+        return ER_ERR;
+    }
+    return ER_OK;
 }

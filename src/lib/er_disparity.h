@@ -24,6 +24,7 @@
 #include <stdint.h>
 
 #include "er_error.h"
+#include "er_image.h"
 #include "er_lens.h"
 
 #ifdef __cplusplus
@@ -93,6 +94,35 @@ long er_disparity_mask(float *disp, int W, int H, const er_disparity_geometry *g
  * with a flow, or ER_ERR (H1 singular). */
 long er_disparity_flow(float *uv, const float *disp, int W, int H,
                        const er_disparity_geometry *g, er_error *err);
+
+/* The dense step, written once for disparity and rectify_polar: two grey
+ * images of one size, copies of at most max_pixels made when they are larger
+ * (*g0 and *g1 replaced by them, er_reduce.h), the search [dmin, dmax] of
+ * range (the robust disparity range, in the pixels of rectified images of
+ * width rect_width that the inputs stand for: er_disparity_search at the
+ * scale s = matched width / rect_width), then the matcher, a service of
+ * the caller (the glue's er_sgbm_dense: OpenCV's semi-global matcher, ctx
+ * its parameters), so that the library stays plain C. */
+typedef int (*er_dense_fn)(float *d, const er_image *g0, const er_image *g1, int dmin,
+                           int dmax, const void *ctx, er_error *err);
+
+typedef struct {
+    er_dense_fn match;   /* required */
+    const void *ctx;     /* its parameters */
+    double max_pixels;   /* the matched copies' budget (0: the images themselves) */
+    double rect_width;   /* the rectified width the inputs stand for (0: theirs) */
+} er_dense_params;
+
+typedef struct {
+    float *d;            /* w x h disparities x1 - x0 in the matched pixels, NaN
+                            where none (free()) */
+    int w, h;            /* the matched size */
+    double s;            /* matched width / rectified width */
+    int dmin, dmax;      /* the search, matched pixels */
+} er_dense;
+
+int er_dense_disparity(er_dense *out, er_image **g0, er_image **g1, const double *range,
+                       const er_dense_params *p, er_error *err);
 
 #ifdef __cplusplus
 }
