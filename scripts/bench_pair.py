@@ -34,6 +34,7 @@ import tempfile
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                 "demo"))
 import epirect  # noqa: E402
+from bench_stages import CV_SCRIPT  # noqa: E402  (its F by USAC_MAGSAC: "magsac")
 
 ROOT = epirect.ROOT
 BIN = os.path.join(ROOT, "bin")
@@ -43,34 +44,6 @@ SCENES = {"books": [os.path.join(ROOT, "demo", "data", "books", n)
                           for k in (1, 2)]}
 MATCH_MAX_PIXELS = 3000000  # run_demo.py's
 
-CV_SCRIPT = r'''
-import sys
-import cv2, numpy as np
-a, b, o0, o1, mp = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], float(sys.argv[5])
-cv2.setNumThreads(2)
-im = [cv2.imread(a, cv2.IMREAD_COLOR), cv2.imread(b, cv2.IMREAD_COLOR)]
-g = [cv2.cvtColor(x, cv2.COLOR_BGR2GRAY) for x in im]
-s = [1.0, 1.0]
-for k in (0, 1):
-    h, w = g[k].shape
-    if mp > 0 and w * h > mp:
-        s[k] = (w * h / mp) ** 0.5
-        g[k] = cv2.resize(g[k], (int(w / s[k]), int(h / s[k])), interpolation=cv2.INTER_AREA)
-sift = cv2.SIFT_create()
-kd = [sift.detectAndCompute(x, None) for x in g]
-knn = cv2.FlannBasedMatcher(dict(algorithm=1, trees=4), dict(checks=32)).knnMatch(
-    kd[0][1], kd[1][1], k=2)
-good = [m for m, n in knn if m.distance < 0.8 * n.distance]
-p0 = np.float32([kd[0][0][m.queryIdx].pt for m in good]) * s[0]
-p1 = np.float32([kd[1][0][m.trainIdx].pt for m in good]) * s[1]
-F, mask = cv2.findFundamentalMat(p0, p1, cv2.USAC_MAGSAC, 1.0, 0.999)
-keep = mask.ravel() == 1
-h, w = im[0].shape[:2]
-ok, H0, H1 = cv2.stereoRectifyUncalibrated(p0[keep], p1[keep], F, (w, h))
-cv2.imwrite(o0, cv2.warpPerspective(im[0], H0, (w, h)))
-cv2.imwrite(o1, cv2.warpPerspective(im[1], H1, (w, h)))
-print("inliers=%d" % int(keep.sum()))
-'''
 
 
 def tool(name):
@@ -125,7 +98,7 @@ def opencv(d, ims, cv_python):
     with open(script, "w") as f:
         f.write(CV_SCRIPT)
     return [epirect.spawn([cv_python, script, ims[0], ims[1], os.path.join(d, "o0.png"),
-                           os.path.join(d, "o1.png"), MATCH_MAX_PIXELS])]
+                           os.path.join(d, "o1.png"), MATCH_MAX_PIXELS, "magsac"])]
 
 
 def total(runs):

@@ -50,6 +50,7 @@ import resource, sys, time
 t = time.process_time()
 import cv2, numpy as np
 a, b, o0, o1, mp = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], float(sys.argv[5])
+fm = cv2.USAC_MAGSAC if sys.argv[6:] == ["magsac"] else cv2.FM_RANSAC
 cv2.setNumThreads(2)
 def stage(name):
     global t
@@ -76,7 +77,7 @@ good = [m for m, n in knn if m.distance < 0.8 * n.distance]
 p0 = np.float32([kd[0][0][m.queryIdx].pt for m in good]) * s[0]
 p1 = np.float32([kd[1][0][m.trainIdx].pt for m in good]) * s[1]
 stage("match")
-F, mask = cv2.findFundamentalMat(p0, p1, cv2.FM_RANSAC, 1.0, 0.999)
+F, mask = cv2.findFundamentalMat(p0, p1, fm, 1.0, 0.999)
 keep = mask.ravel() == 1
 stage("F")
 h, w = im[0].shape[:2]

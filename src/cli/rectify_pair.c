@@ -31,7 +31,6 @@
 #include "er_qe_solve.h"
 #include "er_rect_cli.h"
 #include "er_rectfile.h"
-#include "er_reduce.h"
 #include "er_sift.h"
 #include "er_stage_cli.h"
 #include "er_warp_cli.h"
@@ -236,14 +235,9 @@ static int run(char **pos, const opts_t *o, char **path, er_error *err)
     p.match.flann = er_flann_match;
     er_fund_opts_params(&p.fund, &o->f);
     p.fund.refine = o->f.refine ? er_fund_refine_sampson : NULL;
-    for (k = 0; k < 2; k++) { /* SIFT's memory limit, before decoding */
-        int w, h, wr, hr;
-        if (er_png_read_size(&w, &h, pos[k], err) != ER_OK)
+    for (k = 0; k < 2; k++) /* SIFT's memory limit, before decoding */
+        if (er_sift_check_file(pos[k], o->m.max_pixels, err) != ER_OK)
             return ER_ERR;
-        er_reduce_size(w, h, o->m.max_pixels, &wr, &hr);
-        if (er_sift_check_size(wr, hr, pos[k], err) != ER_OK)
-            return ER_ERR;
-    }
     for (k = 0; k < 2; k++) /* grey when nothing is resampled (sift_match's) */
         if ((none ? er_png_read_grey(&im[k], pos[k], err) : er_png_read(&im[k], pos[k], err)) !=
             ER_OK)

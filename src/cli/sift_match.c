@@ -16,21 +16,10 @@
 #include "er_io.h"
 #include "er_matching.h"
 #include "er_png.h"
-#include "er_reduce.h"
 #include "er_sift.h"
 #include "er_stage_cli.h"
 
 #define PROG "sift_match"
-
-/* The memory limit of SIFT, before decoding: the copy it runs on. */
-static int check_size(const char *path, double max_pixels, er_error *err)
-{
-    int w, h, wr, hr;
-    if (er_png_read_size(&w, &h, path, err) != ER_OK)
-        return ER_ERR;
-    er_reduce_size(w, h, max_pixels, &wr, &hr);
-    return er_sift_check_size(wr, hr, path, err);
-}
 
 static int run(char **pos, const er_match_params *p, const char *guided, er_error *err)
 {
@@ -41,7 +30,7 @@ static int run(char **pos, const er_match_params *p, const char *guided, er_erro
     int k, r = ER_ERR;
     memset(&res, 0, sizeof res);
     for (k = 0; k < 2; k++)
-        if (check_size(pos[k], p->max_pixels, err) != ER_OK)
+        if (er_sift_check_file(pos[k], p->max_pixels, err) != ER_OK)
             return ER_ERR;
     if (guided) {
         if (er_matrix_read(F, 3, 3, guided, err) != ER_OK)

@@ -5,6 +5,10 @@
 #include "er_sift.h"
 #include "er_flann.h"
 #include "er_nn.h"
+#include "er_reduce.h"
+extern "C" {
+#include "er_png.h" /* (the io layer's headers have no C++ guard) */
+}
 
 #include <algorithm>
 #include <cstdlib>
@@ -133,12 +137,16 @@ extern "C" int er_sift_detect_pair(er_features **out0, er_features **out1,
     return ER_OK;
 }
 
-extern "C" int er_sift_check_size(int w, int h, const char *name, er_error *err)
+extern "C" int er_sift_check_file(const char *path, double max_pixels, er_error *err)
 {
+    int w0, h0, w, h;
+    if (er_png_read_size(&w0, &h0, path, err) != ER_OK)
+        return ER_ERR;
+    er_reduce_size(w0, h0, max_pixels, &w, &h);
     if ((double)w * h > ER_SIFT_MAX_PIXELS)
         return er_fail(err, ER_ERR, "%s: %dx%d is %.1f Mpx; SIFT runs on at most %.0f Mpx "
                        "per image (its scale space takes 0.25 GB per Mpx): use --max-pixels",
-                       name, w, h, (double)w * h / 1e6, ER_SIFT_MAX_PIXELS / 1e6);
+                       path, w, h, (double)w * h / 1e6, ER_SIFT_MAX_PIXELS / 1e6);
     return ER_OK;
 }
 

@@ -56,9 +56,11 @@ int er_sift_detect_pair(er_features **out0, er_features **out1,
  * setting, for the main of a program that detects (sift_match). */
 void er_sift_keep_memory(void);
 
-/* ER_OK when SIFT may run on a w x h image (at most ER_SIFT_MAX_PIXELS),
- * else ER_ERR "name: WxH is N Mpx; ... use --max-pixels". */
-int er_sift_check_size(int w, int h, const char *name, er_error *err);
+/* ER_OK when SIFT may run on the PNG file path reduced to max_pixels (0:
+ * its own size): its copy at most ER_SIFT_MAX_PIXELS; else ER_ERR "path: WxH
+ * is N Mpx; ... use --max-pixels".  Read before decoding (its header only):
+ * the memory limit of sift_match and rectify_pair. */
+int er_sift_check_file(const char *path, double max_pixels, er_error *err);
 
 #ifdef __cplusplus
 }
