@@ -12,7 +12,6 @@ import glob
 import importlib.util
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -77,7 +76,7 @@ def run_all(only):
         t0 = time.time()
         try:
             if isinstance(t, str):
-                p = subprocess.run([t], capture_output=True, text=True, timeout=600)
+                p = testlib.epirect.spawn([t], timeout=600)
                 if p.returncode != 0:
                     raise AssertionError(p.stdout + p.stderr)
                 detail = p.stdout.strip().splitlines()[-1] if p.stdout.strip() else ""

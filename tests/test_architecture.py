@@ -10,10 +10,10 @@ import glob
 import os
 import re
 import shutil
-import subprocess
 import sys
 
 from testlib import BUILD, ROOT, Skip
+import epirect  # noqa: E402  (testlib puts demo/ on the path)
 
 ORDER = {"lib": {"lib"}, "io": {"lib", "io"}, "glue": {"lib", "io", "glue"},
          "cli": {"lib", "io", "glue", "cli"}}
@@ -22,7 +22,7 @@ PRINTING = {"printf", "puts", "putchar", "fprintf", "fputs", "fputc", "vprintf",
 
 
 def undefined(archive):
-    p = subprocess.run(["nm", "-u", archive], capture_output=True, text=True)
+    p = epirect.spawn(["nm", "-u", archive])
     assert p.returncode == 0, p.stderr
     return {l.split()[-1] for l in p.stdout.splitlines() if l.strip() and ":" not in l}
 
@@ -59,12 +59,12 @@ def test_plain_c_program_links_the_library():
     assert os.path.exists(exe), "make builds it with cc and -lm only"
     # the libraries the program itself names (a sanitizer build adds its
     # runtimes, whose own dependencies ldd would list too)
-    p = subprocess.run(["readelf", "-d", exe], capture_output=True, text=True)
+    p = epirect.spawn(["readelf", "-d", exe])
     needed = [l for l in p.stdout.splitlines() if "(NEEDED)" in l]
     assert needed, p.stdout + p.stderr
     for lib in ("ceres", "glog", "opencv", "png", "stdc++"):
         assert not [l for l in needed if lib in l], (lib, needed)
-    p = subprocess.run([exe], capture_output=True, text=True)
+    p = epirect.spawn([exe])
     assert p.returncode == 0, p.stdout
 
 
@@ -120,7 +120,7 @@ def test_top_level_and_readme():
     nothing else (no stray outputs committed); README.txt stays an overview
     a reader finishes (at most 300 lines) whose table names every
     executable, and each reference README it points to exists."""
-    p = subprocess.run(["git", "-C", ROOT, "ls-files"], capture_output=True, text=True)
+    p = epirect.spawn(["git", "-C", ROOT, "ls-files"])
     if p.returncode != 0:
         raise Skip("not a git checkout")
     top = {f.split("/")[0] for f in p.stdout.split()}
@@ -213,8 +213,8 @@ def test_runner_skips_a_missing_module():
     with open(os.path.join(d, "tests", "test_fine.py"), "w") as fh:
         fh.write("def test_y():\n    assert 1 + 1 == 2\n")
     env = dict(os.environ, ER_BUILD=os.path.join(d, "build"))
-    p = subprocess.run([sys.executable, os.path.join(d, "tests", "run_tests.py")],
-                       capture_output=True, text=True, env=env, timeout=120)
+    p = epirect.spawn([sys.executable, os.path.join(d, "tests", "run_tests.py")], env=env,
+                      timeout=120)
     shutil.rmtree(d)
     assert p.returncode == 0, p.stdout + p.stderr
     assert "SKIP test_fake.*" in p.stdout and "no_such_module_of_er" in p.stdout, p.stdout

@@ -6,10 +6,10 @@ import json
 import os
 import re
 import shutil
-import subprocess
 import sys
 
 from testlib import BUILD, DEMO_DATA, ROOT, Skip, run, shared, tmpdir
+import epirect  # noqa: E402  (testlib puts demo/ on the path)
 
 DEMO = os.path.join(ROOT, "demo", "run_demo.py")
 LEFT = os.path.join(DEMO_DATA, "books", "left.png")
@@ -18,8 +18,7 @@ _cache = {}
 
 
 def demo(*args):
-    p = subprocess.run([sys.executable, DEMO] + [str(a) for a in args],
-                       capture_output=True, text=True, timeout=600)
+    p = epirect.spawn([sys.executable, DEMO] + list(args), timeout=600)
     return p
 
 
@@ -114,8 +113,8 @@ def test_inputs_already_in_place():
     d = tmpdir()
     for k, src in enumerate((LEFT, RIGHT)):
         shutil.copyfile(src, os.path.join(d, "input_%d.png" % k))
-    p = subprocess.run([sys.executable, DEMO, "input_0.png", "input_1.png", "--out", ".",
-                        "--method", "hartley"], cwd=d, capture_output=True, text=True)
+    p = epirect.spawn([sys.executable, DEMO, "input_0.png", "input_1.png", "--out", ".",
+                       "--method", "hartley"], cwd=d)
     assert p.returncode == 0, p.stdout + p.stderr
     with open(os.path.join(d, "input_0.png"), "rb") as f, open(LEFT, "rb") as g:
         assert f.read() == g.read()
@@ -248,8 +247,7 @@ def test_results_page_in_browser():
              "--disable-background-networking", "--disable-component-update", "--disable-sync",
              "--user-data-dir=" + prof, "--allow-file-access-from-files",
              "--virtual-time-budget=10000"]
-    p = subprocess.run([exe] + flags + ["--dump-dom", page], capture_output=True, text=True,
-                       timeout=120)
+    p = epirect.spawn([exe] + flags + ["--dump-dom", page], timeout=120)
     m = re.search(r"<title>(.*?)</title>", p.stdout)
     assert m, "no page title in the DOM: " + p.stderr[-500:]
     assert m.group(1).startswith("images ok: "), m.group(1)
@@ -271,8 +269,8 @@ def test_results_page_in_browser():
     shot_dir = os.path.join(BUILD, "screenshots")
     os.makedirs(shot_dir, exist_ok=True)
     shot = os.path.join(shot_dir, "index.png")
-    subprocess.run([exe] + flags + ["--window-size=1400,2400", "--screenshot=" + shot, page],
-                   capture_output=True, timeout=120)
+    epirect.spawn([exe] + flags + ["--window-size=1400,2400", "--screenshot=" + shot, page],
+                  timeout=120)
     assert os.path.getsize(shot) > 10000, "no screenshot"
     os.remove(check)
     print("screenshot: %s" % shot)
@@ -462,8 +460,7 @@ def test_swapped_copies_lock_and_signals():
     assert {n: os.path.getmtime(os.path.join(sw, n)) for n in os.listdir(sw)} == before
     # SIGTERM while an executable runs: it is ended, the demo exits 143
     out = os.path.join(d, "term")
-    q = subprocess.Popen([sys.executable, DEMO, LEFT, RIGHT, "--out", out], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
+    q = epirect.start([sys.executable, DEMO, LEFT, RIGHT, "--out", out])
     t0 = time.time()
     while time.time() - t0 < 20:  # until the first executable has started
         if os.path.exists(os.path.join(out, "input_0.png")):

@@ -3,10 +3,10 @@
 result the papers claim."""
 import json
 import os
-import subprocess
 import sys
 
 from testlib import ROOT, Skip, tmpdir
+import epirect  # noqa: E402  (testlib puts demo/ on the path)
 
 
 def test_figures_quick():
@@ -16,8 +16,8 @@ def test_figures_quick():
     except ImportError:
         raise Skip("matplotlib and numpy are needed (scripts/install_deps.sh --test)")
     out = os.path.join(tmpdir(), "figures")
-    p = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "figures.py"), "--quick",
-                        "--out", out], capture_output=True, text=True, timeout=300)
+    p = epirect.spawn([sys.executable, os.path.join(ROOT, "scripts", "figures.py"), "--quick",
+                       "--out", out], timeout=300)
     assert p.returncode == 0, p.stdout + p.stderr
     r = json.load(open(os.path.join(out, "results.json")))
     # seed 001 Figs. 4-5: rows equal after rectification

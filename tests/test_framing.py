@@ -45,11 +45,9 @@ def test_no_inlier_lost_and_robust_disparity():
 
 def test_demo_default_framing_on_books():
     out = os.path.join(tmpdir(), "demo")
-    import subprocess
-    p = subprocess.run([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"),
-                        os.path.join(DEMO_DATA, "books", "left.png"),
-                        os.path.join(DEMO_DATA, "books", "right.png"), "--out", out],
-                       capture_output=True, text=True)
+    p = epirect.spawn([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"),
+                       os.path.join(DEMO_DATA, "books", "left.png"),
+                       os.path.join(DEMO_DATA, "books", "right.png"), "--out", out])
     assert p.returncode == 0, p.stderr
     s = json.load(open(os.path.join(out, "summary.json")))
     for name, m in s["methods"].items():

@@ -12,7 +12,6 @@ import re
 import shlex
 import shutil
 import string
-import subprocess
 
 from testlib import BIN, DEMO_DATA, ROOT, kv, run, shared, tmpdir
 
@@ -70,7 +69,7 @@ def replay(inputs, overrides=None, docker=False):
         line = string.Template(DDL["run"]).substitute(
             dict({k: str(v) for k, v in params.items()}, bin=BIN + "/"))
         cmd = shlex.split(" ".join(line.split()))
-    p = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True, timeout=timeout)
+    p = epirect.spawn(cmd, cwd=work, env=env, timeout=timeout)
     with open(os.path.join(work, "stdout.txt"), "w") as f:
         f.write(p.stdout)
     return work, p.returncode, read_info(work), params, p.stderr
@@ -183,7 +182,7 @@ def test_replay_epipole_inside():
     ins = []
     for k, src in enumerate(pair):   # IPOL converts uploads to the DDL's PNG
         dst = os.path.join(work, "in%d.png" % k)
-        subprocess.run([os.path.join(BIN, "to_png"), src, dst], check=True, capture_output=True)
+        run("to_png", src, dst, check=0)
         ins.append(dst)
     w, code, info, params, err = replay(ins)
     assert code == 0, err

@@ -10,7 +10,6 @@ import math
 import os
 import re
 import shutil
-import subprocess
 
 from testlib import BIN, DEMO_DATA, ROOT, kv, read_matches, run, shared, tmpdir
 
@@ -43,7 +42,7 @@ def run_chain(d, commands):
     os.symlink(BIN, os.path.join(d, "bin"))
     outs = []
     for c in commands:
-        p = subprocess.run(c, shell=True, cwd=d, capture_output=True, text=True, timeout=600)
+        p = epirect.spawn(["sh", "-c", c], cwd=d, timeout=600)
         assert p.returncode == 0, (c, p.stderr)
         outs.append(p.stdout)
     return outs

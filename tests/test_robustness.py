@@ -9,11 +9,11 @@ import resource
 import signal
 import stat
 import struct
-import subprocess
 import time
 import zlib
 
 from testlib import BIN, DEMO_DATA, SHARED, assert_error, kv, run, tmpdir, write_png
+import epirect  # noqa: E402  (testlib puts demo/ on the path)
 
 LEFT = os.path.join(DEMO_DATA, "books", "left.png")
 RIGHT = os.path.join(DEMO_DATA, "books", "right.png")
@@ -64,8 +64,7 @@ def test_outputs_equal_to_inputs_refused():
     before = snapshot(d)
     for x, y in (("new.txt", os.path.join(".", "new.txt")),
                  ("a2.txt", os.path.join("sub", "..", "a2.txt"))):
-        p = subprocess.run([os.path.join(BIN, "orsa_fundamental"), a, b, m, x, y],
-                           capture_output=True, text=True, cwd=d)
+        p = epirect.spawn([os.path.join(BIN, "orsa_fundamental"), a, b, m, x, y], cwd=d)
         assert_error(p, "orsa_fundamental", part="named for two outputs")
     assert snapshot(d) == before
 
@@ -79,8 +78,8 @@ def test_modes_kept_and_umask_honoured():
 
     def umask027():
         os.umask(0o027)
-    p = subprocess.run([os.path.join(BIN, "orsa_fundamental"), a, b, m, F, inl],
-                       capture_output=True, text=True, preexec_fn=umask027)
+    p = epirect.spawn([os.path.join(BIN, "orsa_fundamental"), a, b, m, F, inl],
+                      preexec_fn=umask027)
     assert p.returncode == 0, p.stderr
     assert stat.S_IMODE(os.stat(F).st_mode) == 0o640, oct(os.stat(F).st_mode)
     assert stat.S_IMODE(os.stat(inl).st_mode) == 0o640, oct(os.stat(inl).st_mode)
@@ -120,8 +119,7 @@ def test_sticky_folder_checked_before_any_work():
     shutil.copy(os.path.join(BIN, "orsa_fundamental"), exe)
     os.chmod(exe, 0o755)
     try:
-        p = subprocess.run([exe, a, b, m, F, inl], capture_output=True, text=True,
-                           preexec_fn=nobody)
+        p = epirect.spawn([exe, a, b, m, F, inl], preexec_fn=nobody)
     except PermissionError:
         from testlib import Skip
         raise Skip("the temporary folder is out of another user's reach")
@@ -163,9 +161,8 @@ def test_late_failure_keeps_existing_files():
     def limit():
         resource.setrlimit(resource.RLIMIT_FSIZE, (100000, 100000))
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
-    p = subprocess.run([os.path.join(BIN, "warp_epipolar"), "--size", "10", "10", "--mask", mask,
-                        "--lines", "3", "--original", orig, a, I, out], capture_output=True,
-                       text=True, preexec_fn=limit)
+    p = epirect.spawn([os.path.join(BIN, "warp_epipolar"), "--size", "10", "10", "--mask", mask,
+                       "--lines", "3", "--original", orig, a, I, out], preexec_fn=limit)
     assert_error(p, "warp_epipolar", part="orig.png")
     assert ".tmp" not in p.stderr, p.stderr   # the message names the user's file
     assert snapshot(d) == before, sorted(snapshot(d))
@@ -186,9 +183,9 @@ def test_signals_remove_temporaries():
     out = os.path.join(d, "out.png")
     open(out, "w").write("before\n")
     for sig in (signal.SIGTERM, signal.SIGINT):
-        p = subprocess.Popen([os.path.join(BIN, "warp_epipolar"), "--size", "4896", "3672",
-                              "--interp", "spline", "--mask", os.path.join(d, "mask.png"),
-                              a, big, out], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        p = epirect.start([os.path.join(BIN, "warp_epipolar"), "--size", "4896", "3672",
+                           "--interp", "spline", "--mask", os.path.join(d, "mask.png"),
+                           a, big, out])
         time.sleep(0.4)
         p.send_signal(sig)
         p.communicate(timeout=60)
@@ -302,8 +299,8 @@ def test_hostile_images():
     def limit():  # (AddressSanitizer's shadow memory cannot live under a limit)
         if "ASAN_OPTIONS" not in os.environ:
             resource.setrlimit(resource.RLIMIT_AS, (300 << 20, 300 << 20))
-    p = subprocess.run([os.path.join(BIN, "warp_epipolar"), bomb, I, os.path.join(d, "o.png")],
-                       capture_output=True, text=True, preexec_fn=limit)
+    p = epirect.spawn([os.path.join(BIN, "warp_epipolar"), bomb, I, os.path.join(d, "o.png")],
+                      preexec_fn=limit)
     assert_error(p, "warp_epipolar", part="truncated")
     # 100 zTXt chunks, each 8 KB inflating to just under libpng's 8 MB cap (a
     # 0.8 MB file): skipped unread (they were inflated, 18 ms each); the
@@ -333,7 +330,6 @@ def test_hostile_images():
 def test_stdout_write_error_fails_the_run():
     """The printed figures are an output: a full standard output (/dev/full)
     fails the run with one line, and no output file is committed."""
-    import subprocess
     if not os.path.exists("/dev/full"):
         from testlib import Skip
         raise Skip("no /dev/full on this system")
@@ -344,8 +340,8 @@ def test_stdout_write_error_fails_the_run():
     run("sift_match", left, right, m, check=0)
     F, inl = os.path.join(d, "F.txt"), os.path.join(d, "i.txt")
     with open("/dev/full", "w") as full:
-        p = subprocess.run([os.path.join(BIN, "orsa_fundamental"), left, right, m, F, inl],
-                           stdout=full, stderr=subprocess.PIPE, text=True)
+        p = epirect.spawn([os.path.join(BIN, "orsa_fundamental"), left, right, m, F, inl],
+                          stdout=full)
     assert p.returncode == 1, p.stderr
     assert p.stderr.startswith("orsa_fundamental: cannot write the standard output"), p.stderr
     assert not os.path.exists(F) and not os.path.exists(inl)
@@ -371,8 +367,7 @@ def test_crafted_files_finish_or_refuse():
                 ["fit_fundamental", f, os.path.join(d, "F.txt")],
                 ["rectify_metrics", LEFT, RIGHT, f, f, f]]
         for c in cmds:
-            p = subprocess.run([os.path.join(BIN, c[0])] + c[1:], capture_output=True,
-                               text=True, timeout=30, preexec_fn=limit)
+            p = epirect.spawn([os.path.join(BIN, c[0])] + c[1:], timeout=30, preexec_fn=limit)
             assert p.returncode in (0, 1), (c, p.returncode, p.stderr[-300:])
             if p.returncode == 1:
                 assert p.stderr.startswith(c[0] + ": ") and p.stderr.count("\n") == 1, \
@@ -426,9 +421,8 @@ def test_demo_on_crafted_files():
     for k, f in enumerate(seeds):
         for ipol in ([], ["--ipol"]):
             out = os.path.join(tmpdir(), "o%d" % k)
-            p = subprocess.run([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), f,
-                                LEFT, "--out", out, *ipol], capture_output=True, text=True,
-                               timeout=300)
+            p = epirect.spawn([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), f,
+                               LEFT, "--out", out, *ipol], timeout=300)
             assert "Traceback" not in p.stderr + p.stdout, (f, p.stderr[-500:])
             assert p.returncode == (0 if ipol else (0, 1)[os.path.exists(
                 os.path.join(out, "demo_failure.txt"))]), (f, ipol, p.returncode, p.stderr)

@@ -4,6 +4,7 @@ OpenCV from the same JPEG); bad input."""
 import os
 
 from testlib import DEMO_DATA, assert_error, kv, read_png, run, shared, tmpdir
+import epirect  # noqa: E402  (testlib puts demo/ on the path)
 
 
 def test_jpeg_to_png():
@@ -36,7 +37,6 @@ def test_header_too_large_refused_before_allocating():
     """A small JPEG whose header declares 30000x30000 (900 Mpx): refused by
     OpenCV's decoder from the header (our limit in its environment), not
     after allocating gigabytes; one line, no output."""
-    import subprocess
     from testlib import BIN, ROOT
     src = os.path.join(ROOT, "tests", "data", "books", "left.jpg")
     data = bytearray(open(src, "rb").read())
@@ -58,14 +58,10 @@ def test_header_too_large_refused_before_allocating():
         f.write(data)
     env = dict(os.environ)
     env.pop("OPENCV_IO_MAX_IMAGE_PIXELS", None)
-    p = subprocess.Popen([os.path.join(BIN, "to_png"), big, out], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, env=env)
-    _, status, ru = os.wait4(p.pid, 0)
-    err = p.stderr.read().decode()
-    p.stdout.close()
-    p.stderr.close()
-    assert os.waitstatus_to_exitcode(status) == 1, err
+    q = epirect.spawn([os.path.join(BIN, "to_png"), big, out], env=env)
+    err = q.stderr
+    assert q.returncode == 1, err
     assert err.startswith("to_png: ") and err.count("\n") == 1 and "100 Mpx" in err, err
-    assert ru.ru_maxrss < 300 * 1024, "peak %d MB" % (ru.ru_maxrss // 1024)
+    assert q.peak_mb < 300, "peak %d MB" % q.peak_mb
     assert not os.path.exists(out)
     os.remove(big)

@@ -8,6 +8,7 @@ import os
 import sys
 
 from testlib import DEMO_DATA, ROOT, tmpdir
+import epirect  # noqa: E402  (testlib puts demo/ on the path)
 
 sys.path.insert(0, os.path.join(ROOT, "demo"))
 from epirect import verdict  # noqa: E402
@@ -139,7 +140,6 @@ def test_recommendation_order():
 
 
 def test_demo_recommends():
-    import subprocess
     for args, want in (
             ((os.path.join(DEMO_DATA, "books", "left.png"),
               os.path.join(DEMO_DATA, "books", "right.png")), "loop_zhang"),
@@ -148,8 +148,8 @@ def test_demo_recommends():
               os.path.join(DEMO_DATA, "chessboard", "P1.txt"),
               os.path.join(DEMO_DATA, "chessboard", "P2.txt")), "calibrated")):
         out = os.path.join(tmpdir(), "demo")
-        p = subprocess.run([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), *args,
-                            "--out", out], capture_output=True, text=True)
+        p = epirect.spawn([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), *args,
+                           "--out", out])
         assert p.returncode == 0, p.stderr
         s = json.load(open(os.path.join(out, "summary.json")))
         assert s["recommendation"]["method"] == want, s["recommendation"]
@@ -165,7 +165,6 @@ def test_verdicts_on_real_pairs():
     homography refused, polar recommended, usable for a likely lens), the cones of gt-warped
     (projective methods good, Loop-Zhang recommended), the ramparts (a
     planar wall: no F, said plainly)."""
-    import subprocess
     from testlib import shared
     cases = [((shared("polarect", "corridor0.jpg"), shared("polarect", "corridor1.jpg")),
               "polar"),
@@ -174,8 +173,8 @@ def test_verdicts_on_real_pairs():
              ((shared("ipol-orsa", "ramparts1.jpg"), shared("ipol-orsa", "ramparts2.jpg")), None)]
     for ins, want in cases:
         out = os.path.join(tmpdir(), "demo")
-        p = subprocess.run([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), *ins,
-                            "--out", out], capture_output=True, text=True)
+        p = epirect.spawn([sys.executable, os.path.join(ROOT, "demo", "run_demo.py"), *ins,
+                           "--out", out])
         if want is None:
             assert p.returncode == 1
             assert "planar scene" in open(os.path.join(out, "demo_failure.txt")).read()

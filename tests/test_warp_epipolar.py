@@ -5,6 +5,7 @@ import os
 
 from testlib import (BIN, DEMO_DATA, assert_error, kv, read_png, run, tmpdir,
                      write_matrix, write_png, write_png16)
+import epirect  # noqa: E402  (testlib puts demo/ on the path)
 
 PROG = "warp_epipolar"
 W, H = 96, 72
@@ -275,16 +276,14 @@ def test_extreme_shrink_bounded():
     """H = diag(s, s, 1) with s down to 1e-6: the anti-aliasing blur is
     capped by the image's size (it took 11 s at 1e-4 and hung at 1e-6): the
     run ends, its output is valid, well inside a generous limit."""
-    import subprocess
     d = tmpdir()
     for s in (1e-4, 1e-6):
         H = os.path.join(d, "H.txt")
         with open(H, "w") as f:
             f.write("%g 0 0\n0 %g 0\n0 0 1\n" % (s, s))
         out = os.path.join(d, "o.png")
-        p = subprocess.run([os.path.join(BIN, "warp_epipolar"),
-                            os.path.join(DEMO_DATA, "books", "left.png"), H, out],
-                           capture_output=True, text=True, timeout=60)
+        p = epirect.spawn([os.path.join(BIN, "warp_epipolar"),
+                           os.path.join(DEMO_DATA, "books", "left.png"), H, out], timeout=60)
         assert p.returncode == 0, p.stderr
         assert os.path.getsize(out) > 0
 

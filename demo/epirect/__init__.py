@@ -16,4 +16,4 @@
 from .formats import (apply_h, floats, parse_kv, png_chunk, png_size, read_matches,  # noqa: F401
                       read_matrix, read_png, read_rectification, write_png)
 from .tools import (METHODS, ROOT, Completed, Tools, ToolError, default_bin_dir,  # noqa: F401
-                    shared_data, spawn)
+                    shared_data, spawn, start)

@@ -60,19 +60,23 @@ class Completed:
         return parse_kv(self.stdout)
 
 
-def spawn(argv, timeout=None, started=None, cwd=None):
+def spawn(argv, timeout=None, started=None, cwd=None, env=None, preexec_fn=None, stdout=None):
     """The one way this project runs a program: argv (strings or numbers),
     its output read through unnamed temporary files (no pipe to fill),
-    waited for by os.wait4 (its own CPU time and peak memory, exact even
-    when threads run several at once), killed after timeout seconds
-    (returncode -9).  started(popen) is called once it runs (a registry of
-    the processes to stop on a signal)."""
+    waited for by os.wait4 (its CPU time and peak memory, those of the
+    descendants it waited for included, exact even when threads run several
+    at once), killed after timeout seconds (returncode -9).  started(popen)
+    is called once it runs (a registry of the processes to stop on a
+    signal); cwd, env and preexec_fn (resource limits, a umask) as
+    subprocess's; stdout, a file to write the standard output to instead of
+    reading it (then stdout is "")."""
     import tempfile
     import time
     argv = [str(a) for a in argv]
     t = time.time()
     with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe:
-        p = subprocess.Popen(argv, stdout=fo, stderr=fe, cwd=cwd)
+        p = subprocess.Popen(argv, stdout=stdout or fo, stderr=fe, cwd=cwd, env=env,
+                             preexec_fn=preexec_fn)
         timer = None
         if timeout:
             timer = threading.Timer(timeout, p.kill)
@@ -91,6 +95,13 @@ def spawn(argv, timeout=None, started=None, cwd=None):
         err = fe.read().decode("utf-8", "replace")
     return Completed(argv, p.returncode, out, err, ru.ru_utime + ru.ru_stime,
                      ru.ru_maxrss / 1024.0, time.time() - t)
+
+
+def start(argv, env=None):
+    """A program started and not waited for, for a caller that signals it
+    while it runs: its Popen (stdout and stderr pipes, text)."""
+    return subprocess.Popen([str(a) for a in argv], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, env=env, text=True)
 
 
 class ToolError(RuntimeError):
@@ -137,8 +148,7 @@ class Tools:
     def options(self, program):
         """{name: (type, values, default)} as the executable declares them."""
         if program not in self._decl:
-            p = subprocess.run([self._exe(program), "--help-options"], capture_output=True,
-                               text=True)
+            p = spawn([self._exe(program), "--help-options"])
             table = {}
             for line in p.stdout.splitlines():
                 f = line.split("\t")
