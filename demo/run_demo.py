@@ -40,6 +40,7 @@ import os
 import shutil
 import signal
 import sys
+import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -188,13 +189,16 @@ def own_path(out, rel):
     return p
 
 
-def clean_previous_run(out, keep):
+def clean_previous_run(out, keep, images=()):
     """Prepare --out: remove the files an earlier run of the demo wrote there
     - those its manifest lists, regular files reached without a symbolic
     link, never one of the paths in keep (this run's inputs) - so that no
     stale result is shown.  A folder without a manifest holds no earlier run
     of the demo: a file there that the demo would write (the user's own
-    index.html, say) is refused, not replaced.  Raises DemoFailure."""
+    index.html, say) is refused, not replaced.  An input at a name the demo
+    writes is used in place only when it is image k at input_k.png or the
+    demo's own file (its manifest lists it): the user's input_1.png given as
+    image 0 would be replaced by image 1's copy.  Raises DemoFailure."""
     keep = [os.path.abspath(k) for k in keep if k and os.path.exists(k)]
     mpath = os.path.join(out, MANIFEST)
     listed = []
@@ -215,15 +219,21 @@ def clean_previous_run(out, keep):
         if not os.path.lexists(p):
             continue
         if any(os.path.exists(p) and os.path.samefile(p, k) for k in keep):
-            continue  # an input given in place (IPOL's input_k.png)
+            in_place = any(n == "input_%d.png" % k and os.path.exists(im) and
+                           os.path.samefile(p, im) for k, im in enumerate(images))
+            if n in listed or in_place:
+                continue  # an input given in place (IPOL's input_k.png), or the demo's own
+            raise DemoFailure("The input %s is in the output folder where the demo writes "
+                              "its %s: give another output folder." % (p, n))
         if n in listed and os.path.isfile(p) and not os.path.islink(p):
             os.remove(p)
         else:
             raise DemoFailure("The output folder %s already holds %s, which the demo did not "
                               "write: give an empty or new folder." % (out, n))
-    for k in (0, 1):  # an earlier run killed while it copied the inputs
-        p = os.path.join(out, ".input_%d.tmp.png" % k)
-        if os.path.isfile(p) and not os.path.islink(p):
+    for n in os.listdir(out):  # an earlier run killed while it copied the inputs
+        p = os.path.join(out, n)
+        if (n.startswith(".input_") and n.endswith(".tmp.png") and os.path.isfile(p) and
+                not os.path.islink(p)):
             os.remove(p)
     for m in ALL_METHODS:
         d = os.path.join(out, m)
@@ -295,14 +305,21 @@ def copy_inputs(t, prog, srcs, out):
         if os.path.exists(dst) and os.path.samefile(src, dst):
             print("%-32s ok (PNG)" % ("input %d" % k))
             continue
-        tmp = os.path.join(out, ".input_%d.tmp.png" % k)
         with open(src, "rb") as fh:
             is_png = fh.read(8) == b"\x89PNG\r\n\x1a\n"
+        # a new name of its own (O_EXCL: never a file or a link already there),
+        # with a new file's mode (mkstemp's is 0600)
+        fd, tmp = tempfile.mkstemp(prefix=".input_%d." % k, suffix=".tmp.png", dir=out)
         try:
+            mask = os.umask(0)
+            os.umask(mask)
+            os.fchmod(fd, 0o666 & ~mask)
             if is_png:
-                shutil.copyfile(src, tmp, follow_symlinks=True)
+                with open(src, "rb") as fi, os.fdopen(fd, "wb") as fo:
+                    shutil.copyfileobj(fi, fo)
                 print("%-32s ok (PNG, copied)" % ("input %d" % k))
             else:
+                os.close(fd)
                 prog.step("to_png %d" % k, t.to_png, src, tmp)
         except BaseException:
             for p in staged + [(tmp, None)]:
@@ -829,7 +846,7 @@ def main(argv=None):
         os.makedirs(out, exist_ok=True)
         lock = lock_folder(out)  # held until the process ends
         clean_previous_run(out, [a.im0, a.im1] + list(a.cameras or []) +
-                           list(a.cameras_if_present or []))
+                           list(a.cameras_if_present or []), images=(a.im0, a.im1))
     except OSError as e:
         print("run_demo: cannot use the output folder %r: %s" % (out, e.strerror),
               file=sys.stderr)

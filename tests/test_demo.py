@@ -301,6 +301,68 @@ def test_distorted_pair_lens_found():
     assert not os.path.exists(os.path.join(default_run(), "lens.txt"))
 
 
+def test_an_input_at_a_demo_name_is_never_replaced():
+    """The user's own u/input_1.png given as image 0 with --out u: refused
+    (the demo would write image 1's copy there, then list the user's file as
+    its own and delete it on the next run); the file untouched."""
+    d = tmpdir()
+    u = os.path.join(d, "u")
+    os.mkdir(u)
+    mine = os.path.join(u, "input_1.png")
+    shutil.copy(LEFT, mine)
+    before = open(mine, "rb").read()
+    p = demo(mine, RIGHT, "--out", u, "--method", "hartley")
+    assert p.returncode == 1 and "give another output folder" in p.stderr, p.stderr
+    assert open(mine, "rb").read() == before
+    assert sorted(n for n in os.listdir(u) if n != ".run_demo.lock") == ["input_1.png"]
+    shutil.rmtree(d)
+
+
+def test_no_write_through_a_link_in_the_folder():
+    """A symbolic link where the demo once staged its input copies
+    (.input_0.tmp.png) pointing outside --out: the run succeeds and the file
+    it points to is untouched (the copies get names of their own, O_EXCL)."""
+    d = tmpdir()
+    u = os.path.join(d, "u")
+    os.mkdir(u)
+    victim = os.path.join(d, "victim.txt")
+    with open(victim, "w") as f:
+        f.write("mine\n")
+    for k in (0, 1):
+        os.symlink(victim, os.path.join(u, ".input_%d.tmp.png" % k))
+    p = demo(LEFT, RIGHT, "--out", u, "--method", "hartley")
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert open(victim).read() == "mine\n"
+    assert os.path.islink(os.path.join(u, ".input_0.tmp.png"))
+    assert not [n for n in os.listdir(u) if n.endswith(".tmp.png") and
+                not os.path.islink(os.path.join(u, n))]
+    shutil.rmtree(d)
+
+
+def test_crash_in_the_options_probe_is_a_runtime_error():
+    """An executable that crashes (SIGSEGV) or cannot start (exit 127: a
+    missing library) when the wrapper first asks for its options is a crash
+    too, not a refusal: run_demo --ipol exits 1 naming it, and writes no
+    demo_failure.txt that would hide it from IPOL's editors."""
+    d = tmpdir()
+    real = os.path.join(ROOT, "bin")
+    for tag, body in (("segv", "kill -SEGV $$"), ("127", "exit 127")):
+        fake = os.path.join(d, "bin_" + tag)
+        os.makedirs(fake)
+        for name in os.listdir(real):
+            os.symlink(os.path.join(real, name), os.path.join(fake, name))
+        os.remove(os.path.join(fake, "rectify_pair"))
+        with open(os.path.join(fake, "rectify_pair"), "w") as f:
+            f.write("#!/bin/sh\n%s\n" % body)
+        os.chmod(os.path.join(fake, "rectify_pair"), 0o755)
+        out = os.path.join(d, "o_" + tag)
+        p = demo(LEFT, RIGHT, "--out", out, "--ipol", "--bin", fake)
+        assert p.returncode == 1, (tag, p.returncode, p.stdout + p.stderr)
+        assert "rectify_pair" in p.stderr, (tag, p.stderr)
+        assert not os.path.exists(os.path.join(out, "demo_failure.txt")), tag
+    shutil.rmtree(d)
+
+
 def test_crash_is_a_runtime_error():
     """An executable killed by a signal is not a refusal: run_demo --ipol
     exits 1 (IPOL's runtime error, mailed to the editors) and says which

@@ -163,41 +163,30 @@ int main(void)
     sample(&r, 0);
     er_rectfile_write(path("a.txt"), &r, &err);
     text = slurp("a.txt");
-    refused(t = edit(text, "rectification", "rectification=2"), "version 2", "version");
-    free(t);
-    refused(t = edit(text, "rectification", NULL), "first key", "no version");
-    free(t);
-    refused(t = edit(text, "image1_H", NULL), "image1_H= is missing", "missing key");
-    free(t);
-    refused(t = edit(text, "F", "F=1 2 3 4 5 6 7 8 nan"), "F: 9 finite", "NaN");
-    free(t);
-    refused(t = edit(text, "F", "F=1 2 3 4 5 6 7 8"), "F: 9 finite", "8 numbers");
-    free(t);
-    refused(t = edit(text, "image0_size", "image0_size=640 480\nimage0_size=640 480"),
-            "given twice", "repeated key");
-    free(t);
-    refused(t = edit(text, "method", "method=loop_zhang\nspeed=3"), "unknown key", "unknown");
-    free(t);
-    refused(t = edit(text, "image0_canvas", "image0_canvas=701 500"), "one canvas",
-            "two canvases with homographies");
-    free(t);
-    refused(t = edit(text, "image0_size", "image0_size=0 480"), "image0_size", "zero size");
-    free(t);
-    refused(t = edit(text, "image0_size", "image0_size=100000 100000"), "too large",
-            "absurd size");
-    free(t);
-    refused(t = edit(text, "image0_H", "image0_H=1 0 0 0 1 0 0 0 0"), "invertible",
-            "singular H");
-    free(t);
-    refused(t = edit(text, "image1_H", "image1_H=none"), "both be 'none'", "one H none");
-    free(t);
-    refused(t = edit(text, "image0_lens", "image0_lens=division nan 1 2 3"), "image0_lens",
-            "NaN lens");
-    free(t);
-    refused(t = edit(text, "framing", "framing=cropped"), "framing", "unknown framing");
-    free(t);
-    refused(t = edit(text, "F", "F 1 2 3"), "key=value", "no '='");
-    free(t);
+    {   /* key, its line (NULL: removed), a part of the message, what */
+        static const char *const bad[][4] = {
+            {"rectification", "rectification=2", "version 2", "version"},
+            {"rectification", NULL, "first key", "no version"},
+            {"image1_H", NULL, "image1_H= is missing", "missing key"},
+            {"F", "F=1 2 3 4 5 6 7 8 nan", "F: 9 finite", "NaN"},
+            {"F", "F=1 2 3 4 5 6 7 8", "F: 9 finite", "8 numbers"},
+            {"image0_size", "image0_size=640 480\nimage0_size=640 480", "given twice",
+             "repeated key"},
+            {"method", "method=loop_zhang\nspeed=3", "unknown key", "unknown"},
+            {"image0_canvas", "image0_canvas=701 500", "one canvas", "two canvases"},
+            {"image0_size", "image0_size=0 480", "image0_size", "zero size"},
+            {"image0_size", "image0_size=100000 100000", "too large", "absurd size"},
+            {"image0_H", "image0_H=1 0 0 0 1 0 0 0 0", "invertible", "singular H"},
+            {"image1_H", "image1_H=none", "both be 'none'", "one H none"},
+            {"image0_lens", "image0_lens=division nan 1 2 3", "image0_lens", "NaN lens"},
+            {"framing", "framing=cropped", "framing", "unknown framing"},
+            {"F", "F 1 2 3", "key=value", "no '='"}};
+        size_t i;
+        for (i = 0; i < sizeof bad / sizeof *bad; i++) {
+            refused(t = edit(text, bad[i][0], bad[i][1]), bad[i][2], bad[i][3]);
+            free(t);
+        }
+    }
     refused("", "missing", "empty");
     free(text);
 

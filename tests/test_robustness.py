@@ -6,6 +6,7 @@ SIGINT / SIGTERM remove them too.  Bad data is refused, not turned into
 garbage."""
 import os
 import resource
+import shutil
 import signal
 import stat
 import struct
@@ -431,3 +432,30 @@ def test_demo_on_crafted_files():
                 assert text and "\n" not in text.strip("\n").split("\n")[0], (f, text)
             else:
                 assert os.path.exists(os.path.join(out, "summary.json")), (f, p.stderr)
+
+
+def test_a_fifo_is_refused_not_waited_on():
+    """Every reader opens its input without blocking and checks its type on
+    the opened descriptor: a FIFO (which would wait for a writer forever) is
+    refused at once with one line - the text, PNG, decoder and calibration
+    readers alike."""
+    d = tmpdir()
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    for n in ("f.txt", "f.png", "f.yml", "f.jpg"):
+        os.mkfifo(f(n))
+    with open(f("H.txt"), "w") as fh:
+        fh.write("1 0 0\n0 1 0\n0 0 1\n")
+    cb = os.path.join(DEMO_DATA, "chessboard")
+    cases = [["fit_fundamental", f("f.txt"), f("F.txt")],
+             ["warp_epipolar", f("f.png"), f("H.txt"), f("o.png")],
+             ["warp_epipolar", LEFT, f("f.txt"), f("o.png")],
+             ["to_png", f("f.jpg"), f("o.png")],
+             ["rectify_calibrated", os.path.join(cb, "left01.png"),
+              os.path.join(cb, "right01.png"), f("f.yml"), f("f.yml"), f("H0.txt"),
+              f("H1.txt")]]
+    for c in cases:
+        p = epirect.spawn([os.path.join(BIN, c[0])] + c[1:], timeout=20)
+        assert p.returncode == 1, (c, p.returncode, p.stderr)
+        assert "not a regular file" in p.stderr and p.stderr.count("\n") == 1, (c, p.stderr)
+    assert sorted(os.listdir(d)) == ["H.txt", "f.jpg", "f.png", "f.txt", "f.yml"]
+    shutil.rmtree(d)

@@ -146,9 +146,13 @@ class Tools:
         return exe
 
     def options(self, program):
-        """{name: (type, values, default)} as the executable declares them."""
+        """{name: (type, values, default)} as the executable declares them;
+        ToolError when it cannot say (it crashed, or could not start: a
+        missing library, exit 127), with the status the caller judges by."""
         if program not in self._decl:
             p = spawn([self._exe(program), "--help-options"])
+            if p.returncode != 0:
+                raise self._failure(program, p)
             table = {}
             for line in p.stdout.splitlines():
                 f = line.split("\t")
@@ -179,17 +183,22 @@ class Tools:
             with self._lock:
                 self._running = {q for q in self._running if q.returncode is None}
         if p.returncode != 0:
-            lines = p.stderr.strip().splitlines()
-            if p.returncode < 0:
-                try:
-                    sig = signal.Signals(-p.returncode).name
-                except ValueError:
-                    sig = "signal %d" % -p.returncode
-                raise ToolError(program, p.returncode, "%s: killed by %s%s" % (
-                    program, sig, (" (" + lines[-1] + ")") if lines else ""))
-            raise ToolError(program, p.returncode, lines[0] if lines else
-                            "%s failed with status %d" % (program, p.returncode))
+            raise self._failure(program, p)
         return p.kv()
+
+    @staticmethod
+    def _failure(program, p):
+        """The ToolError of a failed run: its own error line, or the signal."""
+        lines = p.stderr.strip().splitlines()
+        if p.returncode < 0:
+            try:
+                sig = signal.Signals(-p.returncode).name
+            except ValueError:
+                sig = "signal %d" % -p.returncode
+            return ToolError(program, p.returncode, "%s: killed by %s%s" % (
+                program, sig, (" (" + lines[-1] + ")") if lines else ""))
+        return ToolError(program, p.returncode, lines[0] if lines else
+                         "%s failed with status %d" % (program, p.returncode))
 
     def call(self, program, *files, **options):
         """Run program with options (keyword names with '_' for '-'; None or

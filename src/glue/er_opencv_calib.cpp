@@ -2,6 +2,9 @@
 // er_opencv_calib.cpp - OpenCV's calibration files by cv::FileStorage behind
 // er_calib_file.h.  Exceptions never cross the extern "C" boundary.
 #include "er_calib_file.h"
+extern "C" {
+#include "er_io.h" /* (no C++ guard in the io layer) */
+}
 
 #include <cerrno>
 #include <cmath>
@@ -69,9 +72,9 @@ static void read_size(int *size, const cv::FileStorage &fs)
 
 static int open_fs(cv::FileStorage &fs, const char *path, er_error *err)
 {
-    std::FILE *f = std::fopen(path, "rb");
+    std::FILE *f = er_open_regular(path, err); // a FIFO or a device: refused, not waited on
     if (!f)
-        return er_fail(err, ER_ERR_IO, "cannot open %s: %s", path, std::strerror(errno));
+        return err ? err->code : ER_ERR_IO;
     std::fclose(f);
     if (!fs.open(path, cv::FileStorage::READ))
         return er_fail(err, ER_ERR, "%s: not an OpenCV calibration file (YAML or XML)", path);

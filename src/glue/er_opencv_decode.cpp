@@ -3,6 +3,9 @@
 // er_decode.h (JPEG, TIFF, BMP...).  Exceptions never cross the extern "C"
 // boundary.
 #include "er_decode.h"
+extern "C" {
+#include "er_io.h" /* (no C++ guard in the io layer) */
+}
 
 #include <algorithm>
 #include <cerrno>
@@ -21,9 +24,9 @@
 extern "C" int er_decode_image(er_image **out, const char *path, er_error *err)
 {
     *out = nullptr;
-    std::FILE *f = std::fopen(path, "rb");
+    std::FILE *f = er_open_regular(path, err); // a FIFO or a device: refused, not waited on
     if (!f)
-        return er_fail(err, ER_ERR_IO, "cannot open %s: %s", path, std::strerror(errno));
+        return err ? err->code : ER_ERR_IO;
     std::fclose(f);
     try {
         // OpenCV would print its own warnings on stderr, and so would the

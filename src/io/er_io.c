@@ -6,6 +6,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -82,19 +83,42 @@ void er_atomic_abort(er_atomic *a)
     atomic_free(a);
 }
 
-char *er_read_file(const char *path, size_t *len, er_error *err)
+FILE *er_open_regular(const char *path, er_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    char *buf = NULL;
-    size_t cap = 0, n = 0;
     struct stat st;
-    if (!f) {
+    FILE *f;
+    /* O_NONBLOCK: opening a FIFO for reading waits for a writer, forever;
+     * the type is then checked on the opened descriptor (no race) */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY), fl;
+    if (fd < 0) {
         er_fail(err, ER_ERR_IO, "cannot open %s: %s", path, strerror(errno));
         return NULL;
     }
-    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
-        fclose(f);
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        close(fd);
         er_fail(err, ER_ERR, "%s: not a regular file", path);
+        return NULL;
+    }
+    fl = fcntl(fd, F_GETFL);
+    if (fl == -1 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) == -1 || !(f = fdopen(fd, "rb"))) {
+        er_fail(err, ER_ERR_IO, "cannot open %s: %s", path, strerror(errno));
+        close(fd);
+        return NULL;
+    }
+    return f;
+}
+
+char *er_read_file(const char *path, size_t *len, er_error *err)
+{
+    FILE *f = er_open_regular(path, err);
+    char *buf = NULL;
+    size_t cap = 0, n = 0;
+    struct stat st;
+    if (!f)
+        return NULL;
+    if (fstat(fileno(f), &st) != 0) {
+        fclose(f);
+        er_fail(err, ER_ERR_IO, "cannot read %s: %s", path, strerror(errno));
         return NULL;
     }
     for (;;) {

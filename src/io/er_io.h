@@ -60,6 +60,13 @@ int er_matrix_write(const char *path, const double *M, int rows, int cols,
  * million matches take 60 MB; more is refused before it fills the memory. */
 #define ER_TEXT_MAX_BYTES (256L << 20)
 
+/* path opened for reading when it is a regular file: opened without
+ * blocking (a FIFO would wait for a writer forever), its type checked on the
+ * opened descriptor, then made blocking.  NULL and err ("cannot open P: why",
+ * "P: not a regular file") otherwise.  Every reader of the project (text,
+ * PNG, the glue's decoder and calibration files) opens its input so. */
+FILE *er_open_regular(const char *path, er_error *err);
+
 /* Read a whole file into a new NUL-terminated string (caller frees): a
  * regular file (not a device or a pipe: /dev/zero never ends) of at most
  * ER_TEXT_MAX_BYTES. */

@@ -32,11 +32,9 @@ static void on_warning(png_structp png, png_const_charp msg)
 static FILE *open_png(const char *path, er_error *err)
 {
     unsigned char sig[8];
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        er_fail(err, ER_ERR_IO, "cannot open %s: %s", path, strerror(errno));
+    FILE *f = er_open_regular(path, err);
+    if (!f)
         return NULL;
-    }
     if (fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
         fclose(f);
         er_fail(err, ER_ERR, "%s: not a PNG file", path);

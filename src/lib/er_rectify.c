@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "er_fundamental.h"
+#include "er_image.h"
 #include "er_linalg.h"
 
 double er_rect_condition(const double *F, const double *H0, const double *H1)
@@ -509,7 +510,8 @@ static int frame_window(double *const *Hk, int *W, int *H, double *t, const er_r
                    0.5 * (*H - 1) - *t * 0.5 * (cy0 + cy1));
         return ER_OK;
     }
-    if ((x1 - x0) * (y1 - y0) > o->max_area_ratio * big)
+    if ((x1 - x0) * (y1 - y0) > o->max_area_ratio * big ||
+        !(x1 - x0 <= ER_IMAGE_MAX_PIXELS && y1 - y0 <= ER_IMAGE_MAX_PIXELS)) /* a thin one too */
         return er_fail(err, ER_ERR, "the rectified images would cover %.0fx%.0f pixels, more "
                        "than %g times the input area: an epipole is too close to the images",
                        x1 - x0, y1 - y0, o->max_area_ratio);

@@ -370,7 +370,7 @@ static int row_impl(float *row, unsigned char *mask, int W, int y, const er_imag
             r = ls > 1 ? 1.96 * sqrt(ls * ls - 1) : 0;
             if (r >= 0.735) { /* sigma >= 0.3 px; below, the Gaussian's side
                                  weights are under 0.4%: invisible in 8 bits */
-                n = (int)ceil(2 * r);
+                n = r >= 8 ? 16 : (int)ceil(2 * r); /* (r may be inf: no cast of it) */
                 n = n < 2 ? 2 : n > 16 ? 16 : n;
                 r /= ls; /* in output pixels */
             }
