@@ -208,7 +208,7 @@ sanitize: | test-deps
 # from its seed corpus; the coverage reached is printed.
 FUZZ_SECONDS ?= 20
 FUZZ_CC ?= clang-14
-FUZZ_LIB_SRC = $(wildcard src/lib/*.c) src/io/er_io.c src/io/er_png.c src/io/er_outputs.c \
+FUZZ_LIB_SRC = $(wildcard src/lib/*.c) src/io/er_io.c src/io/er_png.c src/io/er_outputs.c src/io/er_rectfile.c \
                src/cli/er_cli.c
 FUZZERS = fuzz_png fuzz_text fuzz_cli fuzz_warp fuzz_rect fuzz_calib fuzz_outputs
 HAVE_FUZZ_DEPS := $(shell test -f /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a && command -v $(FUZZ_CC) >/dev/null && echo yes)

@@ -60,7 +60,7 @@ def test_default_pair_end_to_end():
                  "original_1.png", "composite.png")
         for f in files:
             assert os.path.getsize(os.path.join(out, name, f)) > 0, (name, f)
-    info = dict(l.split("=", 1) for l in open(os.path.join(out, "algo_info.txt")).read().split("\n") if l)
+    info = epirect.parse_kv(open(os.path.join(out, "algo_info.txt")).read())
     assert info["loop_zhang_status"] == "ok" and int(info["inliers"]) == s["inliers"]
     # the disparity of each homography method: a preview and its figures, or
     # the reason why not (and IPOL's gallery condition says which)

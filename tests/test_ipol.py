@@ -45,7 +45,7 @@ def read_info(work):
     p = os.path.join(work, "algo_info.txt")
     if not os.path.exists(p):
         return {}
-    return dict(line.split("=", 1) for line in open(p).read().splitlines() if "=" in line)
+    return kv(open(p).read())
 
 
 def replay(inputs, overrides=None, docker=False):

@@ -9,6 +9,7 @@ unwritable output, a pair that cannot be matched) writes nothing and leaves
 every existing file as it was."""
 import filecmp
 import os
+import re
 import shutil
 
 from testlib import DEMO_DATA, assert_error, kv, run, shared, tmpdir
@@ -83,7 +84,7 @@ def test_every_method():
     f = lambda n: os.path.join(d, n)  # noqa: E731
     p = run("rectify_pair", "--method", "all", "--composite", f("pair.png"), *BOOKS,
             f("rect.txt"), f("r0.png"), f("r1.png"), check=0)
-    methods = [l.split("=", 1)[1] for l in p.stdout.splitlines() if l.startswith("method=")]
+    methods = re.findall(r"^method=(.*)$", p.stdout, re.M)  # one section per method
     assert methods == ["hartley", "loop_zhang", "gluckman", "quasi_euclidean"], methods
     assert "method_error=" not in p.stdout, p.stdout
     for m in methods:

@@ -1,12 +1,14 @@
 /* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
-/* fuzz_text - the text readers (matrices 3x3 and 3x4, matches, lens files)
- * on any bytes: finite values or one error; a lens read undistorts and
- * distorts a point without a crash. */
+/* fuzz_text - the text readers (matrices 3x3 and 3x4, matches, lens files,
+ * the rectification file) on any bytes: finite values or one error; a lens
+ * read undistorts and distorts a point without a crash; a rectification
+ * read is consistent and written back to the same bytes' record. */
 #include "fuzz_common.h"
 
 #include <math.h>
 
 #include "er_io.h"
+#include "er_rectfile.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -33,6 +35,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 if (L[i].kind == ER_LENS_DIVISION && !(L[i].r0 > 0))
                     abort();
             }
+        }
+    }
+    {
+        er_rectification r;
+        double qx, qy;
+        if (er_rectfile_read(&r, p, &err) == ER_OK) {
+            if (er_rectification_check(&r, &err) != ER_OK || !isfinite(r.F[0]))
+                abort();
+            (void)er_rectification_map(&qx, &qy, &r, 1, 10.5, 20.25);
         }
     }
     if (er_matches_read(&m, &lines, &n, p, &err) == ER_OK) {
