@@ -179,6 +179,9 @@ int main(void)
             {"image0_H", "image0_H=1 0 0 0 1 0 0 0 0", "invertible", "singular H"},
             {"image1_H", "image1_H=none", "both be 'none'", "one H none"},
             {"image0_lens", "image0_lens=division nan 1 2 3", "image0_lens", "NaN lens"},
+            {"image0_lens", "image0_lens=division -9.99 319.5 239.5 400", "pole",
+             "a lens whose pole is inside the image"},
+            {"image0_lens", "image0_lens=division 0 1 2 1e-300", "r0 at least", "r0 tiny"},
             {"framing", "framing=cropped", "framing", "unknown framing"},
             {"F", "F 1 2 3", "key=value", "no '='"}};
         size_t i;

@@ -459,3 +459,67 @@ def test_a_fifo_is_refused_not_waited_on():
         assert "not a regular file" in p.stderr and p.stderr.count("\n") == 1, (c, p.stderr)
     assert sorted(os.listdir(d)) == ["H.txt", "f.jpg", "f.png", "f.txt", "f.yml"]
     shutil.rmtree(d)
+
+
+def test_calibration_files_bounded_before_opencv_parses_them():
+    """OpenCV's FileStorage recurses without a bound and inflates .gz without
+    one: nested YAML, JSON and XML (100-210 KB that overflowed its stack), a
+    compressed file and an oversized one are refused with one line, at once;
+    the rig's real files still read (tests/test_rectify_calibrated.py)."""
+    import gzip
+    d = tmpdir()
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    files = {
+        "deep.yml": "%YAML:1.0\n---\nM1: " + "[" * 50000 + "\n",
+        "deep_json.yml": '{"M1": ' + "[" * 50000 + "\n",  # JSON by its content
+        "deep.xml": '<?xml version="1.0"?>\n<opencv_storage>' + "<a>" * 30000 + "\n",
+        "dashes.yml": "%YAML:1.0\n---\nM1:\n  " + "- " * 30000 + "1\n",
+        "big.yml": "%YAML:1.0\n---\n" + "# padding\n" * 200000,
+    }
+    for n, text in files.items():
+        with open(f(n), "w") as fh:
+            fh.write(text)
+    with gzip.open(f("c.yml.gz"), "wb") as fh:
+        fh.write(b"%YAML:1.0\n---\n" + b" " * 10000000)
+    cb = os.path.join(DEMO_DATA, "chessboard")
+    ims = [os.path.join(cb, "left01.png"), os.path.join(cb, "right01.png")]
+    for n, part in (("deep.yml", "nested"), ("deep_json.yml", "nested"), ("deep.xml", "nested"),
+                    ("dashes.yml", "nested"), ("big.yml", "more than a calibration file"),
+                    ("c.yml.gz", "compressed")):
+        p = epirect.spawn([os.path.join(BIN, "rectify_calibrated"), *ims, f(n), f(n), f("H0.txt"),
+                           f("H1.txt")], timeout=30)
+        assert p.returncode == 1, (n, p.returncode, p.stderr[-300:])
+        assert part in p.stderr and p.stderr.count("\n") == 1, (n, p.stderr)
+    assert not os.path.exists(f("H0.txt"))
+    shutil.rmtree(d)
+
+
+def test_python_readers_and_wrapper_bounded():
+    """The wrapper's readers take regular files of bounded size and a PNG
+    inflated no further than its header declares; a list value cannot carry
+    another option into a command line."""
+    def refused(fn, *args, **kw):
+        try:
+            fn(*args, **kw)
+        except ValueError as e:
+            return str(e)
+        raise AssertionError("%s%r accepted" % (fn.__name__, args))
+
+    assert "regular file" in refused(epirect.read_matches, "/dev/zero")
+    assert "regular file" in refused(epirect.read_matrix, "/dev/zero")
+    d = tmpdir()
+    bomb = os.path.join(d, "bomb.png")
+    raw = zlib.compress(b"\x00" * 60000000, 9)  # 60 MB of rows for a 100 x 100 image
+    ihdr = struct.pack(">IIBBBBB", 100, 100, 8, 0, 0, 0, 0)
+    with open(bomb, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + epirect.png_chunk(b"IHDR", ihdr) +
+                epirect.png_chunk(b"IDAT", raw) + epirect.png_chunk(b"IEND", b""))
+    t0 = time.time()
+    w, h, c, px = epirect.read_png(bomb)
+    assert (w, h, c, len(px)) == (100, 100, 1, 10000) and time.time() - t0 < 5
+    t = epirect.Tools()
+    msg = refused(t.sift_match, LEFT, RIGHT, os.path.join(d, "m.txt"),
+                  ratio=["0.8", "--max-pixels", "1000"])
+    assert "takes 1 value" in msg, msg
+    assert not os.path.exists(os.path.join(d, "m.txt"))
+    shutil.rmtree(d)

@@ -3,6 +3,8 @@
 FORMATS): key=value output, matrices, matches, the PNG header; a small PNG
 reader and writer and the homography of a point, for the tests and the
 scripts."""
+import io
+import os
 import struct
 import zlib
 
@@ -46,10 +48,30 @@ def floats(value):
     return [float(v) for v in value.split()]
 
 
+# The largest input these readers take (the executables' ER_TEXT_MAX_BYTES,
+# and ER_IMAGE_MAX_PIXELS for a PNG): a device or a bomb is refused, not read
+# until the memory runs out.
+TEXT_MAX_BYTES = 256 << 20
+IMAGE_MAX_PIXELS = 100000000
+
+
+def _regular(path, limit):
+    """path opened for reading when it is a regular file of at most limit
+    bytes (O_NONBLOCK: a FIFO is refused, not waited on); ValueError."""
+    import stat
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    st = os.fstat(fd)
+    if not stat.S_ISREG(st.st_mode) or st.st_size > limit:
+        os.close(fd)
+        raise ValueError("%s: not a regular file of at most %d MB" % (path, limit >> 20))
+    os.set_blocking(fd, True)
+    return os.fdopen(fd, "rb")
+
+
 def read_matrix(path):
     """A matrix file (plain or bracket form) as a list of rows of floats."""
     rows = []
-    with open(path) as f:
+    with _regular(path, TEXT_MAX_BYTES) as fb, io.TextIOWrapper(fb) as f:
         for line in f:
             line = line.split("#")[0].replace("[", " ").replace("]", " ").replace(",", " ")
             for part in line.split(";"):
@@ -62,7 +84,7 @@ def read_matrix(path):
 def read_matches(path):
     """A match file as a list of (x0, y0, x1, y1)."""
     out = []
-    with open(path) as f:
+    with _regular(path, TEXT_MAX_BYTES) as fb, io.TextIOWrapper(fb) as f:
         for line in f:
             vals = line.split("#")[0].split()
             if vals:
@@ -89,7 +111,7 @@ def read_png(path):
     """Decode an 8- or 16-bit grey or RGB non-interlaced PNG (what the
     project writes): returns (w, h, c, samples), a bytearray for 8 bits, a
     list of ints for 16."""
-    with open(path, "rb") as f:
+    with _regular(path, TEXT_MAX_BYTES) as f:
         data = f.read()
     assert data[:8] == b"\x89PNG\r\n\x1a\n", path
     pos, idat = 8, b""
@@ -105,7 +127,10 @@ def read_png(path):
         pos += 12 + n
     c = 1 if ctype == 0 else 3
     bpp = c * depth // 8
-    raw = zlib.decompress(idat)
+    if w * h > IMAGE_MAX_PIXELS:
+        raise ValueError("%s: %dx%d is more than %d pixels" % (path, w, h, IMAGE_MAX_PIXELS))
+    need = h * (w * bpp + 1)  # a bomb inflates beyond what its header declares: cut there
+    raw = zlib.decompressobj().decompress(idat, need)
     stride = w * bpp
     out = bytearray(h * stride)
     prev = bytearray(stride)

@@ -219,8 +219,14 @@ class Tools:
                     raise ValueError("--%s of %s is a flag" % (name, program))
                 args.append("--" + name)
             else:
+                vals = list(value) if isinstance(value, (list, tuple)) else [value]
+                want = 2 if kind == "int2" else 1
+                if len(vals) != want or any(str(v).startswith("--") for v in vals):
+                    # a list must not carry other options in: ["0.8", "--max-pixels", "9"]
+                    raise ValueError("--%s of %s takes %d value%s, not %r" % (
+                        name, program, want, "s" if want > 1 else "", value))
                 args.append("--" + name)
-                args.extend(value if isinstance(value, (list, tuple)) else [value])
+                args.extend(vals)
         return self.run(program, *(args + ["--"] + [f for f in files if f is not None]))
 
     def sift_match(self, im0, im1, matches, **options):

@@ -72,6 +72,7 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
     unsigned char *rgb = NULL;
     int k, n = 0, w, h, dmin, dmax, r = ER_ERR;
     const int *rect_size = o->rect_size;
+    int canvas[2] = {0, 0}; /* the rectification file's, when it gives the size */
     memset(&dense, 0, sizeof dense);
     long i;
     int size0[2], size1[2], have_lens = o->lens != NULL;
@@ -100,8 +101,11 @@ static int run(char **pos, int npos, void *ctx, er_error *err)
             memcpy(size0, rf.size[0], sizeof size0);
         if (size1[0] == 0)
             memcpy(size1, rf.size[1], sizeof size1);
-        if (o->rect_size[0] == 0)
-            rect_size = rf.canvas[0];
+        if (o->rect_size[0] == 0) { /* (copied: rf ends with this block) */
+            canvas[0] = rf.canvas[0][0];
+            canvas[1] = rf.canvas[0][1];
+            rect_size = canvas;
+        }
     } else if (er_matrix_read(H0, 3, 3, pos[2], err) != ER_OK ||
                er_matrix_read(H1, 3, 3, pos[3], err) != ER_OK ||
                (o->lens && er_lens_read(L, o->lens, err) != ER_OK))

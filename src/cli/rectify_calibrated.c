@@ -47,7 +47,7 @@ static int is_opencv_file(const char *path)
             return 1;
     }
     /* or by its first bytes, whatever its name (IPOL names uploads input_k.txt) */
-    f = fopen(path, "rb");
+    f = er_open_regular(path, NULL); /* (a FIFO: not waited on; refused when read) */
     if (!f)
         return 0;
     k = fread(head, 1, sizeof head - 1, f);

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_calib_file.h - a stereo calibration as OpenCV writes it, read by
- * OpenCV's own cv::FileStorage (YAML or XML, gzipped or not): the files of
+ * OpenCV's own cv::FileStorage (YAML or XML, not compressed): the files of
  * its stereo_calib sample, intrinsics.yml (M1 D1 M2 D2: camera matrices and
  * distortion coefficients) and extrinsics.yml (R T: the pose of camera 1 in
  * camera 0's frame, X1 = R X0 + T; the rest, R1 R2 P1 P2 Q, optional and
@@ -16,6 +16,12 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* The bounds on a calibration file, checked before OpenCV parses it (its
+ * parsers recurse without a bound): OpenCV's stereo_calib writes about 1 KB
+ * nested 2 deep. */
+#define ER_CALIB_MAX_BYTES (1L << 20)
+#define ER_CALIB_MAX_NESTING 64
 
 typedef struct {
     double M[2][9];                  /* camera matrices, row-major */

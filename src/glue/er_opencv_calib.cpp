@@ -6,7 +6,10 @@ extern "C" {
 #include "er_io.h" /* (no C++ guard in the io layer) */
 }
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
+#include <string>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -70,15 +73,82 @@ static void read_size(int *size, const cv::FileStorage &fs)
     }
 }
 
+/* The deepest nesting of a calibration file's text: flow collections ([ {)
+ * outside quoted strings, XML elements, YAML sequences opened on one line
+ * ("- - - x") - what OpenCV's recursive parsers would descend into. */
+static long nesting(const char *s)
+{
+    long depth = 0, best = 0, dashes = 0;
+    char quote = 0;
+    int line_start = 1;
+    for (const char *p = s; *p; p++) {
+        char c = *p;
+        if (c == '\n') { /* (a quote ends with its line: a comment's apostrophe) */
+            line_start = 1;
+            dashes = 0;
+            quote = 0;
+            continue;
+        }
+        if (quote) {
+            if (c == '\\' && p[1] && p[1] != '\n')
+                p++;
+            else if (c == quote)
+                quote = 0;
+            continue;
+        }
+        if (c == '#') { /* a YAML comment, to the end of its line */
+            while (p[1] && p[1] != '\n')
+                p++;
+            continue;
+        }
+        if (line_start && c == '-' && (p[1] == ' ' || p[1] == '\t')) {
+            best = std::max(best, ++dashes);
+            p++;
+            continue;
+        }
+        if (c != ' ' && c != '\t')
+            line_start = 0;
+        if (c == '"' || c == '\'')
+            quote = c;
+        else if (c == '[' || c == '{')
+            best = std::max(best, ++depth);
+        else if (c == ']' || c == '}')
+            depth = depth > 0 ? depth - 1 : 0;
+        else if (c == '<' && p[1] == '/')
+            depth = depth > 0 ? depth - 1 : 0;
+        else if (c == '<' && p[1] != '?' && p[1] != '!')
+            best = std::max(best, ++depth);
+        else if (c == '/' && p[1] == '>')
+            depth = depth > 0 ? depth - 1 : 0;
+    }
+    return best;
+}
+
+/* A calibration file read whole (a regular text file of at most
+ * ER_CALIB_MAX_BYTES, not compressed, nested at most ER_CALIB_MAX_NESTING
+ * deep), then given to cv::FileStorage from memory: OpenCV's parsers recurse
+ * without a bound (a 100 KB file of nested '[' overflows the stack) and
+ * inflate .gz without one. */
 static int open_fs(cv::FileStorage &fs, const char *path, er_error *err)
 {
-    std::FILE *f = er_open_regular(path, err); // a FIFO or a device: refused, not waited on
-    if (!f)
+    size_t n = std::strlen(path), len = 0;
+    if (n > 3 && std::strcmp(path + n - 3, ".gz") == 0)
+        return er_fail(err, ER_ERR, "%s: compressed calibration files are not read "
+                       "(decompress it first)", path);
+    char *text = er_read_file(path, &len, err);
+    if (!text)
         return err ? err->code : ER_ERR_IO;
-    std::fclose(f);
-    if (!fs.open(path, cv::FileStorage::READ))
-        return er_fail(err, ER_ERR, "%s: not an OpenCV calibration file (YAML or XML)", path);
-    return ER_OK;
+    int r = ER_OK;
+    if (len > ER_CALIB_MAX_BYTES)
+        r = er_fail(err, ER_ERR, "%s: %lu bytes, more than a calibration file (at most %ld)",
+                    path, (unsigned long)len, (long)ER_CALIB_MAX_BYTES);
+    else if (nesting(text) > ER_CALIB_MAX_NESTING)
+        r = er_fail(err, ER_ERR, "%s: nested more than %d levels deep: not a calibration file",
+                    path, ER_CALIB_MAX_NESTING);
+    else if (!fs.open(std::string(text, len), cv::FileStorage::READ | cv::FileStorage::MEMORY))
+        r = er_fail(err, ER_ERR, "%s: not an OpenCV calibration file (YAML or XML)", path);
+    std::free(text);
+    return r;
 }
 
 extern "C" int er_calib_read(er_stereo_calib *c, const char *intrinsics,

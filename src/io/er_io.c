@@ -515,10 +515,18 @@ int er_lens_parse(er_lens *L, const char *line, er_error *err)
                &extra) != 5 || strcmp(word, "division") != 0)
         return er_fail(err, ER_ERR, "expected 'division lambda cx cy r0' or 'opencv "
                        "fx fy cx cy n k1 ... kn'");
-    if (!(isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]) && v[3] > 0 &&
+    if (!(isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]) && v[3] >= 1 &&
           isfinite(v[3]) && fabs(v[0]) < 10))
         return er_fail(err, ER_ERR, "lambda must be finite (|lambda| < 10), the centre "
-                       "finite and r0 positive");
+                       "finite and r0 at least 1 px");
+    {   /* the undistortion u = c + (x - c) / (1 + lambda r^2) has a pole where
+         * 1 + lambda r^2 = 0: none may lie inside the image, whose corners are
+         * at most |c| + 1/2 away from the centre c (the image centre) */
+        const double rx = fabs(v[1]) + 0.5, ry = fabs(v[2]) + 0.5;
+        if (!(1 + v[0] * (rx * rx + ry * ry) / (v[3] * v[3]) > 0))
+            return er_fail(err, ER_ERR, "lambda %g puts a pole of the lens inside the image "
+                           "(1 + lambda r^2 = 0 at r < %g px)", v[0], hypot(rx, ry));
+    }
     memset(L, 0, sizeof *L);
     L->kind = ER_LENS_DIVISION;
     L->lambda = v[0];
