@@ -230,11 +230,14 @@ def clean_previous_run(out, keep, images=()):
         else:
             raise DemoFailure("The output folder %s already holds %s, which the demo did not "
                               "write: give an empty or new folder." % (out, n))
-    for n in os.listdir(out):  # an earlier run killed while it copied the inputs
-        p = os.path.join(out, n)
-        if (n.startswith(".input_") and n.endswith(".tmp.png") and os.path.isfile(p) and
-                not os.path.islink(p)):
-            os.remove(p)
+    for base in [out] + [os.path.join(out, m) for m in ALL_METHODS]:
+        # what an earlier run killed while it wrote left behind: its staged files
+        for n in os.listdir(base) if os.path.isdir(base) and not os.path.islink(base) else []:
+            p = os.path.join(base, n)
+            if ((n.startswith(".input_") and n.endswith(".tmp.png")) or
+                    (n.startswith(STAGED[0]) and n.endswith(STAGED[1]))) and \
+                    os.path.isfile(p) and not os.path.islink(p):
+                os.remove(p)
     for m in ALL_METHODS:
         d = os.path.join(out, m)
         if os.path.isdir(d) and not os.path.islink(d) and not os.listdir(d):
@@ -486,7 +489,7 @@ def display_copies(t, prog, out, summary):
         src, dst = (os.path.join(out, "input_%d%s.png" % (k, x)) for x in ("", "_preview"))
         im = summary["image%d" % k]
         if im["w"] * im["h"] <= SOURCE_MAX_PIXELS:
-            shutil.copyfile(src, dst)
+            copy_atomic(src, dst)
         else:
             prog.step("to_png %d (display copy)" % k, t.to_png, src, dst,
                       max_pixels=SOURCE_MAX_PIXELS, compression=1)
@@ -512,7 +515,7 @@ def write_full_size(t, prog, out, name, entry):
         return
     for side in (0, 1):
         if plan["same"]:
-            shutil.copyfile(f("preview_%d.png" % side), f("rectified_%d.png" % side))
+            copy_atomic(f("preview_%d.png" % side), f("rectified_%d.png" % side))
             continue
         prog.step("  %s: warp_epipolar %d (full size)" % (name, side), t.warp_epipolar,
                   os.path.join(out, "input_%d.png" % side), f("rect.txt"),
@@ -660,12 +663,41 @@ def json_safe(v):
     return v
 
 
+# The demo's own temporary files in --out: a name of its own (mkstemp,
+# O_EXCL: never a file or a link already there), renamed onto the target
+# when whole; the next run removes those a killed run left behind
+STAGED = (".run_demo.", ".tmp")
+
+
+def write_atomic(path, fill):
+    """The file at path written whole or not at all: fill(binary file) writes
+    a staged copy beside it, renamed over path when it succeeded (a full disk
+    leaves the previous file as it was, not a truncated one); never through
+    a symbolic link (the rename replaces a link, it does not follow it)."""
+    d, name = os.path.split(path)
+    fd, tmp = tempfile.mkstemp(prefix=STAGED[0] + name + ".", suffix=STAGED[1], dir=d or ".")
+    try:
+        mask = os.umask(0)
+        os.umask(mask)
+        os.fchmod(fd, 0o666 & ~mask)
+        with os.fdopen(fd, "wb") as fh:
+            fill(fh)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.lexists(tmp):
+            os.remove(tmp)
+        raise
+
+
 def write_text(path, text):
-    """text into path, never through a symbolic link (O_NOFOLLOW)."""
-    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | getattr(os, "O_NOFOLLOW", 0),
-                 0o666)
-    with os.fdopen(fd, "w", encoding="utf-8") as fh:
-        fh.write(text)
+    """text into path, atomically (write_atomic)."""
+    write_atomic(path, lambda fh: fh.write(text.encode("utf-8")))
+
+
+def copy_atomic(src, dst):
+    """src copied to dst, atomically (write_atomic)."""
+    with open(src, "rb") as fi:
+        write_atomic(dst, lambda fo: shutil.copyfileobj(fi, fo))
 
 
 def stop_on_signals(t):
@@ -847,6 +879,10 @@ def main(argv=None):
         lock = lock_folder(out)  # held until the process ends
         clean_previous_run(out, [a.im0, a.im1] + list(a.cameras or []) +
                            list(a.cameras_if_present or []), images=(a.im0, a.im1))
+        # from here on every demo name in the folder is this run's: said before
+        # the first is written, so that a run killed (SIGKILL) before its end
+        # leaves no file the next run would refuse as the user's
+        write_text(os.path.join(out, MANIFEST), json.dumps(demo_names()) + "\n")
     except OSError as e:
         print("run_demo: cannot use the output folder %r: %s" % (out, e.strerror),
               file=sys.stderr)
@@ -857,7 +893,13 @@ def main(argv=None):
     try:
         return run_and_record(a, out, since)
     except Stopped as e:  # its executables are ended: nothing runs after the demo
-        print("run_demo: stopped by %s" % signal.Signals(e.signum).name, file=sys.stderr)
+        name = signal.Signals(e.signum).name
+        print("run_demo: stopped by %s" % name, file=sys.stderr)
+        try:  # the folder says it too: its results are those of a cut run
+            write_text(os.path.join(out, "demo_failure.txt"), "The run was stopped by %s "
+                       "before it finished: the results in this folder are incomplete.\n" % name)
+        except OSError:
+            pass
         return 128 + e.signum
     finally:
         try:

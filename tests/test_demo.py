@@ -544,3 +544,40 @@ def test_swapped_copies_lock_and_signals():
             alive.append(cmd)
     assert not alive, alive
     shutil.rmtree(d)
+
+
+def test_killed_runs_then_a_rerun():
+    """SIGKILL at several moments of a run (nothing of the demo's own can
+    react), then a run into the same folder: it succeeds, no executable of
+    the killed run outlives it (ER_DIE_WITH_PARENT), and the user's own file
+    in the folder is untouched."""
+    import signal
+    import time
+    d = tmpdir()
+    out = os.path.join(d, "k")
+    os.mkdir(out)
+    mine = os.path.join(out, "notes.txt")
+    with open(mine, "w") as f:
+        f.write("mine\n")
+    for delay in (0.05, 0.3, 0.6, 1.0):
+        q = epirect.start([sys.executable, DEMO, LEFT, RIGHT, "--out", out])
+        time.sleep(delay)
+        q.send_signal(signal.SIGKILL)
+        q.communicate(timeout=60)
+        time.sleep(0.3)  # the children's SIGTERM
+        alive = []
+        for pid in os.listdir("/proc"):
+            try:
+                cmd = open("/proc/%s/cmdline" % pid, "rb").read().decode(errors="replace")
+            except OSError:
+                continue
+            if out in cmd:
+                alive.append(cmd)
+        assert not alive, (delay, alive)
+    p = demo(LEFT, RIGHT, "--out", out, "--method", "hartley")
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert open(mine).read() == "mine\n"
+    s = json.load(open(os.path.join(out, "summary.json")))
+    assert s["methods"]["hartley"]["status"] == "ok"
+    assert not [n for n in os.listdir(out) if n.endswith(".tmp") or ".tmp" in n], os.listdir(out)
+    shutil.rmtree(d)

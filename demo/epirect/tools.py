@@ -177,8 +177,9 @@ class Tools:
             if self._stopped is not None:
                 raise ToolError(program, -self._stopped, "%s: not started, the run was "
                                 "stopped by a signal" % program)
-        try:
-            p = spawn([exe] + list(args), started=started)
+        try:  # (ER_DIE_WITH_PARENT: the program ends if this process is killed)
+            p = spawn([exe] + list(args), started=started,
+                      env=dict(os.environ, ER_DIE_WITH_PARENT="1"))
         finally:
             with self._lock:
                 self._running = {q for q in self._running if q.returncode is None}

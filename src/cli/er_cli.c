@@ -1,12 +1,18 @@
 /* SPDX-License-Identifier: BSD-2-Clause (see LICENSE) */
 /* er_cli.c - see er_cli.h */
+#define _POSIX_C_SOURCE 200809L /* getppid */
 #include "er_cli.h"
 #include "er_outputs.h"
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 
 static int parse_int(int *out, const char *s, const er_opt *o, er_error *err)
 {
@@ -255,6 +261,21 @@ static void file_args(const er_cli *cli, char **pos, int npos, const char **in, 
     }
 }
 
+/* With ER_DIE_WITH_PARENT=1 in the environment (the demo's executables),
+ * the program gets SIGTERM when its parent dies (Linux): a demo killed by
+ * SIGKILL leaves no executable writing into its folder. */
+static void die_with_parent(void)
+{
+#ifdef __linux__
+    const char *v = getenv("ER_DIE_WITH_PARENT");
+    if (v && strcmp(v, "1") == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() == 1) /* the parent died before: now adopted by init */
+            raise(SIGTERM);
+    }
+#endif
+}
+
 int er_cli_run(const er_cli *cli, int argc, char **argv, er_cli_body body, void *ctx)
 {
     er_error err;
@@ -273,6 +294,7 @@ int er_cli_run(const er_cli *cli, int argc, char **argv, er_cli_body body, void 
     }
     er_error_clear(&err);
     er_cleanup_install();
+    die_with_parent();
     file_args(cli, pos, npos, in, &ni, out, &no);
     for (k = 0; k < no; k++)
         outname[k] = tmp[k] = *out[k];
