@@ -24,7 +24,7 @@ set -eu
 PKGS="gcc g++ make pkg-config libpng-dev libopencv-features2d-dev libopencv-imgcodecs-dev libopencv-calib3d-dev libceres-dev python3"
 for a in "$@"; do
     case "$a" in
-        --test) PKGS="$PKGS chromium python3-matplotlib python3-opencv" ;;
+        --test) PKGS="$PKGS chromium python3-matplotlib python3-opencv python3-venv python3-wheel" ;;
         --fuzz) PKGS="$PKGS clang-14 libclang-rt-14-dev" ;;
         *) echo "usage: scripts/install_deps.sh [--test] [--fuzz]" >&2; exit 2 ;;
     esac

@@ -36,9 +36,10 @@ def main():
         status = run_all(sys.argv[1:])
     finally:
         shutil.rmtree(root, ignore_errors=True)
-    # what the suite's own programs would leave if they ignored TMPDIR (other
-    # processes of the machine may create files there meanwhile: not counted)
-    own = ("er_", "test_", "tmp", ".org.chromium", "demo")
+    # what the suite's own programs would leave if they ignored TMPDIR, by the
+    # prefixes they use (other processes of the machine may create files there
+    # meanwhile - Python's own "tmp..." names among them: not counted)
+    own = ("er_", "test_", ".org.chromium", "demo")
     # (er_suite_*, er_fuzz_*: the root of another run of this suite, the
     # file of a running fuzzer - each removes its own)
     left = sorted(n for n in set(os.listdir(system_tmp)) - before

@@ -125,7 +125,8 @@ def test_top_level_and_readme():
         raise Skip("not a git checkout")
     top = {f.split("/")[0] for f in p.stdout.split()}
     allowed = {"Makefile", "src", "demo", "scripts", "tests", "ipol_description.json",
-               "README.txt", ".ci", ".ipol", "LICENSE", ".gitignore", ".dockerignore"}
+               "README.txt", ".ci", ".ipol", "LICENSE", ".gitignore", ".dockerignore",
+               "pyproject.toml"}
     assert top <= allowed, sorted(top - allowed)
     text = open(os.path.join(ROOT, "README.txt")).read()
     assert text.count("\n") <= 300, text.count("\n")

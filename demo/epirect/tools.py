@@ -27,11 +27,16 @@ ROOT = os.path.dirname(PACKAGE_PARENT)
 
 
 def default_bin_dir():
-    """bin/ of the repository; or, when the package was installed beside the
-    executables (IPOL's flat bin/ folder, the Docker image), that folder;
-    $ER_BIN when set (the test suite on another build)."""
+    """$ER_BIN when set (the test suite on another build); the package's own
+    bin/ when pip installed it (pyproject.toml: the executables inside the
+    package); the folder the package sits in when it holds the executables
+    (IPOL's flat bin/ folder, the Docker image); else bin/ of the repository."""
     if os.environ.get("ER_BIN"):
         return os.environ["ER_BIN"]
+    here = os.path.dirname(os.path.abspath(__file__))
+    if os.path.exists(os.path.join(here, "bin", "sift_match")) and not os.path.exists(
+            os.path.join(ROOT, "bin", "sift_match")):
+        return os.path.join(here, "bin")
     if os.path.exists(os.path.join(PACKAGE_PARENT, "sift_match")):
         return PACKAGE_PARENT
     return os.path.join(ROOT, "bin")
