@@ -523,3 +523,34 @@ def test_python_readers_and_wrapper_bounded():
     assert "takes 1 value" in msg, msg
     assert not os.path.exists(os.path.join(d, "m.txt"))
     shutil.rmtree(d)
+
+
+def test_dense_matcher_bounded_before_it_allocates():
+    """disparity on a 20000 x 100 strip with inliers 4283 px apart either way
+    (18 KB PNGs and a 94-byte file once took 3.5 GB and 67 s, and aborted
+    under a 2 GB cap): refused at once with its memory, under a 2 GB cap."""
+    d = tmpdir()
+    f = lambda n: os.path.join(d, n)  # noqa: E731
+    w, h = 20000, 100
+    row = bytes((x * 7) % 251 for x in range(w))
+    raw = b"".join(b"\x00" + row for _ in range(h))
+    ihdr = struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)
+    for k in (0, 1):
+        with open(f("s%d.png" % k), "wb") as fh:
+            fh.write(b"\x89PNG\r\n\x1a\n" + epirect.png_chunk(b"IHDR", ihdr) +
+                     epirect.png_chunk(b"IDAT", zlib.compress(raw, 9)) +
+                     epirect.png_chunk(b"IEND", b""))
+        with open(f("H%d.txt" % k), "w") as fh:
+            fh.write("1 0 0\n0 1 0\n0 0 1\n")
+    with open(f("i.txt"), "w") as fh:
+        fh.write("100 50 4383 50\n5000 50 717 50\n")
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
+    t0 = time.time()
+    p = epirect.spawn([os.path.join(BIN, "disparity"), f("s0.png"), f("s1.png"), f("H0.txt"),
+                       f("H1.txt"), f("i.txt"), f("d.png")], timeout=60, preexec_fn=limit)
+    assert p.returncode == 1 and "would need about" in p.stderr, (p.returncode, p.stderr)
+    assert p.stderr.count("\n") == 1 and time.time() - t0 < 20
+    assert not os.path.exists(f("d.png"))
+    shutil.rmtree(d)

@@ -238,6 +238,11 @@ int er_dense_disparity(er_dense *out, er_image **g0, er_image **g1, const double
     }
     if (er_disparity_search(&out->dmin, &out->dmax, range, out->s, w, err) != ER_OK)
         return ER_ERR;
+    if ((double)w * (out->dmax - out->dmin + 1) > ER_DENSE_MAX_COST)
+        return er_fail(err, ER_ERR, "a dense matcher on %dx%d pixels over %d disparities would "
+                       "need about %.1f GB (its cost grows with width x disparities): reduce "
+                       "the images (--max-pixels)", w, h, out->dmax - out->dmin + 1,
+                       (double)w * (out->dmax - out->dmin + 1) * ER_DENSE_BYTES_PER_COST / 1e9);
     if (!(out->d = malloc((size_t)w * h * sizeof *out->d)))
         return er_fail(err, ER_ERR_ALLOC, "out of memory (%dx%d disparities)", w, h);
     out->w = w;

@@ -106,6 +106,15 @@ long er_disparity_flow(float *uv, const float *disp, int W, int H,
 typedef int (*er_dense_fn)(float *d, const er_image *g0, const er_image *g1, int dmin,
                            int dmax, const void *ctx, er_error *err);
 
+/* The matcher's memory grows with the matched width times the disparities
+ * searched (OpenCV's semi-global matcher keeps a row of costs per path for
+ * each: measured 3.5 GB for a 20000 px wide strip over 8567 disparities,
+ * about 20 bytes each); above ER_DENSE_MAX_COST (about 1 GB, 50 times the
+ * demo's largest preview over half its width) the pair is refused with that
+ * figure, before the matcher allocates it. */
+#define ER_DENSE_MAX_COST 5e7
+#define ER_DENSE_BYTES_PER_COST 20
+
 typedef struct {
     er_dense_fn match;   /* required */
     const void *ctx;     /* its parameters */
