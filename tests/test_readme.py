@@ -88,6 +88,26 @@ def test_readme_chain_books():
     shutil.rmtree(d)
 
 
+def test_readme_one_process_line():
+    """The paragraph's rectify_pair command, as printed, writes the chain's
+    files byte for byte."""
+    text = open(os.path.join(ROOT, "README.txt")).read()
+    part = text[text.index("A user's chain"):text.index("Each prints its figures")]
+    cmd = re.search(r"`(bin/rectify_pair [^`]*)`", part, re.S).group(1)
+    cmd = re.sub(r"\s+", " ", cmd)
+    d = tmpdir()
+    a, b = os.path.join(d, "chain"), os.path.join(d, "one")
+    for x in (a, b):
+        os.mkdir(x)
+        for n in ("left.png", "right.png"):
+            shutil.copy(os.path.join(DEMO_DATA, "books", n), x)
+    run_chain(a, readme_blocks()[0])
+    run_chain(b, [cmd])
+    for n in ("rect.txt", "rect0.png", "rect1.png", "pair.png"):
+        assert open(os.path.join(a, n), "rb").read() == open(os.path.join(b, n), "rb").read(), n
+    shutil.rmtree(d)
+
+
 def test_readme_chain_with_a_lens():
     g = shared("gt-distorted", "moto_distorted")
     blocks = readme_blocks()
