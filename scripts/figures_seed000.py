@@ -197,7 +197,7 @@ def fig_fundamental(rep, tmp, quick):
 
     rep.h("Extension (not a figure of seed 000): ORSA, recall of the inliers against the outlier ratio")
     ratios = [0, 0.2, 0.4, 0.6, 0.7, 0.8] if not quick else [0, 0.5]
-    recall, fpr = [], []
+    recall, fpr, iters = [], [], []
     im = tmp_png(tmp)
     for r in ratios:
         nin = 150
@@ -206,7 +206,8 @@ def fig_fundamental(rep, tmp, quick):
         np.savetxt(mp, noisy, fmt="%.6f")
         ip = os.path.join(tmp, "syn_inl.txt")
         try:
-            T.orsa_fundamental(im, im, mp, Fp, ip)
+            ko = T.orsa_fundamental(im, im, mp, Fp, ip)
+            iters.append(int(ko["iterations"]))
             kept = np.array(epirect.read_matches(ip))
             lines = [tuple(np.round(v, 6)) for v in noisy]
             keptset = set(tuple(np.round(v, 6)) for v in kept)
@@ -217,8 +218,9 @@ def fig_fundamental(rep, tmp, quick):
         except epirect.ToolError:
             recall.append(0.0)
             fpr.append(0.0)
-    rep.p("150 inliers (noise 0.5 px) and uniformly random outliers; orsa_fundamental with "
-          "its defaults (10000 samples).")
+    rep.p("150 inliers (noise 0.5 px) and uniformly random outliers, one ORSA trial per "
+          "ratio; orsa_fundamental with its defaults (at most 10000 samples; these runs "
+          "stopped after %s)." % ("%d-%d" % (min(iters), max(iters)) if iters else "none"))
     rep.p("")
     rep.p("| outlier ratio | recall of the inliers | outliers kept |")
     rep.p("|---|---|---|")
