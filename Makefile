@@ -94,7 +94,7 @@ HAVE_TEST_DEPS := $(shell command -v chromium >/dev/null && \
 
 .PHONY: all deps test-deps fuzz-deps demo test figures help clean sanitize fuzz $(PROGS)
 
-all: $(PROGS:%=$(BINDIR)/%)
+all: $(PROGS:%=$(BINDIR)/%) $(B)/liber.so
 
 deps:
 ifneq ($(HAVE_DEPS),yes)
@@ -137,6 +137,15 @@ $(B)/glue/er_ceres_%.o: src/glue/er_ceres_%.cpp | deps
 $(B)/liber.a: $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
+
+# The library's shared form, for a foreign caller (Python's ctypes,
+# demo/epirect/capi.py; er_flat.h): the same sources, position-independent
+$(B)/pic/%.o: src/lib/%.c | deps
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -fPIC $(INC_LIB) -c $< -o $@
+$(B)/pic/er_warp.o $(B)/pic/er_warp_levels.o $(B)/pic/er_subpixel.o: CFLAGS += -O3
+$(B)/liber.so: $(LIB_SRC:%.c=$(B)/pic/%.o)
+	$(CC) $(LDFLAGS) -shared $^ -lm -pthread -o $@
 
 $(B)/liberio.a: $(IO_OBJ)
 	rm -f $@

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: BSD-2-Clause (see LICENSE)
 """The PEP 517 build backend of pyproject.toml: setuptools' own, after `make`
-has built the executables and they are copied into the package
-(demo/epirect/bin/, ignored by git), so that the wheel carries them."""
+has built the executables and the shared library, copied into the package
+(demo/epirect/bin/, demo/epirect/lib/liber.so; ignored by git), so that the
+wheel carries them."""
 import os
 import shutil
 import sys
@@ -22,6 +23,9 @@ def _executables():
     src, dst = os.path.join(ROOT, "bin"), os.path.join(ROOT, "demo", "epirect", "bin")
     shutil.rmtree(dst, ignore_errors=True)
     shutil.copytree(src, dst)
+    lib = os.path.join(ROOT, "demo", "epirect", "lib")  # the library, for epirect.capi
+    os.makedirs(lib, exist_ok=True)
+    shutil.copy(os.path.join(ROOT, "build", "liber.so"), lib)
 
 
 def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):

@@ -3,7 +3,8 @@
 scripts/epirect_build.py): in a fresh virtualenv, the package imports from
 another folder, finds the executables it carries (epirect/bin/), and its
 wrapper rectifies the books pair with the same H0 as the repository's
-bin/rectify_loop_zhang."""
+bin/rectify_loop_zhang, and so does its in-memory call (epirect.rectify,
+the library pip put inside it)."""
 import os
 import shutil
 import sys
@@ -19,6 +20,12 @@ t = epirect.Tools()
 assert t.bin_dir.startswith(os.path.dirname(epirect.__file__)), t.bin_dir
 l, r, F, inl, out = sys.argv[1:6]
 t.rectify("loop_zhang", l, r, F, inl, out + "/H0.txt", out + "/H1.txt")
+# the library in memory, the package's own liber.so
+assert epirect.capi.library_path().startswith(os.path.dirname(epirect.__file__))
+import numpy as np
+m = np.loadtxt(inl)
+res = epirect.rectify(m[:, :2], m[:, 2:], (612, 459), (612, 459), F=np.loadtxt(F))
+np.savetxt(out + "/H0_mem.txt", res["H0"], fmt="%.17g")
 print(t.bin_dir)
 '''
 
@@ -26,7 +33,7 @@ print(t.bin_dir)
 def test_pip_install_then_import_from_anywhere():
     import importlib.util
     for mod, pkg in (("venv", "python3-venv"), ("setuptools", "python3-setuptools"),
-                     ("wheel", "python3-wheel")):
+                     ("wheel", "python3-wheel"), ("numpy", "python3-numpy")):
         if importlib.util.find_spec(mod) is None:
             raise Skip("needs %s for %s (scripts/install_deps.sh --test)" % (mod, sys.executable))
     d = tmpdir()
@@ -53,4 +60,6 @@ def test_pip_install_then_import_from_anywhere():
     assert p.returncode == 0, p.stderr
     run("rectify_loop_zhang", L, R, f("F.txt"), f("i.txt"), f("H0.txt"), f("H1.txt"), check=0)
     assert open(f("H0.txt")).read() == open(f("pkg/H0.txt")).read()
+    import numpy as np
+    assert np.array_equal(np.loadtxt(f("pkg/H0_mem.txt")), np.loadtxt(f("H0.txt")))
     shutil.rmtree(d)

@@ -17,3 +17,4 @@ from .formats import (apply_h, floats, parse_kv, png_chunk, png_size, read_match
                       read_matrix, read_png, read_rectification, write_png)
 from .tools import (METHODS, ROOT, Completed, Tools, ToolError, default_bin_dir,  # noqa: F401
                     shared_data, spawn, start)
+from .capi import LibraryError, rectify  # noqa: F401,E402  (numpy needed when called)
