@@ -36,6 +36,10 @@ static void bad_matrix(const char *text, int rows, int cols, const char *part)
 int main(void)
 {
     er_error err;
+    /* a message is one line, whatever its parts hold */
+    er_fail(&err, ER_ERR, "OpenCV: %s", "(-215) assertion failed\nin function f\n\n");
+    check(strcmp(err.msg, "OpenCV: (-215) assertion failed in function f") == 0, "'%s'",
+          err.msg);
     double M[12], B[9];
     er_match *m = NULL;
     int *lines = NULL, n = 0, i;

@@ -11,8 +11,18 @@ int er_fail(er_error *err, int code, const char *fmt, ...)
     if (err) {
         va_list ap;
         va_start(ap, fmt);
+        char *c, *end;
         vsnprintf(err->msg, sizeof err->msg, fmt, ap);
         va_end(ap);
+        /* one line, whatever a library's text holds (OpenCV's exceptions end
+         * with a newline): line breaks become spaces, trailing blanks go */
+        for (c = end = err->msg; *c; c++) {
+            if (*c == '\n' || *c == '\r')
+                *c = ' ';
+            if (*c != ' ' && *c != '\t')
+                end = c + 1;
+        }
+        *end = '\0';
         err->code = code;
     }
     return code;

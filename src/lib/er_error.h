@@ -28,7 +28,9 @@ typedef struct {
     char msg[512];
 } er_error;
 
-/* Set code and message (printf format); return code.  err may be NULL. */
+/* Set code and message (printf format) as one line: line breaks become
+ * spaces, trailing blanks are dropped (a library's text may end with a
+ * newline); return code.  err may be NULL. */
 int er_fail(er_error *err, int code, const char *fmt, ...)
 #ifdef __GNUC__
     __attribute__((format(printf, 3, 4)))
