@@ -545,8 +545,9 @@ def test_dense_matcher_bounded_before_it_allocates():
     with open(f("i.txt"), "w") as fh:
         fh.write("100 50 4383 50\n5000 50 717 50\n")
 
-    def limit():
-        resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
+    def limit():  # (AddressSanitizer's shadow memory cannot live under a limit)
+        if "ASAN_OPTIONS" not in os.environ:
+            resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
     t0 = time.time()
     p = epirect.spawn([os.path.join(BIN, "disparity"), f("s0.png"), f("s1.png"), f("H0.txt"),
                        f("H1.txt"), f("i.txt"), f("d.png")], timeout=60, preexec_fn=limit)
