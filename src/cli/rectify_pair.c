@@ -358,6 +358,8 @@ int main(int argc, char **argv)
         PROG, "im0.png im1.png [rect.txt rect0.png rect1.png]",
         "Two images to their rectified pair in one process: SIFT matches, F by ORSA, a "
         "rectifier, the warp (as the chain of single executables).",
+        "  (the uncalibrated homography methods: rectify_calibrated and rectify_polar\n"
+        "  remain their own programs, with cameras and a resampler of their own)\n"
         "  im0.png, im1.png     the pair (any PNG)\n"
         "  rect.txt             output: the rectification file (src/io/er_rectfile.h)\n"
         "  rect0.png, rect1.png output: the rectified images, on the file's canvas\n"
