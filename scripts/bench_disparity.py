@@ -24,7 +24,7 @@ import tempfile
 
 import numpy as np
 
-from benchlib import gt_pairs, timed as run
+from benchlib import FRAME, gt_pairs, timed as run
 import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -122,7 +122,8 @@ def one_pair(folder, name, im0, im1, g, d, f):
                                                  if lens else []),
         im0, im1, f("m.txt"), f("F.txt"), f("i.txt"))
     for meth in METHODS:
-        k, _ = run(os.path.join(BIN, "rectify_" + meth), *(["--lens", lens] if lens else []),
+        k, _ = run(os.path.join(BIN, "rectify_" + meth), "--frame", FRAME,
+                   *(["--lens", lens] if lens else []),
                    im0, im1, f("F.txt"), f("i.txt"), f("H0.txt"), f("H1.txt"))
         evaluate(meth, im0, im1, f("H0.txt"), f("H1.txt"), f("i.txt"),
                  k["output_size"].split(), sizes, g, d, lens)

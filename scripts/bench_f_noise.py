@@ -24,7 +24,7 @@ import tempfile
 
 import numpy as np
 
-from benchlib import gt_pairs, mapped, timed
+from benchlib import FRAME, gt_pairs, mapped, timed
 import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 from epirect import truth  # noqa: E402 (benchlib puts demo/ on the path)
 
@@ -66,7 +66,8 @@ def main():
                 for seed in seeds:
                     k, tf = timed(os.path.join(BIN, "orsa_fundamental"), "--seed", seed, *fopt,
                                   im0, im1, f("m.txt"), f("F.txt"), f("i.txt"))
-                    timed(os.path.join(BIN, "rectify_" + a.method), im0, im1, f("F.txt"),
+                    timed(os.path.join(BIN, "rectify_" + a.method), "--frame", FRAME, im0, im1,
+                          f("F.txt"),
                           f("i.txt"), f("H0.txt"), f("H1.txt"))
                     H0, H1 = np.loadtxt(f("H0.txt")), np.loadtxt(f("H1.txt"))
                     e = rows_errors(H0, H1, g)

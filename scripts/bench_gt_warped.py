@@ -26,7 +26,7 @@ import tempfile
 
 import numpy as np
 
-from benchlib import dense_vertical, epi_rms, run
+from benchlib import FRAME, dense_vertical, epi_rms, run
 import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 from epirect import truth  # noqa: E402 (benchlib puts demo/ on the path)
 
@@ -89,7 +89,7 @@ def main():
                     exe = os.path.join(BIN, "rectify_" + meth)
                     if not os.path.exists(exe):
                         continue
-                    run(exe, im0, im1, F, inl, H0, H1)
+                    run(exe, "--frame", FRAME, im0, im1, F, inl, H0, H1)
                 k = run(os.path.join(BIN, "rectify_metrics"), im0, im1, H0, H1, inl)
                 dv = dense_vertical(np.loadtxt(H0), np.loadtxt(H1), g)
                 dc = dense_vertical(np.loadtxt(H0), np.loadtxt(H1), gc)

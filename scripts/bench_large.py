@@ -26,7 +26,7 @@ import tempfile
 
 import numpy as np
 
-from benchlib import dense_vertical, run
+from benchlib import FRAME, dense_vertical, run
 import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -54,7 +54,7 @@ def measure_sift(im0, im1, g, d, budget):
     if p.returncode != 0:
         return None
     k = run(os.path.join(BIN, "orsa_fundamental"), im0, im1, m, F, inl)
-    run(os.path.join(BIN, "rectify_loop_zhang"), im0, im1, F, inl, H0, H1)
+    run(os.path.join(BIN, "rectify_loop_zhang"), "--frame", FRAME, im0, im1, F, inl, H0, H1)
     dv = dense_vertical(np.loadtxt(H0), np.loadtxt(H1), g)
     return {"matches": sum(1 for _ in open(m)), "inliers": int(k["inliers"]),
             "dense_vertical_px": dv, "sift_s": float(secs), "sift_mb": float(mb)}

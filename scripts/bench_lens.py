@@ -22,7 +22,7 @@ import tempfile
 
 import numpy as np
 
-from benchlib import mapped
+from benchlib import FRAME, mapped
 import epirect  # noqa: E402  (benchlib puts demo/ on the path)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -59,7 +59,8 @@ def ours(im0, im1, g, dist, meth, d):
     lens_opt = ["--lens", f("L.txt")] if dist != "none" else []
     k = run(os.path.join(BIN, "orsa_fundamental"), "--distortion", dist, *lens_opt, im0, im1,
             f("m.txt"), f("F.txt"), f("i.txt"))
-    run(os.path.join(BIN, "rectify_" + meth), *lens_opt, im0, im1, f("F.txt"), f("i.txt"),
+    run(os.path.join(BIN, "rectify_" + meth), "--frame", FRAME, *lens_opt, im0, im1, f("F.txt"),
+        f("i.txt"),
         f("H0.txt"), f("H1.txt"))
     L = lens(f("L.txt")) if dist != "none" else [[0, 0, 0, 1]] * 2
     a = mapped(np.loadtxt(f("H0.txt")), undistort(L[0], g[:, :2]))
@@ -132,7 +133,8 @@ def main():
                                                else "lens estimated (%s)" % dist, r))
             if calib:
                 f = lambda n: os.path.join(d, n)  # noqa: E731
-                run(os.path.join(BIN, "rectify_calibrated"), "--lens", f("CL.txt"), im0, im1,
+                run(os.path.join(BIN, "rectify_calibrated"), "--frame", FRAME, "--lens", f("CL.txt"),
+                    im0, im1,
                     os.path.join(calib, "intrinsics.yml"), os.path.join(calib, "extrinsics.yml"),
                     f("C0.txt"), f("C1.txt"))
                 ours_c = calibrated_rows(g, f("C0.txt"), f("C1.txt"), f("CL.txt"), im0, im1)

@@ -25,7 +25,7 @@ import tempfile
 
 import numpy as np
 
-from bench_lens import BIN, ROOT, calibrated_rows, opencv_calibrated, ours, run
+from bench_lens import BIN, FRAME, ROOT, calibrated_rows, opencv_calibrated, ours, run
 import epirect  # noqa: E402  (bench_lens puts demo/ on the path)
 
 PAIRS = ["01", "02", "03", "04", "05", "06", "07", "08", "09", "11", "12", "13", "14"]
@@ -112,7 +112,8 @@ def main():
             lam = kv["lens_lambda"].split()[0]
             pred = run(os.path.join(BIN, "orsa_fundamental"), ims[0], ims[1], f("m.txt"),
                        f("F.txt"), f("i.txt"))["rows_uncertainty_corner_px"]
-            run(os.path.join(BIN, "rectify_calibrated"), "--lens", f("CL.txt"), ims[0], ims[1],
+            run(os.path.join(BIN, "rectify_calibrated"), "--frame", FRAME, "--lens", f("CL.txt"),
+                ims[0], ims[1],
                 os.path.join(CALIB, "intrinsics.yml"), os.path.join(CALIB, "extrinsics.yml"),
                 f("C0.txt"), f("C1.txt"))
             cal = calibrated_rows(g, f("C0.txt"), f("C1.txt"), f("CL.txt"), ims[0], ims[1])

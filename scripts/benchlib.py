@@ -14,6 +14,13 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
                                 "demo"))
 import epirect  # noqa: E402
 
+# The framing the benchmarks' rows errors are measured in: full, the
+# area-preserving scale the published figures (and OpenCV's, at the input's
+# scale) were measured at before valid became every rectifier's default -
+# valid zooms to the inliers' own resolution (1.15x on gt-distorted moto),
+# and a rows error in its pixels is that much larger for the same geometry
+FRAME = "full"
+
 _TOOLS = []
 
 
