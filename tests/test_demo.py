@@ -534,16 +534,22 @@ def test_swapped_copies_lock_and_signals():
     assert q.returncode == 128 + signal.SIGTERM, (q.returncode, err)
     assert "stopped by SIGTERM" in err, err
     time.sleep(0.1)
+    alive = running_in(out)
+    assert not alive, alive
+    shutil.rmtree(d)
+
+
+def running_in(folder):
+    """The command lines of the processes still running that name folder."""
     alive = []
     for pid in os.listdir("/proc"):
         try:
             cmd = open("/proc/%s/cmdline" % pid, "rb").read().decode(errors="replace")
         except OSError:
             continue
-        if out in cmd:
+        if folder in cmd:
             alive.append(cmd)
-    assert not alive, alive
-    shutil.rmtree(d)
+    return alive
 
 
 def test_killed_runs_then_a_rerun():
@@ -565,14 +571,7 @@ def test_killed_runs_then_a_rerun():
         q.send_signal(signal.SIGKILL)
         q.communicate(timeout=60)
         time.sleep(0.3)  # the children's SIGTERM
-        alive = []
-        for pid in os.listdir("/proc"):
-            try:
-                cmd = open("/proc/%s/cmdline" % pid, "rb").read().decode(errors="replace")
-            except OSError:
-                continue
-            if out in cmd:
-                alive.append(cmd)
+        alive = running_in(out)
         assert not alive, (delay, alive)
     p = demo(LEFT, RIGHT, "--out", out, "--method", "hartley")
     assert p.returncode == 0, p.stdout + p.stderr
